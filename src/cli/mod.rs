@@ -1,0 +1,8 @@
+//! Subcommands of the `bristle` binary. Each `run` returns the process exit code on success
+//! (0, or non-zero when e.g. some files of a batch failed) or a `BristleError`.
+pub mod bench;
+pub mod brushes;
+pub mod inspect;
+pub mod io;
+pub mod render;
+pub mod rod;

@@ -1,0 +1,51 @@
+//! The `bristle` command line: a thin layer over the library that reads and writes files.
+//!
+//! Each subcommand lives in `src/cli/<name>.rs` with its clap `Args`; shared I/O helpers
+//! (reading inputs, atomic writes, `--stats`) are in `src/cli/io.rs`.
+
+mod cli;
+
+use clap::{Parser, Subcommand};
+
+#[derive(Parser)]
+#[command(
+    name = "bristle",
+    version,
+    about = "Natural-media bristle-brush strokes from stylus recordings"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Print the strokes, samples, bounds and channels found in recordings.
+    Inspect(cli::inspect::InspectArgs),
+    /// Run one bristle rod scenario (JSON, SI units) and print the result as JSON.
+    Rod(cli::rod::RodArgs),
+    /// List the brush presets (or save one as JSON).
+    Brushes(cli::brushes::BrushesArgs),
+    /// Render recordings to SVG, PDF or PNG (or write contact poses with --poses).
+    Render(cli::render::RenderArgs),
+    /// Measure run time against error for every speed/accuracy knob.
+    Bench(cli::bench::BenchArgs),
+}
+
+fn main() {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Inspect(args) => cli::inspect::run(args),
+        Command::Rod(args) => cli::rod::run(args),
+        Command::Brushes(args) => cli::brushes::run(args),
+        Command::Render(args) => cli::render::run(args),
+        Command::Bench(args) => cli::bench::run(args),
+    };
+    match result {
+        Ok(code) => std::process::exit(code),
+        Err(err) => {
+            eprintln!("bristle: {err}");
+            std::process::exit(err.exit_code());
+        }
+    }
+}

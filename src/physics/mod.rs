@@ -1,0 +1,1 @@
+//! Bristle physics: a torsion-free discrete elastic rod (SPEC.md 6), no I/O.

@@ -1,0 +1,1 @@
+//! The render pipeline as one pure function: recording and settings in, drawings out.

@@ -1,0 +1,74 @@
+//! Work counters: what each stage did, so skips can be seen and speed explained.
+//!
+//! Stages add to a `Stats` they are handed; counters are plain integers summed over a run,
+//! timings are seconds of wall time per stage. Serialized as the `--stats` JSON object.
+
+use serde::Serialize;
+
+#[derive(Debug, Clone, Default, PartialEq, Serialize)]
+pub struct Stats {
+    /// Brush-level physics steps taken by the stroke driver.
+    pub physics_steps: u64,
+    /// Bristle steps actually integrated (physics_steps x awake bristles).
+    pub bristle_steps: u64,
+    /// Bristle steps skipped because the bristle was asleep.
+    pub sleeping_bristle_steps_skipped: u64,
+    /// Bristle steps skipped because the whole brush rested in the air.
+    pub resting_brush_steps_skipped: u64,
+    /// Contact tests skipped because the bristle could not reach the canvas.
+    pub contact_tests_skipped: u64,
+    /// Stamps placed along the strokes.
+    pub stamps: u64,
+    /// Contact ellipses produced (bristle x stamp in contact).
+    pub contacts: u64,
+    /// Convex-hull pieces (pairs of consecutive poses) in the sweeps.
+    pub hull_pieces: u64,
+    /// Curve segments written for all sweeps.
+    pub curve_segments: u64,
+    /// Bristles that touched the canvas and got an envelope.
+    pub swept_bristles: u64,
+    /// Bristles that never touched and were not swept.
+    pub unswept_bristles: u64,
+    /// Bytes of vector output (0 when none).
+    pub output_bytes: u64,
+    /// Pixels composited onto a raster canvas.
+    pub pixels_composited: u64,
+    /// Pixels at which paint was picked up from the canvas.
+    pub pickup_pixels: u64,
+    /// Wall time per stage, s.
+    pub time_s: StageTimes,
+}
+
+#[derive(Debug, Clone, Default, PartialEq, Serialize)]
+pub struct StageTimes {
+    pub read: f64,
+    pub physics: f64,
+    pub sweep: f64,
+    pub raster: f64,
+    pub write: f64,
+}
+
+impl Stats {
+    /// Adds every counter and timing of `other` to `self`.
+    pub fn add(&mut self, other: &Stats) {
+        self.physics_steps += other.physics_steps;
+        self.bristle_steps += other.bristle_steps;
+        self.sleeping_bristle_steps_skipped += other.sleeping_bristle_steps_skipped;
+        self.resting_brush_steps_skipped += other.resting_brush_steps_skipped;
+        self.contact_tests_skipped += other.contact_tests_skipped;
+        self.stamps += other.stamps;
+        self.contacts += other.contacts;
+        self.hull_pieces += other.hull_pieces;
+        self.curve_segments += other.curve_segments;
+        self.swept_bristles += other.swept_bristles;
+        self.unswept_bristles += other.unswept_bristles;
+        self.output_bytes += other.output_bytes;
+        self.pixels_composited += other.pixels_composited;
+        self.pickup_pixels += other.pickup_pixels;
+        self.time_s.read += other.time_s.read;
+        self.time_s.physics += other.time_s.physics;
+        self.time_s.sweep += other.time_s.sweep;
+        self.time_s.raster += other.time_s.raster;
+        self.time_s.write += other.time_s.write;
+    }
+}
