@@ -3,6 +3,9 @@
 //!
 //! Output: [`StrokeContacts`], consumed by both the vector sweeps and the raster stamps.
 
+pub mod contact;
+// The driver needs src/physics (branch `physics`); declared once that lands.
+
 use serde::{Deserialize, Serialize};
 
 /// One bristle's contact with the canvas at one stamp: an ellipse in document space.

@@ -1,0 +1,136 @@
+//! Contact extraction (SPEC.md 8): the ellipse where one bristle's centre-line touches the
+//! canvas at one instant.
+//!
+//! The contact is the part of the centre-line within one bristle radius of the canvas
+//! (z <= r, document space, z up from the canvas). Where a segment crosses that band, the
+//! crossing point is interpolated inside the segment, so the contact grows and shrinks
+//! continuously as the bristle bends instead of by whole segments. The first and last points
+//! of the contact along the bristle, projected onto the canvas, are the ends of the major
+//! axis; the minor axis is the bristle diameter, and a contact shorter than the diameter is a
+//! circle.
+
+use glam::DVec3;
+
+/// A contact ellipse on the canvas, mm.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Ellipse {
+    pub center_mm: [f64; 2],
+    /// Half major axis `a` (along `angle_rad`) and half minor axis `b`, `a >= b > 0`.
+    pub radii_mm: [f64; 2],
+    pub angle_rad: f64,
+}
+
+/// The contact of a centre-line (document space, mm; root first) with the canvas, if any.
+pub fn contact_ellipse(points: &[DVec3], radius_mm: f64) -> Option<Ellipse> {
+    let band = radius_mm;
+    let mut first: Option<DVec3> = None;
+    let mut last: Option<DVec3> = None;
+    let mut note = |p: DVec3| {
+        if first.is_none() {
+            first = Some(p);
+        }
+        last = Some(p);
+    };
+    if points.len() == 1 && points[0].z <= band {
+        note(points[0]);
+    }
+    for w in points.windows(2) {
+        let (p, q) = (w[0], w[1]);
+        // The sub-interval of the segment with z <= band (z is linear along it).
+        let (lo, hi) = match (p.z <= band, q.z <= band) {
+            (true, true) => (0.0, 1.0),
+            (false, false) => continue,
+            (true, false) => (0.0, (band - p.z) / (q.z - p.z)),
+            (false, true) => ((p.z - band) / (p.z - q.z), 1.0),
+        };
+        note(p.lerp(q, lo.clamp(0.0, 1.0)));
+        note(p.lerp(q, hi.clamp(0.0, 1.0)));
+    }
+    let (a, b) = (first?, last?);
+    let d = [b.x - a.x, b.y - a.y];
+    let half = d[0].hypot(d[1]) / 2.0;
+    let angle_rad = if half > 1e-12 {
+        d[1].atan2(d[0])
+    } else {
+        // A point contact: orient along the bristle's last projected direction (any angle
+        // would do for a circle; this one stays continuous as the contact starts to grow).
+        let n = points.len();
+        if n >= 2 {
+            let e = points[n - 1] - points[n - 2];
+            if e.x.hypot(e.y) > 1e-12 {
+                e.y.atan2(e.x)
+            } else {
+                0.0
+            }
+        } else {
+            0.0
+        }
+    };
+    Some(Ellipse {
+        center_mm: [(a.x + b.x) / 2.0, (a.y + b.y) / 2.0],
+        radii_mm: [half.max(radius_mm), radius_mm],
+        angle_rad,
+    })
+}
+
+/// `angle` plus or minus a multiple of pi, whichever is nearest `previous` (an ellipse is the
+/// same turned by pi; consumers interpolating angles see no jumps).
+pub fn unwrap_half_turn(angle: f64, previous: f64) -> f64 {
+    let pi = std::f64::consts::PI;
+    angle - ((angle - previous) / pi).round() * pi
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn v(x: f64, y: f64, z: f64) -> DVec3 {
+        DVec3::new(x, y, z)
+    }
+
+    #[test]
+    fn vertical_bristle_touching_at_its_tip_is_a_circle() {
+        let pts = [v(1.0, 2.0, 5.0), v(1.0, 2.0, 3.0), v(1.0, 2.0, 0.05)];
+        let e = contact_ellipse(&pts, 0.1).unwrap();
+        assert_eq!(e.radii_mm, [0.1, 0.1]);
+        assert!((e.center_mm[0] - 1.0).abs() < 1e-12 && (e.center_mm[1] - 2.0).abs() < 1e-12);
+        assert!(contact_ellipse(&[v(0.0, 0.0, 5.0), v(0.0, 0.0, 0.2)], 0.1).is_none());
+    }
+
+    #[test]
+    fn lying_bristle_gives_its_length_with_interpolated_entry() {
+        // Root high at x = 0, bending down to lie along +x from x = 2 to x = 6.
+        let pts = [v(0.0, 0.0, 2.0), v(2.0, 0.0, 0.0), v(4.0, 0.0, 0.0), v(6.0, 0.0, 0.0)];
+        let e = contact_ellipse(&pts, 0.1).unwrap();
+        // Entry where z = 0.1 on the first segment: x = 1.9.
+        assert!((e.radii_mm[0] - (6.0 - 1.9) / 2.0).abs() < 1e-12);
+        assert!((e.center_mm[0] - (6.0 + 1.9) / 2.0).abs() < 1e-12);
+        assert!(e.angle_rad.abs() < 1e-12 && e.radii_mm[1] == 0.1);
+    }
+
+    #[test]
+    fn contact_grows_continuously_as_the_bristle_descends() {
+        let mut last_a: Option<f64> = None;
+        for k in 0..200 {
+            let drop = k as f64 * 0.01;
+            let pts = [v(0.0, 0.0, 3.0 - drop), v(3.0, 0.0, 1.5 - drop), v(6.0, 0.0, 1.0 - drop)];
+            let Some(e) = contact_ellipse(&pts, 0.1) else {
+                assert!(last_a.is_none());
+                continue;
+            };
+            if let Some(a) = last_a {
+                // Each 0.01 mm drop moves the entry by at most 0.01 / slope = 0.06 mm.
+                assert!(e.radii_mm[0] - a < 0.031 && e.radii_mm[0] >= a, "{a} -> {e:?}");
+            }
+            last_a = Some(e.radii_mm[0]);
+        }
+        assert!(last_a.unwrap() > 2.0);
+    }
+
+    #[test]
+    fn half_turns_unwrap_to_the_nearest() {
+        let pi = std::f64::consts::PI;
+        assert!((unwrap_half_turn(-pi + 0.1, 0.0) - 0.1).abs() < 1e-12);
+        assert!((unwrap_half_turn(0.2, 3.0) - (0.2 + pi)).abs() < 1e-12);
+    }
+}

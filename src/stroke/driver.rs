@@ -1,0 +1,530 @@
+//! The stroke driver (SPEC.md 7): walks a brush along a brush path, steps every bristle's rod
+//! in the brush (ferrule) frame and extracts contact poses at finely spaced stamps.
+//!
+//! Schedule: physics instants are spaced by arc length (`physics_step_mm`) and, where the pen
+//! moves slowly or stands still while pressure or tilt change, by time
+//! (`max_physics_interval_s`); h is the recording's time between instants, clamped to
+//! `[min_step_s, max_step_s]`. Stamps subdivide each physics interval by arc length
+//! (`stamp_spacing` times the bristle diameter; at least one stamp per interval, at its end).
+//! At a stamp, each bristle's shape is linearly interpolated between the two physics states
+//! around it (brush frame) and placed with the ferrule pose of the smooth path at the stamp.
+//!
+//! Skips: a sleeping bristle is not stepped unless the canvas comes within its reach or
+//! gravity turns in the brush frame; when the ferrule is out of every bristle's reach, every
+//! bristle sleeps and gravity has not turned, the whole brush step is skipped; a bristle whose
+//! root is further above the canvas than its length is not tested for contact.
+//!
+//! Bristles are independent, so each physics step runs them in parallel (rayon, for brushes
+//! of at least `parallel_min_bristles`); each bristle's work is sequential in time and
+//! results stay in bristle order, so output is identical on any number of threads.
+
+use glam::DVec3;
+use rayon::prelude::*;
+
+use super::contact::{contact_ellipse, unwrap_half_turn};
+use super::{BristleContacts, ContactPose, StrokeContacts};
+use crate::brush::{Brush, BristleSpec, FerrulePose};
+use crate::path::{BrushPath, PathPose};
+use crate::physics::{CanvasPlane, Environment, Material, Rod};
+use crate::stats::Stats;
+
+const MM: f64 = 1e-3;
+
+/// Knobs of the driver (speed against accuracy; see `docs/BRUSHES.md`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct DriverSettings {
+    /// Arc length between physics steps, mm (the paper: one step per 3 px at 300 dpi).
+    pub physics_step_mm: f64,
+    /// Arc length between stamps as a fraction of the bristle diameter.
+    pub stamp_spacing: f64,
+    /// Vertices per bristle, the two root vertices included (at least 3).
+    pub vertices_per_bristle: usize,
+    /// Arc length between tip probes, mm; 0 records none.
+    pub tip_probe_spacing_mm: f64,
+    /// Longest time between physics steps while the pen moves slowly or stands still, s.
+    pub max_physics_interval_s: f64,
+    /// Range h is clamped to, s.
+    pub min_step_s: f64,
+    pub max_step_s: f64,
+    /// Coulomb friction coefficient between bristles and canvas.
+    pub friction: f64,
+    /// Velocity damping, 1/s.
+    pub damping_per_s: f64,
+    /// Gravity along the canvas normal (a canvas lying on a table), m/s^2; 0 disables it.
+    pub gravity_m_s2: f64,
+    /// Brushes with at least this many bristles are stepped in parallel.
+    pub parallel_min_bristles: usize,
+}
+
+impl Default for DriverSettings {
+    fn default() -> Self {
+        Self {
+            physics_step_mm: 0.25,
+            stamp_spacing: 0.5,
+            vertices_per_bristle: 6,
+            tip_probe_spacing_mm: 0.0,
+            max_physics_interval_s: 1.0 / 120.0,
+            min_step_s: 1e-4,
+            max_step_s: 1.0 / 60.0,
+            friction: 0.4,
+            damping_per_s: 8.0,
+            gravity_m_s2: 9.81,
+            parallel_min_bristles: 32,
+        }
+    }
+}
+
+/// Every bristle's tip in document space (mm) at arc length `s_mm`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TipProbe {
+    pub s_mm: f64,
+    pub tips_mm: Vec<[f64; 3]>,
+}
+
+/// What the driver produces for one stroke.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StrokeSimulation {
+    pub contacts: StrokeContacts,
+    pub tip_probes: Vec<TipProbe>,
+}
+
+/// One stamp (or tip probe) inside a physics interval.
+struct Sample {
+    /// Interpolation weight of the interval's end state.
+    alpha: f64,
+    pose: FerrulePose,
+    t_s: f64,
+    index: u32,
+}
+
+/// Environment of one physics step, shared by all bristles.
+struct StepInput {
+    h_s: f64,
+    ferrule: FerrulePose,
+    env_with_canvas: Environment,
+    env_in_air: Environment,
+    gravity_brush: DVec3,
+}
+
+struct BristleState {
+    spec: BristleSpec,
+    rod: Rod,
+    radius_mm: f64,
+    previous_mm: Vec<DVec3>,
+    current_mm: Vec<DVec3>,
+    /// Gravity (brush frame) of the last integrated step.
+    gravity_brush: DVec3,
+    runs: Vec<Vec<ContactPose>>,
+    in_run: bool,
+    probe_tips: Vec<[f64; 3]>,
+    counters: Counters,
+}
+
+#[derive(Default, Clone, Copy)]
+struct Counters {
+    bristle_steps: u64,
+    sleeping_skipped: u64,
+    contact_tests_skipped: u64,
+    contacts: u64,
+}
+
+/// Simulates `brush` along `path` and returns every bristle's contact runs (and tip probes
+/// when `settings.tip_probe_spacing_mm > 0`). Adds its work to `stats`.
+pub fn simulate_stroke(
+    brush: &Brush,
+    path: &BrushPath,
+    settings: &DriverSettings,
+    stats: &mut Stats,
+) -> StrokeSimulation {
+    let settings = sanitized(settings);
+    let mut bristles: Vec<BristleState> =
+        brush.bristles.iter().map(|b| BristleState::new(brush, b, &settings)).collect();
+    let instants = schedule(path, &settings);
+    let poses: Vec<FerrulePose> = instants.iter().map(|p| brush.ferrule_pose(p)).collect();
+    let parallel = bristles.len() >= settings.parallel_min_bristles;
+
+    // Pre-roll: lower the brush from just above the canvas to the first pose, so bristles
+    // meet the canvas gradually instead of starting inside it.
+    for (pose, h_s) in pre_roll(brush, &poses[0], &settings) {
+        let input = step_input(&pose, &pose, h_s, &settings);
+        if brush_rests(&bristles, &input) {
+            stats.resting_brush_steps_skipped += bristles.len() as u64;
+            continue;
+        }
+        stats.physics_steps += 1;
+        for_each_bristle(&mut bristles, parallel, |b| {
+            b.step(&input);
+            b.previous_mm.clone_from(&b.current_mm);
+        });
+    }
+
+    // Stamp 0 at the start, then stamps and probes inside every physics interval.
+    let stamp_ds = settings.stamp_spacing * brush.max_bristle_diameter_mm();
+    let probe_ds = settings.tip_probe_spacing_mm;
+    let mut stamp_count: u32 = 0;
+    let mut probe_s: Vec<f64> = Vec::new();
+    let first = Sample { alpha: 1.0, pose: poses[0], t_s: instants[0].t_s, index: 0 };
+    let first_probe = (probe_ds > 0.0).then(|| Sample { index: 0, ..first_copy(&first) });
+    if first_probe.is_some() {
+        probe_s.push(0.0);
+    }
+    for_each_bristle(&mut bristles, parallel, |b| {
+        b.record(std::slice::from_ref(&first), first_probe.as_slice())
+    });
+    stamp_count += 1;
+
+    for k in 1..instants.len() {
+        let (a, b) = (&instants[k - 1], &instants[k]);
+        let h_s = (b.t_s - a.t_s).clamp(settings.min_step_s, settings.max_step_s);
+        let input = step_input(&poses[k - 1], &poses[k], h_s, &settings);
+        let stamps = interval_stamps(brush, path, a, b, stamp_ds, &mut stamp_count);
+        let probes = interval_probes(brush, path, a, b, probe_ds, &mut probe_s);
+        let rests = brush_rests(&bristles, &input);
+        if rests {
+            stats.resting_brush_steps_skipped += bristles.len() as u64;
+        } else {
+            stats.physics_steps += 1;
+        }
+        for_each_bristle(&mut bristles, parallel, |bristle| {
+            if !rests {
+                bristle.step(&input);
+            }
+            bristle.record(&stamps, &probes);
+            bristle.previous_mm.clone_from(&bristle.current_mm);
+        });
+    }
+
+    stats.stamps += u64::from(stamp_count);
+    let mut tip_probes: Vec<TipProbe> =
+        probe_s.iter().map(|&s_mm| TipProbe { s_mm, tips_mm: Vec::new() }).collect();
+    let mut out = Vec::with_capacity(bristles.len());
+    for b in bristles {
+        stats.bristle_steps += b.counters.bristle_steps;
+        stats.sleeping_bristle_steps_skipped += b.counters.sleeping_skipped;
+        stats.contact_tests_skipped += b.counters.contact_tests_skipped;
+        stats.contacts += b.counters.contacts;
+        for (probe, tip) in tip_probes.iter_mut().zip(&b.probe_tips) {
+            probe.tips_mm.push(*tip);
+        }
+        out.push(BristleContacts {
+            id: b.spec.id,
+            diameter_mm: b.spec.diameter_mm,
+            runs: b.runs,
+        });
+    }
+    StrokeSimulation {
+        contacts: StrokeContacts { bristles: out, stamp_count },
+        tip_probes,
+    }
+}
+
+fn first_copy(s: &Sample) -> Sample {
+    Sample { alpha: s.alpha, pose: s.pose, t_s: s.t_s, index: s.index }
+}
+
+fn for_each_bristle(
+    bristles: &mut [BristleState],
+    parallel: bool,
+    f: impl Fn(&mut BristleState) + Sync + Send,
+) {
+    if parallel {
+        bristles.par_iter_mut().with_min_len(4).for_each(f);
+    } else {
+        bristles.iter_mut().for_each(f);
+    }
+}
+
+/// Settings with every knob in a range the driver can work with (no NaN, no zero spacing).
+fn sanitized(s: &DriverSettings) -> DriverSettings {
+    let pick = |v: f64, default: f64, lo: f64, hi: f64| {
+        if v.is_finite() {
+            v.clamp(lo, hi)
+        } else {
+            default
+        }
+    };
+    let d = DriverSettings::default();
+    DriverSettings {
+        physics_step_mm: pick(s.physics_step_mm, d.physics_step_mm, 1e-3, 100.0),
+        stamp_spacing: pick(s.stamp_spacing, d.stamp_spacing, 1e-3, 100.0),
+        vertices_per_bristle: s.vertices_per_bristle.clamp(3, 64),
+        tip_probe_spacing_mm: pick(s.tip_probe_spacing_mm, 0.0, 0.0, 1e6),
+        max_physics_interval_s: pick(s.max_physics_interval_s, d.max_physics_interval_s, 1e-4, 1.0),
+        min_step_s: pick(s.min_step_s, d.min_step_s, 1e-6, 1.0),
+        max_step_s: pick(s.max_step_s, d.max_step_s, 1e-6, 1.0).max(pick(
+            s.min_step_s,
+            d.min_step_s,
+            1e-6,
+            1.0,
+        )),
+        friction: pick(s.friction, d.friction, 0.0, 10.0),
+        damping_per_s: pick(s.damping_per_s, d.damping_per_s, 0.0, 1e4),
+        gravity_m_s2: pick(s.gravity_m_s2, d.gravity_m_s2, 0.0, 1e3),
+        parallel_min_bristles: s.parallel_min_bristles.max(1),
+    }
+}
+
+/// Path poses of the physics instants: the start, then whichever of `physics_step_mm` of arc
+/// length or `max_physics_interval_s` of time comes first, up to the end.
+fn schedule(path: &BrushPath, settings: &DriverSettings) -> Vec<PathPose> {
+    let (t0, t_end) = path.time_range_s();
+    let length = path.length_mm();
+    let step = settings.physics_step_mm;
+    let mut current = path.pose_at_time(t0);
+    let mut out = vec![current];
+    // Far more instants than any sane recording needs; guards against absurd input.
+    let cap = 4_000_000usize;
+    while out.len() < cap {
+        let at_end = current.t_s >= t_end && current.s_mm >= length - 1e-9;
+        if at_end {
+            break;
+        }
+        let by_time = path.pose_at_time((current.t_s + settings.max_physics_interval_s).min(t_end));
+        let next = if by_time.s_mm > current.s_mm + step {
+            path.pose_at_length(current.s_mm + step)
+        } else {
+            by_time
+        };
+        let next = if next.s_mm <= current.s_mm && next.t_s <= current.t_s {
+            // No progress in time (equal timestamps): move on by distance.
+            path.pose_at_length((current.s_mm + step).min(length))
+        } else {
+            next
+        };
+        if next.s_mm <= current.s_mm && next.t_s <= current.t_s {
+            break;
+        }
+        out.push(next);
+        current = next;
+    }
+    out
+}
+
+/// Stamps of the interval from `a` to `b`: by arc length, at least one (at `b`).
+fn interval_stamps(
+    brush: &Brush,
+    path: &BrushPath,
+    a: &PathPose,
+    b: &PathPose,
+    stamp_ds: f64,
+    count: &mut u32,
+) -> Vec<Sample> {
+    let ds = b.s_mm - a.s_mm;
+    let n = if ds > 0.0 { (ds / stamp_ds).ceil().max(1.0) as usize } else { 1 };
+    (1..=n)
+        .map(|j| {
+            let alpha = j as f64 / n as f64;
+            let pose = if j == n {
+                *b
+            } else {
+                let mut p = path.pose_at_length(a.s_mm + alpha * ds);
+                p.t_s = p.t_s.clamp(a.t_s, b.t_s);
+                p
+            };
+            let index = *count;
+            *count += 1;
+            Sample { alpha, pose: brush.ferrule_pose(&pose), t_s: pose.t_s, index }
+        })
+        .collect()
+}
+
+/// Tip probes at multiples of `probe_ds` inside (a, b].
+fn interval_probes(
+    brush: &Brush,
+    path: &BrushPath,
+    a: &PathPose,
+    b: &PathPose,
+    probe_ds: f64,
+    probe_s: &mut Vec<f64>,
+) -> Vec<Sample> {
+    if probe_ds <= 0.0 || b.s_mm <= a.s_mm {
+        return Vec::new();
+    }
+    let mut out = Vec::new();
+    let mut j = (a.s_mm / probe_ds).floor() as u64 + 1;
+    while (j as f64) * probe_ds <= b.s_mm {
+        let s = j as f64 * probe_ds;
+        let pose = path.pose_at_length(s);
+        let alpha = ((s - a.s_mm) / (b.s_mm - a.s_mm)).clamp(0.0, 1.0);
+        out.push(Sample { alpha, pose: brush.ferrule_pose(&pose), t_s: pose.t_s, index: 0 });
+        probe_s.push(s);
+        j += 1;
+    }
+    out
+}
+
+/// Ferrule poses (with h) lowering the brush onto the first pose, one physics step apart.
+fn pre_roll(brush: &Brush, first: &FerrulePose, settings: &DriverSettings) -> Vec<(FerrulePose, f64)> {
+    // How far the first pose is pressed below just touching, along the axis.
+    let lowest = brush
+        .bristles
+        .iter()
+        .map(|b| first.to_document(DVec3::from_array(b.rest_tip_mm())).z - b.diameter_mm / 2.0)
+        .fold(f64::INFINITY, f64::min);
+    let depth = -lowest;
+    if depth.is_nan() || depth <= 0.0 {
+        return Vec::new();
+    }
+    let up = first.orientation * DVec3::NEG_Z;
+    let axis_up = if up.z > 1e-3 { up / up.z } else { DVec3::Z };
+    let n = (depth / settings.physics_step_mm).ceil() as usize;
+    // Lowered at 50 mm/s, then three steps to settle at the first pose.
+    let h = (settings.physics_step_mm / 50.0).clamp(settings.min_step_s, settings.max_step_s);
+    let mut out: Vec<(FerrulePose, f64)> = (0..n)
+        .map(|i| {
+            let lift = depth * (1.0 - i as f64 / n as f64);
+            (FerrulePose { position_mm: first.position_mm + axis_up * lift, ..*first }, h)
+        })
+        .collect();
+    out.extend((0..3).map(|_| (*first, h)));
+    out
+}
+
+fn step_input(from: &FerrulePose, to: &FerrulePose, h_s: f64, s: &DriverSettings) -> StepInput {
+    let gravity_brush = to.direction_to_brush(DVec3::new(0.0, 0.0, -s.gravity_m_s2));
+    // The canvas is fixed in document space; in the brush frame it moves opposite to the
+    // ferrule (the frame's own rotation is ignored, as its accelerations are: paper 3.4).
+    let ferrule_velocity_m_s = (to.position_mm - from.position_mm) * MM / h_s;
+    let canvas = CanvasPlane {
+        point_m: to.point_to_brush(DVec3::ZERO) * MM,
+        normal: to.direction_to_brush(DVec3::Z),
+        friction: s.friction,
+        velocity_m_s: to.direction_to_brush(-ferrule_velocity_m_s),
+    };
+    let base = Environment {
+        gravity_m_s2: gravity_brush,
+        damping_per_s: s.damping_per_s,
+        ..Environment::default()
+    };
+    StepInput {
+        h_s,
+        ferrule: *to,
+        env_with_canvas: Environment { canvas: Some(canvas), ..base.clone() },
+        env_in_air: base,
+        gravity_brush,
+    }
+}
+
+/// True when the whole brush step can be skipped: no bristle can reach the canvas, all
+/// sleep, and gravity has not turned since they were last stepped.
+fn brush_rests(bristles: &[BristleState], input: &StepInput) -> bool {
+    bristles.iter().all(|b| {
+        b.rod.asleep() && !b.can_reach(&input.ferrule) && !b.gravity_turned(input.gravity_brush)
+    })
+}
+
+impl BristleState {
+    fn new(brush: &Brush, spec: &BristleSpec, settings: &DriverSettings) -> BristleState {
+        let material = Material {
+            youngs_modulus_pa: brush.youngs_modulus_pa,
+            density_kg_m3: brush.density_kg_m3,
+            radius_m: spec.diameter_mm / 2.0 * MM,
+        };
+        let root = DVec3::from_array(spec.root_mm) * MM;
+        let direction = DVec3::from_array(spec.direction);
+        let rod = Rod::straight(
+            root,
+            direction,
+            spec.rest_length_mm * MM,
+            settings.vertices_per_bristle - 2,
+            material,
+        )
+        .unwrap_or_else(|_| unreachable!("brush validation keeps rod parameters valid"));
+        let current_mm: Vec<DVec3> = rod.positions().iter().map(|p| *p / MM).collect();
+        BristleState {
+            spec: spec.clone(),
+            rod,
+            radius_mm: spec.diameter_mm / 2.0,
+            previous_mm: current_mm.clone(),
+            current_mm,
+            gravity_brush: DVec3::new(0.0, 0.0, 0.0),
+            runs: Vec::new(),
+            in_run: false,
+            probe_tips: Vec::new(),
+            counters: Counters::default(),
+        }
+    }
+
+    /// Whether the bristle could touch the canvas (within its radius) at ferrule pose `f`.
+    fn can_reach(&self, f: &FerrulePose) -> bool {
+        let root_z = f.to_document(DVec3::from_array(self.spec.root_mm)).z;
+        root_z - self.spec.rest_length_mm <= 2.0 * self.radius_mm
+    }
+
+    fn gravity_turned(&self, g: DVec3) -> bool {
+        (g - self.gravity_brush).length() > 1e-9 * g.length().max(1.0)
+    }
+
+    fn step(&mut self, input: &StepInput) {
+        let reach = self.can_reach(&input.ferrule);
+        if self.rod.asleep() {
+            if reach || self.gravity_turned(input.gravity_brush) {
+                self.rod.wake();
+            } else {
+                self.counters.sleeping_skipped += 1;
+                return;
+            }
+        }
+        let env = if reach { &input.env_with_canvas } else { &input.env_in_air };
+        let report = self.rod.step(env, input.h_s);
+        if report.skipped_asleep {
+            self.counters.sleeping_skipped += 1;
+            return;
+        }
+        self.counters.bristle_steps += 1;
+        self.gravity_brush = input.gravity_brush;
+        self.current_mm.clear();
+        self.current_mm.extend(self.rod.positions().iter().map(|p| *p / MM));
+    }
+
+    /// Shape in document space at weight `alpha` between the previous and current state.
+    fn shape_at(&self, sample: &Sample, out: &mut Vec<DVec3>) {
+        out.clear();
+        out.extend(
+            self.previous_mm
+                .iter()
+                .zip(&self.current_mm)
+                .map(|(p, q)| sample.pose.to_document(p.lerp(*q, sample.alpha))),
+        );
+    }
+
+    fn record(&mut self, stamps: &[Sample], probes: &[Sample]) {
+        let mut shape = Vec::with_capacity(self.current_mm.len());
+        for stamp in stamps {
+            if !self.can_reach(&stamp.pose) {
+                self.counters.contact_tests_skipped += 1;
+                self.in_run = false;
+                continue;
+            }
+            self.shape_at(stamp, &mut shape);
+            // Roots excluded: they sit inside the ferrule.
+            let contact = contact_ellipse(&shape[1..], self.radius_mm);
+            let Some(e) = contact else {
+                self.in_run = false;
+                continue;
+            };
+            if !self.in_run {
+                self.runs.push(Vec::new());
+                self.in_run = true;
+            }
+            let run = self.runs.last_mut().unwrap_or_else(|| unreachable!("run just pushed"));
+            let angle_rad = match run.last() {
+                Some(prev) => unwrap_half_turn(e.angle_rad, prev.angle_rad),
+                None => e.angle_rad,
+            };
+            run.push(ContactPose {
+                t_s: stamp.t_s,
+                stamp: stamp.index,
+                center_mm: e.center_mm,
+                radii_mm: e.radii_mm,
+                angle_rad,
+            });
+            self.counters.contacts += 1;
+        }
+        for probe in probes {
+            self.shape_at(probe, &mut shape);
+            let tip = shape.last().copied().unwrap_or_default();
+            self.probe_tips.push(tip.to_array());
+        }
+    }
+}
