@@ -3,10 +3,36 @@
 //! Owns [`Recording`] (strokes of [`Sample`]s in document millimetres, seconds, pressure 0..1,
 //! tilt, twist) and the readers that build it from bytes. Readers never touch the file system:
 //! the CLI reads the bytes and names the file for error messages.
+//!
+//! Each reader (one file per format) turns its file into [`RawStroke`]s in document space and
+//! hands them to [`finish`], which applies the rules shared by every format: pressure 0 is
+//! hover and splits strokes, empty strokes are dropped, missing time is synthesised from arc
+//! length at [`SYNTHETIC_SPEED_MM_PER_S`], every value must be finite and time must not run
+//! backwards. docs/INPUT.md describes the formats, units and defaults for users.
+
+mod inkml;
+mod json;
+mod mypaint;
+mod sniff;
+pub mod summary;
+mod svg;
+mod xopp;
 
 use serde::{Deserialize, Serialize};
 
-use crate::error::Result;
+use crate::error::{BristleError, Result};
+
+/// Pressure given to samples of a file without a pressure channel.
+pub const DEFAULT_PRESSURE: f64 = 0.5;
+/// Pen speed used to synthesise time for files without a time channel, mm/s.
+pub const SYNTHETIC_SPEED_MM_PER_S: f64 = 100.0;
+/// Pixels per inch for formats that store pixels (MyPaint, SVG user units, JSON "px" default).
+pub const DEFAULT_DPI: f64 = 96.0;
+pub const MM_PER_IN: f64 = 25.4;
+/// Most samples one recording may hold; a larger file is refused rather than exhausting memory.
+pub const MAX_SAMPLES: usize = 20_000_000;
+/// Most bytes a gzip stream may inflate to (a guard against gzip bombs).
+pub const MAX_INFLATED_BYTES: u64 = 1 << 30;
 
 /// Pen tilt: altitude above the canvas plane and azimuth within it.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -28,6 +54,21 @@ impl Tilt {
         let (sz, cz) = self.azimuth_rad.sin_cos();
         [ca * cz, ca * sz, sa]
     }
+
+    /// Tilt from the two plane angles tablets report (InkML OTx/OTy, our JSON tilt_x/tilt_y):
+    /// the angle of the pen from the canvas normal within the x-z and the y-z plane, rad,
+    /// positive when the back end of the pen leans toward +x (+y).
+    pub fn from_plane_angles(tilt_x_rad: f64, tilt_y_rad: f64) -> Tilt {
+        let (dx, dy) = (tilt_x_rad.tan(), tilt_y_rad.tan());
+        let lean = dx.hypot(dy);
+        if !lean.is_finite() {
+            // A plane angle of 90 deg: the pen lies on the canvas.
+            let azimuth = if lean.is_nan() { 0.0 } else { dy.atan2(dx) };
+            return Tilt { altitude_rad: 0.0, azimuth_rad: azimuth };
+        }
+        let azimuth = if lean == 0.0 { 0.0 } else { dy.atan2(dx) };
+        Tilt { altitude_rad: 1.0f64.atan2(lean), azimuth_rad: azimuth }
+    }
 }
 
 /// One stylus sample.
@@ -45,13 +86,14 @@ pub struct Sample {
     pub twist_rad: f64,
 }
 
-/// One pen-down stroke.
+/// One pen-down stroke. A stroke of one sample is kept: it is a dab.
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 pub struct Stroke {
     pub samples: Vec<Sample>,
 }
 
-/// Which channels a file supplied and which were filled with defaults.
+/// Which channels a file supplied (true) and which were filled with defaults (false). A channel
+/// counts as supplied only when every stroke of the recording carries it.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 pub struct Channels {
     pub time: bool,
@@ -71,6 +113,62 @@ pub enum InputFormat {
     Svg,
 }
 
+impl InputFormat {
+    pub const ALL: [InputFormat; 5] = [
+        InputFormat::Json,
+        InputFormat::Inkml,
+        InputFormat::Mypaint,
+        InputFormat::Xopp,
+        InputFormat::Svg,
+    ];
+
+    /// The name used on the command line (`--input-format`) and in JSON.
+    pub fn name(self) -> &'static str {
+        match self {
+            InputFormat::Json => "json",
+            InputFormat::Inkml => "inkml",
+            InputFormat::Mypaint => "mypaint",
+            InputFormat::Xopp => "xopp",
+            InputFormat::Svg => "svg",
+        }
+    }
+
+    /// Parses a format name (case-insensitive), as given to `--input-format`.
+    pub fn from_name(name: &str) -> Result<InputFormat> {
+        let lower = name.to_ascii_lowercase();
+        InputFormat::ALL.into_iter().find(|f| f.name() == lower).ok_or_else(|| {
+            BristleError::usage(format!(
+                "unknown input format `{name}` (known: json, inkml, mypaint, xopp, svg)"
+            ))
+        })
+    }
+
+    /// The format a file extension stands for (case-insensitive, without the dot).
+    pub fn from_extension(ext: &str) -> Option<InputFormat> {
+        match ext.to_ascii_lowercase().as_str() {
+            "json" => Some(InputFormat::Json),
+            "inkml" | "ink" => Some(InputFormat::Inkml),
+            "dat" | "events" => Some(InputFormat::Mypaint),
+            "xopp" | "xoj" => Some(InputFormat::Xopp),
+            "svg" | "svgz" => Some(InputFormat::Svg),
+            _ => None,
+        }
+    }
+}
+
+impl std::fmt::Display for InputFormat {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl std::str::FromStr for InputFormat {
+    type Err = BristleError;
+    fn from_str(s: &str) -> Result<InputFormat> {
+        InputFormat::from_name(s)
+    }
+}
+
 /// A whole recording: strokes in drawing order.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Recording {
@@ -81,9 +179,322 @@ pub struct Recording {
     pub format: InputFormat,
 }
 
+impl Recording {
+    /// Number of samples over all strokes.
+    pub fn sample_count(&self) -> usize {
+        self.strokes.iter().map(|s| s.samples.len()).sum()
+    }
+}
+
 /// Reads a recording from `bytes`. `name` is the file name (used to choose the format by
-/// extension when `format` is `None`, after content sniffing); errors carry it.
+/// extension when `format` is `None` and the content does not tell); errors carry it.
 pub fn read_recording(bytes: &[u8], name: &str, format: Option<InputFormat>) -> Result<Recording> {
-    let _ = (bytes, format);
-    Err(crate::error::BristleError::input("no reader yet").in_file(name))
+    read_any(bytes, name, format).map_err(|e| e.in_file(name))
+}
+
+fn read_any(bytes: &[u8], name: &str, format: Option<InputFormat>) -> Result<Recording> {
+    if bytes.is_empty() {
+        return Err(BristleError::input("file is empty"));
+    }
+    let inflated;
+    let content: &[u8] = if sniff::is_gzip(bytes) {
+        inflated = sniff::gunzip(bytes)?;
+        &inflated
+    } else {
+        let wants_xopp = format.or_else(|| sniff::format_of_extension(name));
+        // Xournal++ always writes gzip; uncompressed Xournal XML is accepted too.
+        if wants_xopp == Some(InputFormat::Xopp) && sniff::sniff(bytes) != Some(InputFormat::Xopp) {
+            return Err(BristleError::input(
+                "not a gzip file (an .xopp file is gzip-compressed Xournal++ XML)",
+            )
+            .at("byte 0"));
+        }
+        bytes
+    };
+    let format = match format {
+        Some(f) => f,
+        None => sniff::choose(content, name)?,
+    };
+    let raw = match format {
+        InputFormat::Json => json::read(content)?,
+        InputFormat::Inkml => inkml::read(content)?,
+        InputFormat::Mypaint => mypaint::read(content)?,
+        InputFormat::Xopp => xopp::read(content)?,
+        InputFormat::Svg => svg::read(content)?,
+    };
+    finish(raw, format)
+}
+
+/// A stroke as a reader produced it, with the channels it really carried. Samples whose
+/// channel was absent hold the default value (time is filled in by [`finish`]).
+#[derive(Debug, Clone, Default)]
+pub(crate) struct RawStroke {
+    pub samples: Vec<Sample>,
+    /// Where the stroke came from, for error messages ("trace 3", "line 12").
+    pub place: String,
+    /// For each sample, where it came from when that differs from "sample i" (e.g. MyPaint
+    /// line numbers); empty otherwise.
+    pub sample_places: Vec<String>,
+    pub has_time: bool,
+    pub has_pressure: bool,
+    pub has_tilt: bool,
+    pub has_twist: bool,
+}
+
+impl RawStroke {
+    pub fn new(place: impl Into<String>) -> RawStroke {
+        RawStroke { place: place.into(), ..RawStroke::default() }
+    }
+
+    fn sample_place(&self, i: usize) -> String {
+        match self.sample_places.get(i) {
+            Some(p) => p.clone(),
+            None => format!("{}, sample {}", self.place, i + 1),
+        }
+    }
+}
+
+/// What a reader found in a file.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct RawRecording {
+    pub strokes: Vec<RawStroke>,
+    pub document_size_mm: Option<[f64; 2]>,
+}
+
+/// The rules every format shares: validation, hover splitting, dropping empty strokes,
+/// synthetic time, channel bookkeeping.
+fn finish(raw: RawRecording, format: InputFormat) -> Result<Recording> {
+    let total: usize = raw.strokes.iter().map(|s| s.samples.len()).sum();
+    if total > MAX_SAMPLES {
+        return Err(BristleError::input(format!(
+            "{total} samples, more than the limit of {MAX_SAMPLES}"
+        )));
+    }
+    if let Some([w, h]) = raw.document_size_mm {
+        if !(w.is_finite() && h.is_finite() && w >= 0.0 && h >= 0.0) {
+            return Err(BristleError::input(format!("invalid document size {w} x {h} mm")));
+        }
+    }
+    let mut channels = Channels { time: true, pressure: true, tilt: true, twist: true };
+    let mut strokes: Vec<Stroke> = Vec::new();
+    let mut timed: Vec<bool> = Vec::new();
+    let mut any = false;
+    for raw_stroke in &raw.strokes {
+        validate(raw_stroke)?;
+        let mut current = Stroke::default();
+        for s in &raw_stroke.samples {
+            if raw_stroke.has_pressure && s.pressure <= 0.0 {
+                // Hover: the pen is above the canvas; a stroke ends here.
+                if !current.samples.is_empty() {
+                    strokes.push(std::mem::take(&mut current));
+                    timed.push(raw_stroke.has_time);
+                }
+                continue;
+            }
+            current.samples.push(*s);
+        }
+        if !current.samples.is_empty() {
+            strokes.push(current);
+            timed.push(raw_stroke.has_time);
+        }
+        if !raw_stroke.samples.is_empty() {
+            any = true;
+            channels.time &= raw_stroke.has_time;
+            channels.pressure &= raw_stroke.has_pressure;
+            channels.tilt &= raw_stroke.has_tilt;
+            channels.twist &= raw_stroke.has_twist;
+        }
+    }
+    if !any {
+        channels = Channels::default();
+    }
+    synthesize_time(&mut strokes, &timed);
+    Ok(Recording { strokes, document_size_mm: raw.document_size_mm, channels, format })
+}
+
+fn validate(stroke: &RawStroke) -> Result<()> {
+    let mut last_t: Option<f64> = None;
+    for (i, s) in stroke.samples.iter().enumerate() {
+        let values = [
+            ("x", s.x_mm),
+            ("y", s.y_mm),
+            ("time", s.t_s),
+            ("pressure", s.pressure),
+            ("tilt altitude", s.tilt.altitude_rad),
+            ("tilt azimuth", s.tilt.azimuth_rad),
+            ("twist", s.twist_rad),
+        ];
+        for (what, v) in values {
+            if !v.is_finite() {
+                return Err(BristleError::input(format!("{what} is {v}, not a finite number"))
+                    .at(stroke.sample_place(i)));
+            }
+        }
+        if !(0.0..=1.0).contains(&s.pressure) {
+            return Err(BristleError::input(format!(
+                "pressure {} is outside 0..1 after normalisation",
+                s.pressure
+            ))
+            .at(stroke.sample_place(i)));
+        }
+        if stroke.has_time {
+            if s.t_s < 0.0 {
+                return Err(BristleError::input(format!("negative time {} s", s.t_s))
+                    .at(stroke.sample_place(i)));
+            }
+            if let Some(prev) = last_t {
+                if s.t_s < prev {
+                    return Err(BristleError::input(format!(
+                        "time runs backwards ({} s after {} s)",
+                        s.t_s, prev
+                    ))
+                    .at(stroke.sample_place(i)));
+                }
+            }
+            last_t = Some(s.t_s);
+        }
+    }
+    Ok(())
+}
+
+/// Gives strokes without a time channel the time a pen moving at [`SYNTHETIC_SPEED_MM_PER_S`]
+/// would take, including the pen-up travel from the previous stroke's end.
+fn synthesize_time(strokes: &mut [Stroke], timed: &[bool]) {
+    let mut clock = 0.0;
+    let mut last: Option<(f64, f64)> = None;
+    for (stroke, &has_time) in strokes.iter_mut().zip(timed) {
+        if has_time {
+            if let Some(s) = stroke.samples.last() {
+                clock = s.t_s;
+                last = Some((s.x_mm, s.y_mm));
+            }
+            continue;
+        }
+        for s in &mut stroke.samples {
+            if let Some((x, y)) = last {
+                clock += (s.x_mm - x).hypot(s.y_mm - y) / SYNTHETIC_SPEED_MM_PER_S;
+            }
+            s.t_s = clock;
+            last = Some((s.x_mm, s.y_mm));
+        }
+    }
+}
+
+/// A sample at a position with every other channel at its default (time 0 until
+/// [`finish`] fills it in).
+pub(crate) fn default_sample(x_mm: f64, y_mm: f64) -> Sample {
+    Sample {
+        t_s: 0.0,
+        x_mm,
+        y_mm,
+        pressure: DEFAULT_PRESSURE,
+        tilt: Tilt::VERTICAL,
+        twist_rad: 0.0,
+    }
+}
+
+/// Line number (1-based) of byte offset `pos` in `text`.
+pub(crate) fn line_of(text: &str, pos: usize) -> usize {
+    let end = pos.min(text.len());
+    text.as_bytes()[..end].iter().filter(|&&b| b == b'\n').count() + 1
+}
+
+/// Decodes UTF-8 (skipping a byte-order mark) with a clear error.
+pub(crate) fn utf8(bytes: &[u8]) -> Result<&str> {
+    let bytes = bytes.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(bytes);
+    std::str::from_utf8(bytes).map_err(|e| {
+        let text = std::str::from_utf8(&bytes[..e.valid_up_to()]).unwrap_or("");
+        BristleError::input("text is not valid UTF-8").at(format!(
+            "line {}, byte {}",
+            line_of(text, text.len()),
+            e.valid_up_to()
+        ))
+    })
+}
+
+/// Parses XML with roxmltree, turning its error into "line L, column C: message".
+pub(crate) fn parse_xml(text: &str) -> Result<roxmltree::Document<'_>> {
+    let opts = roxmltree::ParsingOptions { allow_dtd: true, ..Default::default() };
+    roxmltree::Document::parse_with_options(text, opts).map_err(|e| {
+        let pos = e.pos();
+        BristleError::input(format!("malformed XML: {e}"))
+            .at(format!("line {}, column {}", pos.row, pos.col))
+    })
+}
+
+/// Line of an XML node's start, for error places.
+pub(crate) fn node_line(doc: &roxmltree::Document<'_>, node: roxmltree::Node<'_, '_>) -> u32 {
+    doc.text_pos_at(node.range().start).row
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn raw(samples: Vec<Sample>, has_pressure: bool, has_time: bool) -> RawRecording {
+        let mut s = RawStroke::new("stroke 1");
+        s.samples = samples;
+        s.has_pressure = has_pressure;
+        s.has_time = has_time;
+        RawRecording { strokes: vec![s], document_size_mm: None }
+    }
+
+    fn at(x: f64, p: f64) -> Sample {
+        Sample { pressure: p, ..default_sample(x, 0.0) }
+    }
+
+    #[test]
+    fn zero_pressure_splits_and_single_samples_are_dabs() {
+        let r = raw(vec![at(0.0, 0.2), at(1.0, 0.0), at(2.0, 0.3), at(3.0, 0.0)], true, false);
+        let rec = finish(r, InputFormat::Json).unwrap();
+        assert_eq!(rec.strokes.len(), 2);
+        assert_eq!(rec.strokes[0].samples.len(), 1);
+        assert_eq!(rec.strokes[1].samples[0].x_mm, 2.0);
+        // Synthetic time: 2 mm of travel at 100 mm/s.
+        assert!((rec.strokes[1].samples[0].t_s - 0.02).abs() < 1e-12);
+        assert!(rec.channels.pressure && !rec.channels.time);
+    }
+
+    #[test]
+    fn synthetic_time_follows_arc_length() {
+        let r = raw(vec![at(0.0, 0.5), at(3.0, 0.5), at(3.0, 0.5), at(13.0, 0.5)], false, false);
+        let rec = finish(r, InputFormat::Json).unwrap();
+        let t: Vec<f64> = rec.strokes[0].samples.iter().map(|s| s.t_s).collect();
+        assert_eq!(t.len(), 4);
+        assert!((t[1] - 0.03).abs() < 1e-12 && (t[2] - 0.03).abs() < 1e-12);
+        assert!((t[3] - 0.13).abs() < 1e-12);
+    }
+
+    #[test]
+    fn backwards_time_names_the_sample() {
+        let mut a = at(0.0, 0.5);
+        a.t_s = 1.0;
+        let mut b = at(1.0, 0.5);
+        b.t_s = 0.5;
+        let err = finish(raw(vec![a, b], false, true), InputFormat::Json).unwrap_err();
+        assert_eq!(err.to_string(), "stroke 1, sample 2: time runs backwards (0.5 s after 1 s)");
+    }
+
+    #[test]
+    fn plane_angles_to_altitude_azimuth() {
+        let t = Tilt::from_plane_angles(0.0, 0.0);
+        assert_eq!(t, Tilt { altitude_rad: std::f64::consts::FRAC_PI_2, azimuth_rad: 0.0 });
+        let t = Tilt::from_plane_angles(45f64.to_radians(), 0.0);
+        assert!((t.altitude_rad - 45f64.to_radians()).abs() < 1e-12);
+        assert!(t.azimuth_rad.abs() < 1e-12);
+        let t = Tilt::from_plane_angles(0.0, 30f64.to_radians());
+        assert!((t.altitude_rad - 60f64.to_radians()).abs() < 1e-12);
+        assert!((t.azimuth_rad - std::f64::consts::FRAC_PI_2).abs() < 1e-12);
+        // The axis leans toward +y for a positive y tilt.
+        assert!(t.axis()[1] > 0.0);
+    }
+
+    #[test]
+    fn format_names_round_trip() {
+        for f in InputFormat::ALL {
+            assert_eq!(InputFormat::from_name(f.name()).unwrap(), f);
+        }
+        assert_eq!(InputFormat::from_name("InkML").unwrap(), InputFormat::Inkml);
+        assert!(InputFormat::from_name("png").is_err());
+    }
 }

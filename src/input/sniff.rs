@@ -1,0 +1,138 @@
+//! Choosing a reader: gzip detection, content sniffing, then the file extension.
+
+use std::io::Read;
+
+use super::{InputFormat, MAX_INFLATED_BYTES};
+use crate::error::{BristleError, Result};
+
+pub(crate) fn is_gzip(bytes: &[u8]) -> bool {
+    bytes.starts_with(&[0x1f, 0x8b])
+}
+
+/// Inflates a gzip stream (all members), refusing more than [`MAX_INFLATED_BYTES`].
+pub(crate) fn gunzip(bytes: &[u8]) -> Result<Vec<u8>> {
+    let mut out = Vec::new();
+    let decoder = flate2::read::MultiGzDecoder::new(bytes);
+    decoder
+        .take(MAX_INFLATED_BYTES + 1)
+        .read_to_end(&mut out)
+        .map_err(|e| BristleError::input(format!("corrupt gzip data: {e}")).at("gzip stream"))?;
+    if out.len() as u64 > MAX_INFLATED_BYTES {
+        return Err(BristleError::input(format!(
+            "gzip data inflates to more than {MAX_INFLATED_BYTES} bytes"
+        ))
+        .at("gzip stream"));
+    }
+    Ok(out)
+}
+
+fn extension(name: &str) -> Option<&str> {
+    let file = name.rsplit(['/', '\\']).next().unwrap_or(name);
+    file.rsplit_once('.').map(|(_, ext)| ext).filter(|e| !e.is_empty())
+}
+
+/// The format named by the file's extension, if it names one.
+pub(crate) fn format_of_extension(name: &str) -> Option<InputFormat> {
+    extension(name).and_then(InputFormat::from_extension)
+}
+
+/// Picks the reader for (already inflated) `content`: what the content shows first, then the
+/// extension of `name`.
+pub(crate) fn choose(content: &[u8], name: &str) -> Result<InputFormat> {
+    if let Some(f) = sniff(content) {
+        return Ok(f);
+    }
+    if let Some(f) = format_of_extension(name) {
+        return Ok(f);
+    }
+    let what = match extension(name) {
+        Some(ext) => format!("unknown extension `.{ext}`"),
+        None => "no extension".to_string(),
+    };
+    Err(BristleError::input(format!(
+        "{what} and content of no known format; choose one with --input-format \
+         (json, inkml, mypaint, xopp, svg)"
+    )))
+}
+
+/// Recognises a format from the first bytes of the content alone.
+pub(crate) fn sniff(content: &[u8]) -> Option<InputFormat> {
+    let head = &content[..content.len().min(64 * 1024)];
+    let head = head.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(head);
+    let text = String::from_utf8_lossy(head);
+    let trimmed = text.trim_start();
+    match trimmed.as_bytes().first()? {
+        b'{' | b'[' => Some(InputFormat::Json),
+        b'<' => match root_element(trimmed)?.as_str() {
+            "ink" => Some(InputFormat::Inkml),
+            "svg" => Some(InputFormat::Svg),
+            "xournal" => Some(InputFormat::Xopp),
+            _ => None,
+        },
+        _ => looks_like_mypaint(trimmed).then_some(InputFormat::Mypaint),
+    }
+}
+
+/// Local name of the first element, skipping declarations, comments and a doctype.
+fn root_element(mut text: &str) -> Option<String> {
+    loop {
+        text = text.trim_start();
+        if let Some(rest) = text.strip_prefix("<?") {
+            text = &rest[rest.find("?>")? + 2..];
+        } else if let Some(rest) = text.strip_prefix("<!--") {
+            text = &rest[rest.find("-->")? + 3..];
+        } else if let Some(rest) = text.strip_prefix("<!") {
+            text = &rest[rest.find('>')? + 1..];
+        } else {
+            let rest = text.strip_prefix('<')?;
+            let end = rest
+                .find(|c: char| c.is_whitespace() || c == '>' || c == '/')
+                .unwrap_or(rest.len());
+            let name = &rest[..end];
+            let local = name.rsplit(':').next().unwrap_or(name);
+            return Some(local.to_ascii_lowercase());
+        }
+    }
+}
+
+/// The first data line holds exactly four numbers.
+fn looks_like_mypaint(text: &str) -> bool {
+    let line = text.lines().map(str::trim).find(|l| !l.is_empty() && !l.starts_with('#'));
+    line.is_some_and(|l| {
+        let fields: Vec<&str> = l.split_whitespace().collect();
+        fields.len() == 4 && fields.iter().all(|f| f.parse::<f64>().is_ok())
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sniffs_by_content() {
+        assert_eq!(sniff(b"  {\"strokes\": []}"), Some(InputFormat::Json));
+        assert_eq!(
+            sniff(b"<?xml version=\"1.0\"?>\n<!-- c --><inkml:ink xmlns:inkml=\"x\">"),
+            Some(InputFormat::Inkml)
+        );
+        assert_eq!(
+            sniff(b"<ink xmlns=\"http://www.w3.org/2003/InkML\">"),
+            Some(InputFormat::Inkml)
+        );
+        assert_eq!(sniff(b"<!DOCTYPE svg><svg>"), Some(InputFormat::Svg));
+        assert_eq!(sniff(b"<xournal creator=\"x\">"), Some(InputFormat::Xopp));
+        assert_eq!(sniff(b"0.0 1.5e2 2 0.5\n"), Some(InputFormat::Mypaint));
+        assert_eq!(sniff(b"hello world"), None);
+        assert_eq!(sniff(b"<html>"), None);
+    }
+
+    #[test]
+    fn extension_decides_when_content_does_not() {
+        assert_eq!(choose(b"garbage", "a/b.inkml").unwrap(), InputFormat::Inkml);
+        assert_eq!(choose(b"{}", "a/b.inkml").unwrap(), InputFormat::Json);
+        let err = choose(b"garbage", "dir.v2/file.foo").unwrap_err();
+        assert!(err.to_string().starts_with("unknown extension `.foo`"), "{err}");
+        let err = choose(b"garbage", "dir.v2/file").unwrap_err();
+        assert!(err.to_string().starts_with("no extension"), "{err}");
+    }
+}
