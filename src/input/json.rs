@@ -83,15 +83,16 @@ pub(crate) fn read(bytes: &[u8]) -> Result<RawRecording> {
             return Err(BristleError::input(format!("unsupported version {v} (known: 1)")));
         }
     }
-    let mm_per_unit = match file.units.as_deref().unwrap_or("mm") {
-        "mm" => 1.0,
-        "in" => MM_PER_IN,
+    // (numerator, denominator) of mm per unit, so that e.g. 254 px at 254 dpi is exactly 25.4 mm.
+    let (num, den) = match file.units.as_deref().unwrap_or("mm") {
+        "mm" => (1.0, 1.0),
+        "in" => (MM_PER_IN, 1.0),
         "px" => {
             let dpi = file.dpi.unwrap_or(DEFAULT_DPI);
             if !(dpi.is_finite() && dpi > 0.0) {
                 return Err(BristleError::input(format!("dpi must be positive, not {dpi}")));
             }
-            MM_PER_IN / dpi
+            (MM_PER_IN, dpi)
         }
         other => {
             return Err(BristleError::input(format!("unknown units `{other}` (known: mm, px, in)")))
@@ -100,9 +101,10 @@ pub(crate) fn read(bytes: &[u8]) -> Result<RawRecording> {
     if file.dpi.is_some() && file.units.as_deref() != Some("px") {
         return Err(BristleError::input("dpi is only meaningful with \"units\": \"px\""));
     }
+    let to_mm = |v: f64| v * num / den;
     let mut out = RawRecording {
         strokes: Vec::with_capacity(file.strokes.len()),
-        document_size_mm: file.document_size.map(|[w, h]| [w * mm_per_unit, h * mm_per_unit]),
+        document_size_mm: file.document_size.map(|[w, h]| [to_mm(w), to_mm(h)]),
     };
     for (si, js) in file.strokes.iter().enumerate() {
         let mut stroke = RawStroke::new(format!("stroke {}", si + 1));
@@ -117,7 +119,7 @@ pub(crate) fn read(bytes: &[u8]) -> Result<RawRecording> {
                 )
                 .at(place()));
             }
-            let mut s = default_sample(j.x * mm_per_unit, j.y * mm_per_unit);
+            let mut s = default_sample(to_mm(j.x), to_mm(j.y));
             if let Some(t) = j.t {
                 s.t_s = t;
             }
