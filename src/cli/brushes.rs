@@ -1,10 +1,67 @@
-//! `bristle brushes`.
+//! `bristle brushes`: lists the presets (text or `--json`), or prints one preset's JSON with
+//! `--save NAME` so it can be edited and passed back with `--brush FILE.json`.
 
+use bristle::brush::{preset, Brush, PRESET_DESCRIPTIONS};
 use bristle::error::{BristleError, Result};
+use serde::Serialize;
+
+use super::brush_args::load_brush;
+use super::io::write_json;
 
 #[derive(clap::Args)]
-pub struct BrushesArgs {}
+pub struct BrushesArgs {
+    /// Print the list as JSON (an array of full brush parameter objects).
+    #[arg(long)]
+    pub json: bool,
+    /// Print the JSON of this preset (or brush file), ready to edit and pass to `--brush`.
+    #[arg(long, value_name = "PRESET|FILE.json")]
+    pub save: Option<String>,
+    /// With --save: write to this file instead of standard output.
+    #[arg(long, short, value_name = "FILE.json", requires = "save")]
+    pub out: Option<String>,
+}
 
-pub fn run(_args: BrushesArgs) -> Result<i32> {
-    Err(BristleError::usage("`bristle brushes` is not implemented yet"))
+#[derive(Serialize)]
+struct Listed {
+    description: &'static str,
+    bristle_diameter_mm: f64,
+    #[serde(flatten)]
+    params: bristle::brush::BrushParams,
+}
+
+pub fn run(args: BrushesArgs) -> Result<i32> {
+    if let Some(name) = &args.save {
+        let params = load_brush(name)?;
+        Brush::build(&params).map_err(|e| e.in_file(name))?;
+        write_json(args.out.as_deref().unwrap_or("-"), &params)?;
+        return Ok(0);
+    }
+    let mut listed = Vec::new();
+    for (name, description) in PRESET_DESCRIPTIONS {
+        let params = preset(name)
+            .ok_or_else(|| BristleError::internal(format!("preset {name} is missing")))?;
+        let brush = Brush::build(&params)?;
+        listed.push(Listed {
+            description,
+            bristle_diameter_mm: brush.max_bristle_diameter_mm(),
+            params,
+        });
+    }
+    if args.json {
+        write_json("-", &listed)?;
+        return Ok(0);
+    }
+    println!(
+        "{:<12} {:>7} {:>9} {:>8} {:>9}  description",
+        "preset", "size", "length", "bristles", "stiffness"
+    );
+    for l in &listed {
+        let p = &l.params;
+        println!(
+            "{:<12} {:>4} mm {:>6} mm {:>8} {:>9}  {}",
+            p.name, p.size_mm, p.length_mm, p.bristles, p.stiffness, l.description
+        );
+    }
+    println!("\nSave one as JSON to edit: bristle brushes --save round-point > my.json; use it with --brush my.json");
+    Ok(0)
 }

@@ -22,71 +22,15 @@ use glam::DVec3;
 use rayon::prelude::*;
 
 use super::contact::{contact_ellipse, unwrap_half_turn};
-use super::{BristleContacts, ContactPose, StrokeContacts};
-use crate::brush::{Brush, BristleSpec, FerrulePose};
+use super::{
+    BristleContacts, ContactPose, DriverSettings, StrokeContacts, StrokeSimulation, TipProbe,
+};
+use crate::brush::{BristleSpec, Brush, FerrulePose};
 use crate::path::{BrushPath, PathPose};
 use crate::physics::{CanvasPlane, Environment, Material, Rod};
 use crate::stats::Stats;
 
 const MM: f64 = 1e-3;
-
-/// Knobs of the driver (speed against accuracy; see `docs/BRUSHES.md`).
-#[derive(Debug, Clone, PartialEq)]
-pub struct DriverSettings {
-    /// Arc length between physics steps, mm (the paper: one step per 3 px at 300 dpi).
-    pub physics_step_mm: f64,
-    /// Arc length between stamps as a fraction of the bristle diameter.
-    pub stamp_spacing: f64,
-    /// Vertices per bristle, the two root vertices included (at least 3).
-    pub vertices_per_bristle: usize,
-    /// Arc length between tip probes, mm; 0 records none.
-    pub tip_probe_spacing_mm: f64,
-    /// Longest time between physics steps while the pen moves slowly or stands still, s.
-    pub max_physics_interval_s: f64,
-    /// Range h is clamped to, s.
-    pub min_step_s: f64,
-    pub max_step_s: f64,
-    /// Coulomb friction coefficient between bristles and canvas.
-    pub friction: f64,
-    /// Velocity damping, 1/s.
-    pub damping_per_s: f64,
-    /// Gravity along the canvas normal (a canvas lying on a table), m/s^2; 0 disables it.
-    pub gravity_m_s2: f64,
-    /// Brushes with at least this many bristles are stepped in parallel.
-    pub parallel_min_bristles: usize,
-}
-
-impl Default for DriverSettings {
-    fn default() -> Self {
-        Self {
-            physics_step_mm: 0.25,
-            stamp_spacing: 0.5,
-            vertices_per_bristle: 6,
-            tip_probe_spacing_mm: 0.0,
-            max_physics_interval_s: 1.0 / 120.0,
-            min_step_s: 1e-4,
-            max_step_s: 1.0 / 60.0,
-            friction: 0.4,
-            damping_per_s: 8.0,
-            gravity_m_s2: 9.81,
-            parallel_min_bristles: 32,
-        }
-    }
-}
-
-/// Every bristle's tip in document space (mm) at arc length `s_mm`.
-#[derive(Debug, Clone, PartialEq)]
-pub struct TipProbe {
-    pub s_mm: f64,
-    pub tips_mm: Vec<[f64; 3]>,
-}
-
-/// What the driver produces for one stroke.
-#[derive(Debug, Clone, PartialEq)]
-pub struct StrokeSimulation {
-    pub contacts: StrokeContacts,
-    pub tip_probes: Vec<TipProbe>,
-}
 
 /// One stamp (or tip probe) inside a physics interval.
 struct Sample {
@@ -206,16 +150,9 @@ pub fn simulate_stroke(
         for (probe, tip) in tip_probes.iter_mut().zip(&b.probe_tips) {
             probe.tips_mm.push(*tip);
         }
-        out.push(BristleContacts {
-            id: b.spec.id,
-            diameter_mm: b.spec.diameter_mm,
-            runs: b.runs,
-        });
+        out.push(BristleContacts { id: b.spec.id, diameter_mm: b.spec.diameter_mm, runs: b.runs });
     }
-    StrokeSimulation {
-        contacts: StrokeContacts { bristles: out, stamp_count },
-        tip_probes,
-    }
+    StrokeSimulation { contacts: StrokeContacts { bristles: out, stamp_count }, tip_probes }
 }
 
 fn first_copy(s: &Sample) -> Sample {
@@ -354,7 +291,11 @@ fn interval_probes(
 }
 
 /// Ferrule poses (with h) lowering the brush onto the first pose, one physics step apart.
-fn pre_roll(brush: &Brush, first: &FerrulePose, settings: &DriverSettings) -> Vec<(FerrulePose, f64)> {
+fn pre_roll(
+    brush: &Brush,
+    first: &FerrulePose,
+    settings: &DriverSettings,
+) -> Vec<(FerrulePose, f64)> {
     // How far the first pose is pressed below just touching, along the axis.
     let lowest = brush
         .bristles

@@ -1,0 +1,150 @@
+//! Brush and driver options shared by `render`, `poses` and `bench`: `--brush` (a preset name
+//! or a JSON file as written by `bristle brushes --save`), per-parameter overrides, and the
+//! stroke driver's knobs.
+
+use bristle::brush::{preset, preset_names, BrushParams};
+use bristle::error::{BristleError, Result};
+
+use super::io::read_input;
+
+#[derive(clap::Args, Debug, Clone, Default)]
+pub struct BrushArgs {
+    /// Brush: a preset name (see `bristle brushes`) or a brush JSON file.
+    #[arg(long, value_name = "PRESET|FILE.json", default_value = "round-point")]
+    pub brush: String,
+    /// Brush size (round diameter, flat width), mm.
+    #[arg(long, value_name = "MM")]
+    pub size: Option<f64>,
+    /// Length of the longest bristle, mm.
+    #[arg(long, value_name = "MM")]
+    pub length: Option<f64>,
+    /// Number of bristles, 1..4096.
+    #[arg(long, value_name = "N")]
+    pub bristles: Option<u32>,
+    /// Bristle stiffness, 0 (soft) .. 1 (stiff).
+    #[arg(long, value_name = "0..1")]
+    pub stiffness: Option<f64>,
+    /// Bristle thickness relative to full coverage, 0..1.
+    #[arg(long, value_name = "0..1")]
+    pub thickness: Option<f64>,
+    /// Paint opacity, 0..1.
+    #[arg(long, value_name = "0..1")]
+    pub opacity: Option<f64>,
+    /// Paint colour, #rrggbb.
+    #[arg(long, value_name = "#RRGGBB")]
+    pub color: Option<String>,
+    /// Seed of the bristle placement.
+    #[arg(long, value_name = "N")]
+    pub seed: Option<u64>,
+}
+
+#[allow(dead_code)] // used by `poses` and `render` once the driver lands
+impl BrushArgs {
+    /// The brush parameters these options ask for (validated later by `Brush::build`).
+    pub fn params(&self) -> Result<BrushParams> {
+        let mut params = load_brush(&self.brush)?;
+        if let Some(v) = self.size {
+            params.size_mm = v;
+        }
+        if let Some(v) = self.length {
+            params.length_mm = v;
+        }
+        if let Some(v) = self.bristles {
+            params.bristles = v;
+        }
+        if let Some(v) = self.stiffness {
+            params.stiffness = v;
+        }
+        if let Some(v) = self.thickness {
+            params.thickness = v;
+        }
+        if let Some(v) = self.opacity {
+            params.opacity = v;
+        }
+        if let Some(v) = &self.color {
+            params.color = v.clone();
+        }
+        if let Some(v) = self.seed {
+            params.seed = v;
+        }
+        Ok(params)
+    }
+
+    /// Builds the brush; errors name the brush file when there is one.
+    pub fn build(&self) -> Result<bristle::brush::Brush> {
+        let params = self.params()?;
+        bristle::brush::Brush::build(&params).map_err(|e| {
+            if preset(&self.brush).is_some() {
+                e
+            } else {
+                e.in_file(&self.brush)
+            }
+        })
+    }
+}
+
+/// A preset by name, else a brush JSON file.
+pub fn load_brush(name_or_file: &str) -> Result<BrushParams> {
+    if let Some(p) = preset(name_or_file) {
+        return Ok(p);
+    }
+    let looks_like_file = name_or_file.ends_with(".json")
+        || name_or_file.contains(std::path::MAIN_SEPARATOR)
+        || std::path::Path::new(name_or_file).exists();
+    if !looks_like_file {
+        return Err(BristleError::usage(format!(
+            "unknown brush {name_or_file:?}: not a preset ({}) nor a .json file",
+            preset_names().join(", ")
+        )));
+    }
+    let bytes = read_input(name_or_file)?;
+    serde_json::from_slice::<BrushParams>(&bytes).map_err(|e| {
+        let text = e.to_string();
+        let message = match text.rfind(" at line ") {
+            Some(i) => text[..i].to_string(),
+            None => text,
+        };
+        BristleError::usage(message)
+            .at(format!("line {}, column {}", e.line(), e.column()))
+            .in_file(name_or_file)
+    })
+}
+
+/// The stroke driver's knobs.
+#[derive(clap::Args, Debug, Clone)]
+pub struct DriverArgs {
+    /// Arc length between physics steps, mm.
+    #[arg(long, value_name = "MM", default_value_t = 0.25)]
+    pub physics_step: f64,
+    /// Stamp spacing as a fraction of the bristle diameter.
+    #[arg(long, value_name = "FRACTION", default_value_t = 0.5)]
+    pub stamp_spacing: f64,
+    /// Vertices per bristle (two root vertices included), 3..64.
+    #[arg(long, value_name = "N", default_value_t = 6)]
+    pub vertices: usize,
+}
+
+#[allow(dead_code)] // used by `poses` and `render` once the driver lands
+impl DriverArgs {
+    pub fn settings(&self) -> Result<bristle::stroke::DriverSettings> {
+        let positive = |v: f64, name: &str| {
+            if v.is_finite() && v > 0.0 {
+                Ok(v)
+            } else {
+                Err(BristleError::usage(format!("--{name} must be a positive number, got {v}")))
+            }
+        };
+        if !(3..=64).contains(&self.vertices) {
+            return Err(BristleError::usage(format!(
+                "--vertices must be 3..64, got {}",
+                self.vertices
+            )));
+        }
+        Ok(bristle::stroke::DriverSettings {
+            physics_step_mm: positive(self.physics_step, "physics-step")?,
+            stamp_spacing: positive(self.stamp_spacing, "stamp-spacing")?,
+            vertices_per_bristle: self.vertices,
+            ..Default::default()
+        })
+    }
+}
