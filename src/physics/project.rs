@@ -1,0 +1,323 @@
+//! Inextensibility and non-penetration by projection (Goldenthal et al. 2007, "fast
+//! projection"): Newton iterations on the edge-length constraints C_j = |e_j|^2 - l_j^2 of the
+//! chain, each a tridiagonal SPD solve. Vertices on the canvas are filtered (their inverse mass
+//! keeps only the in-plane part), so they slide on it. A follow-the-leader pass with the plane is
+//! the exact fallback when Newton cannot converge (degenerate or absurdly large violations).
+//!
+//! Edge j joins vertices j and j+1. Edge 0 joins the two kinematic root particles and is not
+//! constrained; constraint c is edge c + 1.
+
+use glam::DVec3;
+
+/// Newton stops when every |C_j| / l_j^2 (about twice the edge strain) is below this.
+pub const PROJECTION_TOLERANCE: f64 = 1e-10;
+/// Newton iterations per active-set round before falling back.
+const MAX_ITERATIONS: usize = 25;
+
+/// The canvas as seen by the projection: a point and the unit normal.
+#[derive(Debug, Clone, Copy)]
+pub struct Plane {
+    pub point: DVec3,
+    pub normal: DVec3,
+}
+
+impl Plane {
+    #[inline]
+    pub fn distance(&self, x: DVec3) -> f64 {
+        self.normal.dot(x - self.point)
+    }
+    #[inline]
+    pub fn snap(&self, x: DVec3) -> DVec3 {
+        x - self.normal * self.distance(x)
+    }
+}
+
+/// Scratch for the tridiagonal solves; sized once per rod.
+#[derive(Debug, Clone, Default)]
+pub struct Projector {
+    diag: Vec<f64>,
+    off: Vec<f64>,
+    rhs: Vec<f64>,
+}
+
+/// Mass data of the chain: inverse masses (0 for kinematic roots) and which vertices are
+/// filtered to the plane.
+pub struct Chain<'a> {
+    pub rest_len: &'a [f64],
+    pub inv_mass: &'a [f64],
+}
+
+impl Chain<'_> {
+    /// W_i v: the inverse mass applied to `v`, keeping only the in-plane part at contacts.
+    #[inline]
+    fn w(&self, i: usize, contact: &[bool], normal: DVec3, v: DVec3) -> DVec3 {
+        let v = if contact[i] { v - normal * normal.dot(v) } else { v };
+        v * self.inv_mass[i]
+    }
+}
+
+impl Projector {
+    pub fn new(edges: usize) -> Self {
+        let c = edges.saturating_sub(1);
+        Self { diag: vec![0.0; c], off: vec![0.0; c], rhs: vec![0.0; c] }
+    }
+
+    /// Fills the tridiagonal matrix grad C W grad C^T at positions `x` (rhs untouched).
+    fn assemble(&mut self, chain: &Chain, x: &[DVec3], contact: &[bool], normal: DVec3) {
+        let m = self.diag.len();
+        for c in 0..m {
+            let j = c + 1;
+            let e = x[j + 1] - x[j];
+            let d =
+                e.dot(chain.w(j, contact, normal, e)) + e.dot(chain.w(j + 1, contact, normal, e));
+            self.diag[c] = 4.0 * d;
+            if c + 1 < m {
+                let e_next = x[j + 2] - x[j + 1];
+                self.off[c] = -4.0 * e.dot(chain.w(j + 1, contact, normal, e_next));
+            }
+        }
+    }
+
+    /// Solves the tridiagonal system in place (`rhs` becomes the multipliers). False when a
+    /// pivot vanishes (constraints dependent, e.g. an edge normal to the canvas between two
+    /// vertices that cannot leave it).
+    fn solve(&mut self) -> bool {
+        let m = self.diag.len();
+        for c in 0..m {
+            if c > 0 {
+                let f = self.off[c - 1] / self.diag[c - 1];
+                self.diag[c] -= f * self.off[c - 1];
+                self.rhs[c] -= f * self.rhs[c - 1];
+            }
+            let floor = 1e-14 * (self.diag[c].abs() + self.off_abs(c));
+            if self.diag[c].is_nan() || self.diag[c] <= floor {
+                return false;
+            }
+        }
+        for c in (0..m).rev() {
+            let next = if c + 1 < m { self.off[c] * self.rhs[c + 1] } else { 0.0 };
+            self.rhs[c] = (self.rhs[c] - next) / self.diag[c];
+        }
+        true
+    }
+
+    fn off_abs(&self, c: usize) -> f64 {
+        let a = if c > 0 { self.off[c - 1].abs() } else { 0.0 };
+        let b = if c < self.off.len() { self.off[c].abs() } else { 0.0 };
+        a + b + f64::MIN_POSITIVE
+    }
+
+    /// Moves vertices by -W grad C^T lambda (lambda in `rhs`).
+    fn apply(&self, chain: &Chain, x: &[DVec3], y: &mut [DVec3], contact: &[bool], n: DVec3) {
+        for (c, &lambda) in self.rhs.iter().enumerate() {
+            let j = c + 1;
+            let g = (x[j + 1] - x[j]) * (2.0 * lambda);
+            y[j] += chain.w(j, contact, n, g);
+            y[j + 1] -= chain.w(j + 1, contact, n, g);
+        }
+    }
+
+    /// Projects positions onto the constraints; vertices that end below the plane are put on it
+    /// and filtered (`contact` set). Returns false if Newton failed (caller falls back).
+    pub fn project_positions(
+        &mut self,
+        chain: &Chain,
+        x: &mut [DVec3],
+        contact: &mut [bool],
+        plane: Option<Plane>,
+    ) -> bool {
+        let normal = plane.map_or(DVec3::ZERO, |p| p.normal);
+        let n = x.len();
+        for _round in 0..n {
+            let mut converged = false;
+            for _ in 0..MAX_ITERATIONS {
+                let mut worst: f64 = 0.0;
+                for (c, r) in self.rhs.iter_mut().enumerate() {
+                    let j = c + 1;
+                    let l2 = chain.rest_len[j] * chain.rest_len[j];
+                    let cj = (x[j + 1] - x[j]).length_squared() - l2;
+                    *r = cj;
+                    worst = worst.max(cj.abs() / l2);
+                }
+                if !worst.is_finite() {
+                    return false;
+                }
+                if worst < PROJECTION_TOLERANCE {
+                    converged = true;
+                    break;
+                }
+                self.assemble(chain, x, contact, normal);
+                if !self.solve() {
+                    return false;
+                }
+                self.apply_in_place(chain, x, contact, normal);
+            }
+            if !converged {
+                return false;
+            }
+            let Some(p) = plane else { return true };
+            let mut changed = false;
+            for i in 0..n {
+                if chain.inv_mass[i] > 0.0 && !contact[i] && p.distance(x[i]) < 0.0 {
+                    x[i] = p.snap(x[i]);
+                    contact[i] = true;
+                    changed = true;
+                }
+            }
+            if !changed {
+                return true;
+            }
+        }
+        false
+    }
+
+    /// `apply` with gradients taken before any vertex moves: walk constraints from the tip,
+    /// keeping the old position of the shared vertex.
+    fn apply_in_place(&self, chain: &Chain, x: &mut [DVec3], contact: &[bool], n: DVec3) {
+        let m = self.rhs.len();
+        if m == 0 {
+            return;
+        }
+        // Old position of vertex j+1 (already moved by constraint c+1) is needed by constraint c.
+        let mut old_next = x[m + 1];
+        for c in (0..m).rev() {
+            let j = c + 1;
+            let old_j = x[j];
+            let g = (old_next - old_j) * (2.0 * self.rhs[c]);
+            x[j] += chain.w(j, contact, n, g);
+            x[j + 1] -= chain.w(j + 1, contact, n, g);
+            old_next = old_j;
+        }
+    }
+
+    /// Projects `v` onto the tangent space of the edge constraints at `x` (with the velocities
+    /// of kinematic vertices as given), so no edge is stretching. False if degenerate.
+    pub fn project_velocities(
+        &mut self,
+        chain: &Chain,
+        x: &[DVec3],
+        v: &mut [DVec3],
+        contact: &[bool],
+        normal: DVec3,
+    ) -> bool {
+        for (c, r) in self.rhs.iter_mut().enumerate() {
+            let j = c + 1;
+            *r = 2.0 * (x[j + 1] - x[j]).dot(v[j + 1] - v[j]);
+        }
+        self.assemble(chain, x, contact, normal);
+        if !self.solve() {
+            return false;
+        }
+        self.apply(chain, x, v, contact, normal);
+        true
+    }
+}
+
+/// Exact fallback: places each free vertex at its rest distance from the previous one, in the
+/// direction it currently lies, turned onto the plane when that direction points below it.
+/// Marks vertices left on the plane as in contact.
+pub fn follow_the_leader(
+    chain: &Chain,
+    x: &mut [DVec3],
+    contact: &mut [bool],
+    plane: Option<Plane>,
+) {
+    for j in 1..x.len() - 1 {
+        let k = j + 1;
+        if chain.inv_mass[k] == 0.0 {
+            continue;
+        }
+        let l = chain.rest_len[j];
+        let base = x[j];
+        let mut dir = (x[k] - base).normalize_or_zero();
+        if dir == DVec3::ZERO {
+            dir = (base - x[j - 1]).normalize_or_zero();
+        }
+        if dir == DVec3::ZERO {
+            dir = DVec3::X;
+        }
+        let mut target = base + dir * l;
+        if let Some(p) = plane {
+            let h0 = p.distance(base);
+            if p.distance(target) < 0.0 {
+                if h0 >= l {
+                    // Cannot happen geometrically; keep the candidate on the sphere.
+                } else if h0 > -l {
+                    let mut t = dir - p.normal * p.normal.dot(dir);
+                    t = t.normalize_or_zero();
+                    if t == DVec3::ZERO {
+                        t = p.normal.any_orthonormal_vector();
+                    }
+                    let r = (l * l - h0 * h0).max(0.0).sqrt();
+                    target = base - p.normal * h0 + t * r;
+                    contact[k] = true;
+                } else {
+                    // The previous vertex is deeper than one edge: get as close as possible.
+                    target = base + p.normal * l;
+                }
+            }
+        }
+        x[k] = target;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn newton_projection_restores_lengths_and_keeps_roots() {
+        let rest = [1.0, 1.0, 1.0, 1.0];
+        let inv = [0.0, 0.0, 1.0, 1.0, 2.0];
+        let chain = Chain { rest_len: &rest, inv_mass: &inv };
+        let mut x = vec![
+            DVec3::new(-1.0, 0.0, 0.0),
+            DVec3::ZERO,
+            DVec3::new(1.3, 0.2, 0.0),
+            DVec3::new(1.9, 0.9, 0.1),
+            DVec3::new(3.4, 1.0, -0.2),
+        ];
+        let roots = [x[0], x[1]];
+        let mut contact = vec![false; 5];
+        let mut p = Projector::new(4);
+        assert!(p.project_positions(&chain, &mut x, &mut contact, None));
+        assert_eq!([x[0], x[1]], roots);
+        for j in 1..4 {
+            let strain = (x[j + 1] - x[j]).length() - 1.0;
+            assert!(strain.abs() < 1e-10, "edge {j}: {strain}");
+        }
+    }
+
+    #[test]
+    fn plane_is_respected_by_projection_and_fallback() {
+        let rest = [0.5, 0.5, 0.5, 0.5];
+        let inv = [0.0, 0.0, 1.0, 1.0, 1.0];
+        let chain = Chain { rest_len: &rest, inv_mass: &inv };
+        let plane = Plane { point: DVec3::new(0.0, 0.0, -0.6), normal: DVec3::Z };
+        let start = vec![
+            DVec3::new(0.0, 0.0, 0.5),
+            DVec3::ZERO,
+            DVec3::new(0.1, 0.0, -0.5),
+            DVec3::new(0.2, 0.0, -1.0),
+            DVec3::new(0.3, 0.0, -1.5),
+        ];
+        let mut x = start.clone();
+        let mut contact = vec![false; 5];
+        let mut p = Projector::new(4);
+        if !p.project_positions(&chain, &mut x, &mut contact, Some(plane)) {
+            x = start;
+            follow_the_leader(&chain, &mut x, &mut contact, Some(plane));
+        }
+        for j in 1..4 {
+            assert!(((x[j + 1] - x[j]).length() - 0.5).abs() < 1e-9);
+        }
+        for xi in &x[2..] {
+            assert!(plane.distance(*xi) > -1e-12, "{xi}");
+        }
+        let mut y = x.clone();
+        follow_the_leader(&chain, &mut y, &mut contact, Some(plane));
+        for j in 1..4 {
+            assert!(((y[j + 1] - y[j]).length() - 0.5).abs() < 1e-12);
+        }
+    }
+}

@@ -1,0 +1,572 @@
+//! One bristle: state, parameters and the time step (paper section 3.2, SPEC.md 6).
+//!
+//! Vertices 0 and 1 are the kinematic root particles (1 is the clamp point); 2.. are free, the
+//! last is the tip. Edge j joins vertices j and j+1; bending term t sits at vertex t + 1 and
+//! couples vertices t, t+1, t+2.
+
+use glam::{DMat3, DVec3};
+
+use super::bending::curvature;
+use super::project::{follow_the_leader, Chain, Plane, Projector};
+use super::solver::BandedSpd;
+use super::{Environment, Material, StepReport};
+use crate::error::{BristleError, Result};
+
+/// A rod out of contact sleeps when every free vertex is slower than this, m/s ...
+pub const SLEEP_SPEED_M_S: f64 = 1e-6;
+/// ... and the residual acceleration (force / mass, minus what the inextensibility constraints
+/// carry) of every free vertex is below this, m/s^2.
+pub const SLEEP_ACCELERATION_M_S2: f64 = 1e-4;
+
+/// Jacobian blocks and residual of one bending term at the positions last evaluated.
+#[derive(Debug, Clone, Copy, Default)]
+struct BendTerm {
+    /// d kb / d x for vertices t, t+1, t+2.
+    jac: [DMat3; 3],
+    /// kb - kb_rest.
+    residual: DVec3,
+}
+
+/// A torsion-free discrete elastic rod with two kinematic root particles.
+#[derive(Debug, Clone)]
+pub struct Rod {
+    material: Material,
+    x: Vec<DVec3>,
+    v: Vec<DVec3>,
+    rest_len: Vec<f64>,
+    mass: Vec<f64>,
+    inv_mass: Vec<f64>,
+    /// EI / D per bending term, N m^2 / m.
+    stiffness: Vec<f64>,
+    /// Voronoi length D per bending term, m.
+    voronoi: Vec<f64>,
+    kb_rest: Vec<DVec3>,
+    root_target: [DVec3; 2],
+    asleep: bool,
+    last_env: Option<Environment>,
+    /// (h/2, damping) for which `system` holds the factorisation at the current positions.
+    factored_for: Option<(f64, f64)>,
+    // Scratch, sized once: no allocation per step.
+    terms: Vec<BendTerm>,
+    elastic_force: Vec<DVec3>,
+    system: BandedSpd,
+    rhs: Vec<f64>,
+    projector: Projector,
+    x_start: Vec<DVec3>,
+    x_drift: Vec<DVec3>,
+    scratch: Vec<DVec3>,
+    contact: Vec<bool>,
+}
+
+fn finite3(v: DVec3) -> bool {
+    v.is_finite()
+}
+
+/// Replaces non-finite or meaningless environment values so a step can never produce NaN.
+fn sanitize(env: &Environment) -> Environment {
+    let vec_or_zero = |v: DVec3| if finite3(v) { v } else { DVec3::ZERO };
+    let canvas = env.canvas.and_then(|mut c| {
+        let n = c.normal.normalize_or_zero();
+        if n == DVec3::ZERO || !finite3(c.point_m) {
+            return None;
+        }
+        c.normal = n;
+        c.friction = if c.friction.is_finite() { c.friction.max(0.0) } else { 0.0 };
+        c.velocity_m_s = vec_or_zero(c.velocity_m_s);
+        Some(c)
+    });
+    let plasticity = env
+        .plasticity
+        .filter(|p| p.rate.is_finite() && p.rate > 0.0 && p.yield_energy_density.is_finite());
+    Environment {
+        gravity_m_s2: vec_or_zero(env.gravity_m_s2),
+        canvas,
+        damping_per_s: if env.damping_per_s.is_finite() { env.damping_per_s.max(0.0) } else { 0.0 },
+        tip_force_n: vec_or_zero(env.tip_force_n),
+        plasticity,
+    }
+}
+
+/// Velocity after a plastic collision with Coulomb friction: relative normal velocity removed,
+/// relative tangential velocity reduced by mu times the removed normal speed.
+#[inline]
+fn collide(v: DVec3, canvas_v: DVec3, n: DVec3, mu: f64) -> DVec3 {
+    let rel = v - canvas_v;
+    let vn = n.dot(rel);
+    let vt = rel - n * vn;
+    let vt_len = vt.length();
+    let keep = if vt_len > 0.0 { (1.0 - mu * (-vn) / vt_len).max(0.0) } else { 0.0 };
+    canvas_v + vt * keep
+}
+
+impl Rod {
+    /// Root particles at `clamp - direction * seg` and `clamp`; free vertices along
+    /// `direction`, `seg = free_length / free_segments`.
+    pub fn straight(
+        clamp_m: DVec3,
+        direction: DVec3,
+        free_length_m: f64,
+        free_segments: usize,
+        material: Material,
+    ) -> Result<Rod> {
+        let dir = direction.normalize_or_zero();
+        if !finite3(clamp_m) {
+            return Err(BristleError::input("clamp position must be finite"));
+        }
+        if dir == DVec3::ZERO || !dir.is_finite() {
+            return Err(BristleError::input("clamp direction must be a non-zero finite vector"));
+        }
+        if !(free_length_m.is_finite() && free_length_m > 0.0) {
+            return Err(BristleError::input(format!(
+                "rod length must be positive and finite (got {free_length_m} m)"
+            )));
+        }
+        if free_segments == 0 {
+            return Err(BristleError::input("a rod needs at least one free segment"));
+        }
+        let positive = |v: f64| v.is_finite() && v > 0.0;
+        if !positive(material.youngs_modulus_pa) {
+            return Err(BristleError::input("Young's modulus must be positive and finite"));
+        }
+        if !positive(material.density_kg_m3) {
+            return Err(BristleError::input("density must be positive and finite"));
+        }
+        if !positive(material.radius_m) {
+            return Err(BristleError::input("radius must be positive and finite"));
+        }
+        let seg = free_length_m / free_segments as f64;
+        let n = free_segments + 2;
+        let x: Vec<DVec3> = (0..n).map(|i| clamp_m + dir * (seg * (i as f64 - 1.0))).collect();
+        let rest_len = vec![seg; n - 1];
+        let line_density = material.density_kg_m3 * material.area_m2();
+        let mut mass = vec![0.0; n];
+        for (i, m) in mass.iter_mut().enumerate().skip(2) {
+            // Voronoi share of the free edges on either side.
+            let right = if i + 1 < n { rest_len[i] } else { 0.0 };
+            *m = line_density * 0.5 * (rest_len[i - 1] + right);
+        }
+        let inv_mass = mass.iter().map(|&m| if m > 0.0 { 1.0 / m } else { 0.0 }).collect();
+        // The root edge lies inside the ferrule: the clamp vertex's Voronoi cell is only the
+        // free half edge, so the bending energy integrates over the free length [0, L] exactly.
+        let voronoi: Vec<f64> = (1..n - 1)
+            .map(|i| if i == 1 { 0.5 * rest_len[1] } else { 0.5 * (rest_len[i - 1] + rest_len[i]) })
+            .collect();
+        let ei = material.bending_stiffness_n_m2();
+        let stiffness = voronoi.iter().map(|d| ei / d).collect();
+        let terms = n - 2;
+        let free = n - 2;
+        Ok(Rod {
+            material,
+            root_target: [x[0], x[1]],
+            v: vec![DVec3::ZERO; n],
+            rest_len,
+            mass,
+            inv_mass,
+            stiffness,
+            voronoi,
+            kb_rest: vec![DVec3::ZERO; terms],
+            asleep: false,
+            last_env: None,
+            factored_for: None,
+            terms: vec![BendTerm::default(); terms],
+            elastic_force: vec![DVec3::ZERO; n],
+            system: BandedSpd::new(3 * free),
+            rhs: vec![0.0; 3 * free],
+            projector: Projector::new(n - 1),
+            x_start: x.clone(),
+            x_drift: x.clone(),
+            scratch: vec![DVec3::ZERO; n],
+            contact: vec![false; n],
+            x,
+        })
+    }
+
+    /// Vertex positions, m: [0], [1] root particles ([1] = clamp point), last = tip.
+    pub fn positions(&self) -> &[DVec3] {
+        &self.x
+    }
+
+    /// Vertex velocities, m/s (roots: their velocity during the last step).
+    pub fn velocities(&self) -> &[DVec3] {
+        &self.v
+    }
+
+    pub fn material(&self) -> &Material {
+        &self.material
+    }
+
+    /// Rest length of edge j (joining vertices j and j+1), m.
+    pub fn rest_lengths(&self) -> &[f64] {
+        &self.rest_len
+    }
+
+    /// Lumped mass of each vertex, kg (0 for the kinematic roots).
+    pub fn masses(&self) -> &[f64] {
+        &self.mass
+    }
+
+    /// Sets the velocity of free vertex `i` (ignored for the roots or non-finite values).
+    pub fn set_velocity(&mut self, i: usize, v: DVec3) {
+        if i >= 2 && i < self.x.len() && finite3(v) {
+            self.v[i] = v;
+            self.asleep = false;
+        }
+    }
+
+    /// Where the root particles are at the end of the next step; they move linearly during it
+    /// and their velocity follows. Non-finite poses are ignored.
+    pub fn set_roots(&mut self, root0: DVec3, root1: DVec3) {
+        if !(finite3(root0) && finite3(root1)) {
+            return;
+        }
+        if root0 != self.x[0] || root1 != self.x[1] {
+            self.asleep = false;
+        }
+        self.root_target = [root0, root1];
+    }
+
+    /// Out of contact, with kinetic energy and residual force below the sleep thresholds.
+    pub fn asleep(&self) -> bool {
+        self.asleep
+    }
+
+    pub fn wake(&mut self) {
+        self.asleep = false;
+    }
+
+    /// Kinetic energy of the free vertices, J.
+    pub fn kinetic_energy_j(&self) -> f64 {
+        0.5 * self
+            .x
+            .iter()
+            .zip(&self.v)
+            .enumerate()
+            .skip(2)
+            .map(|(i, (_, v))| self.mass[i] * v.length_squared())
+            .sum::<f64>()
+    }
+
+    /// Bending energy sum_i EI / (2 D_i) |kb_i - kb_rest_i|^2, J.
+    pub fn bending_energy_j(&self) -> f64 {
+        let mut e = 0.0;
+        for (t, k) in self.stiffness.iter().enumerate() {
+            if let Some(c) = curvature(self.x[t + 1] - self.x[t], self.x[t + 2] - self.x[t + 1]) {
+                e += 0.5 * k * (c.kb - self.kb_rest[t]).length_squared();
+            }
+        }
+        e
+    }
+
+    /// Kinetic + bending + potential energy of gravity and the (constant) tip force, J, with
+    /// potentials measured from the origin of the rod frame.
+    pub fn mechanical_energy_j(&self, env: &Environment) -> f64 {
+        let mut potential = -env.tip_force_n.dot(self.x[self.x.len() - 1]);
+        for i in 2..self.x.len() {
+            potential -= self.mass[i] * env.gravity_m_s2.dot(self.x[i]);
+        }
+        self.kinetic_energy_j() + self.bending_energy_j() + potential
+    }
+
+    /// Largest |edge length / rest length - 1| over the free edges.
+    pub fn max_edge_strain(&self) -> f64 {
+        (1..self.rest_len.len())
+            .map(|j| ((self.x[j + 1] - self.x[j]).length() / self.rest_len[j] - 1.0).abs())
+            .fold(0.0, f64::max)
+    }
+
+    /// Bending Jacobians, residuals and elastic forces at the current positions.
+    fn evaluate_bending(&mut self) {
+        for f in &mut self.elastic_force {
+            *f = DVec3::ZERO;
+        }
+        for t in 0..self.terms.len() {
+            let x = &self.x;
+            let term = match curvature(x[t + 1] - x[t], x[t + 2] - x[t + 1]) {
+                Some(c) => BendTerm {
+                    jac: [-c.d_e0, c.d_e0 - c.d_e1, c.d_e1],
+                    residual: c.kb - self.kb_rest[t],
+                },
+                None => BendTerm::default(),
+            };
+            let k = self.stiffness[t];
+            for (p, j) in term.jac.iter().enumerate() {
+                self.elastic_force[t + p] -= j.transpose() * (term.residual * k);
+            }
+            self.terms[t] = term;
+        }
+    }
+
+    /// Assembles and factors M (1 + hh c) + hh^2 sum k J^T J over the free vertices.
+    fn factor_system(&mut self, hh: f64, damping: f64) {
+        let n = self.x.len();
+        self.system.clear();
+        let mass_scale = 1.0 + hh * damping;
+        for a in 2..n {
+            let r = 3 * (a - 2);
+            for d in 0..3 {
+                self.system.add(r + d, r + d, self.mass[a] * mass_scale);
+            }
+        }
+        for (t, term) in self.terms.iter().enumerate() {
+            let k = self.stiffness[t] * hh * hh;
+            for p in 0..3 {
+                let va = t + p;
+                if va < 2 {
+                    continue;
+                }
+                let jp_t = term.jac[p].transpose();
+                for q in 0..=p {
+                    let vb = t + q;
+                    if vb < 2 {
+                        continue;
+                    }
+                    let block = jp_t * term.jac[q];
+                    let (ra, rb) = (3 * (va - 2), 3 * (vb - 2));
+                    for r in 0..3 {
+                        let row = block.row(r);
+                        let cols = if p == q { r + 1 } else { 3 };
+                        for s in 0..cols {
+                            self.system.add(ra + r, rb + s, k * row[s]);
+                        }
+                    }
+                }
+            }
+        }
+        let mass = &self.mass;
+        self.system.factor(|row| mass[row / 3 + 2] * mass_scale);
+        self.factored_for = Some((hh, damping));
+    }
+
+    /// Linearised backward Euler over `hh` from the current positions: solves
+    /// (M(1 + hh c) + hh^2 H) dv = hh (f - hh H v - c M (v - v_clamp)) and adds dv.
+    fn implicit_half_step(&mut self, env: &Environment, hh: f64) {
+        let c = env.damping_per_s;
+        if self.factored_for != Some((hh, c)) {
+            self.evaluate_bending();
+            self.factor_system(hh, c);
+        }
+        let n = self.x.len();
+        // scratch = H v over all vertices (roots move with their prescribed velocity).
+        for s in &mut self.scratch {
+            *s = DVec3::ZERO;
+        }
+        for (t, term) in self.terms.iter().enumerate() {
+            let w =
+                term.jac[0] * self.v[t] + term.jac[1] * self.v[t + 1] + term.jac[2] * self.v[t + 2];
+            let kw = w * self.stiffness[t];
+            for p in 0..3 {
+                self.scratch[t + p] += term.jac[p].transpose() * kw;
+            }
+        }
+        let v_clamp = self.v[1];
+        for a in 2..n {
+            let m = self.mass[a];
+            let mut f =
+                self.elastic_force[a] + env.gravity_m_s2 * m - (self.v[a] - v_clamp) * (c * m);
+            if a == n - 1 {
+                f += env.tip_force_n;
+            }
+            let r = (f - self.scratch[a] * hh) * hh;
+            let i = 3 * (a - 2);
+            self.rhs[i] = r.x;
+            self.rhs[i + 1] = r.y;
+            self.rhs[i + 2] = r.z;
+        }
+        self.system.solve(&mut self.rhs);
+        for a in 2..n {
+            let i = 3 * (a - 2);
+            let dv = DVec3::new(self.rhs[i], self.rhs[i + 1], self.rhs[i + 2]);
+            if dv.is_finite() {
+                self.v[a] += dv;
+            }
+        }
+    }
+
+    /// One time step of `h_s` seconds (no-op for a non-positive or non-finite `h_s`).
+    pub fn step(&mut self, env: &Environment, h_s: f64) -> StepReport {
+        if !(h_s.is_finite() && h_s > 0.0) {
+            return StepReport::default();
+        }
+        let env = sanitize(env);
+        if self.asleep {
+            let roots_still = self.root_target == [self.x[0], self.x[1]];
+            if roots_still && self.last_env == Some(env) {
+                return StepReport { skipped_asleep: true, vertices_in_contact: 0 };
+            }
+            self.asleep = false;
+        }
+        self.last_env = Some(env);
+        let n = self.x.len();
+        let h = h_s;
+        let hh = 0.5 * h;
+        self.x_start.copy_from_slice(&self.x);
+        for r in 0..2 {
+            self.v[r] = (self.root_target[r] - self.x[r]) / h;
+        }
+
+        // a) implicit half step.
+        self.implicit_half_step(&env, hh);
+
+        // b-e) collision impulses with continuous detection, explicit position update.
+        let plane = env.canvas.map(|c| Plane { point: c.point_m, normal: c.normal });
+        for flag in &mut self.contact {
+            *flag = false;
+        }
+        for i in 2..n {
+            let v = self.v[i];
+            if let (Some(c), Some(p)) = (env.canvas, plane) {
+                let d = p.distance(self.x[i]);
+                let vn = c.normal.dot(v - c.velocity_m_s);
+                if vn < 0.0 && d + h * vn < 0.0 {
+                    // In contact from the crossing time on: free flight until then, then the
+                    // post-collision velocity.
+                    let t_cross = if d > 0.0 { (d / -vn).min(h) } else { 0.0 };
+                    let after = collide(v, c.velocity_m_s, c.normal, c.friction);
+                    self.x[i] += v * t_cross + after * (h - t_cross);
+                    self.v[i] = after;
+                    self.contact[i] = true;
+                    continue;
+                }
+            }
+            self.x[i] += v * h;
+        }
+        self.x[0] = self.root_target[0];
+        self.x[1] = self.root_target[1];
+        self.factored_for = None;
+
+        // f) projection for inextensibility and non-penetration.
+        self.x_drift.copy_from_slice(&self.x);
+        let chain = Chain { rest_len: &self.rest_len, inv_mass: &self.inv_mass };
+        if !self.projector.project_positions(&chain, &mut self.x, &mut self.contact, plane) {
+            self.x.copy_from_slice(&self.x_drift);
+            follow_the_leader(&chain, &mut self.x, &mut self.contact, plane);
+        }
+
+        // g) velocity correction.
+        for i in 2..n {
+            self.v[i] += (self.x[i] - self.x_drift[i]) / h;
+        }
+
+        // h) second implicit half step, at the new positions.
+        self.implicit_half_step(&env, hh);
+
+        // End of step: the velocity must not push into the canvas nor stretch an edge (the
+        // removed normal velocity pays for friction as in b-d).
+        if let Some(c) = env.canvas {
+            for i in 2..n {
+                if self.contact[i] && c.normal.dot(self.v[i] - c.velocity_m_s) < 0.0 {
+                    self.v[i] = collide(self.v[i], c.velocity_m_s, c.normal, c.friction);
+                }
+            }
+        }
+        let normal = env.canvas.map_or(DVec3::ZERO, |c| c.normal);
+        let chain = Chain { rest_len: &self.rest_len, inv_mass: &self.inv_mass };
+        self.scratch.copy_from_slice(&self.v);
+        if !self.projector.project_velocities(
+            &chain,
+            &self.x,
+            &mut self.scratch,
+            &self.contact,
+            normal,
+        ) || !self.scratch.iter().all(|v| v.is_finite())
+        {
+            self.scratch.copy_from_slice(&self.v);
+        }
+        self.v.copy_from_slice(&self.scratch);
+
+        if let Some(p) = env.plasticity {
+            self.yield_rest_shape(&p, h);
+        }
+        self.guard_finite();
+
+        let in_contact = self.contact[2..].iter().filter(|&&c| c).count() as u32;
+        if in_contact == 0 {
+            self.asleep = self.settled(&env);
+            if self.asleep {
+                for v in &mut self.v[2..] {
+                    *v = DVec3::ZERO;
+                }
+            }
+        }
+        StepReport { skipped_asleep: false, vertices_in_contact: in_contact }
+    }
+
+    /// Paper eq. 4: where the bending energy density reaches the threshold, move the rest
+    /// curvature toward the current one.
+    fn yield_rest_shape(&mut self, p: &super::Plasticity, h: f64) {
+        let alpha = 1.0 - (-p.rate * h).exp();
+        let area = self.material.area_m2();
+        let mut changed = false;
+        for t in 0..self.terms.len() {
+            let r = self.terms[t].residual;
+            let density = 0.5 * self.stiffness[t] * r.length_squared() / (area * self.voronoi[t]);
+            if density >= p.yield_energy_density {
+                self.kb_rest[t] += r * alpha;
+                changed = true;
+            }
+        }
+        if changed {
+            self.evaluate_bending();
+            self.factored_for = None;
+        }
+    }
+
+    /// Last line of defence for the "never NaN" promise: a step that produced a non-finite
+    /// value is undone (free vertices back where they were, at rest, re-projected).
+    fn guard_finite(&mut self) {
+        if self.x.iter().all(|x| x.is_finite()) && self.v.iter().all(|v| v.is_finite()) {
+            return;
+        }
+        let roots = [self.x[0], self.x[1]];
+        self.x.copy_from_slice(&self.x_start);
+        self.x[0] = roots[0];
+        self.x[1] = roots[1];
+        for v in &mut self.v[2..] {
+            *v = DVec3::ZERO;
+        }
+        let plane = self
+            .last_env
+            .and_then(|e| e.canvas)
+            .map(|c| Plane { point: c.point_m, normal: c.normal });
+        let chain = Chain { rest_len: &self.rest_len, inv_mass: &self.inv_mass };
+        follow_the_leader(&chain, &mut self.x, &mut self.contact, plane);
+        self.factored_for = None;
+    }
+
+    /// Sleep test: roots still, free vertices slow, residual acceleration small.
+    fn settled(&mut self, env: &Environment) -> bool {
+        if self.v[0] != DVec3::ZERO || self.v[1] != DVec3::ZERO {
+            return false;
+        }
+        let n = self.x.len();
+        if self.v[2..].iter().any(|v| v.length_squared() >= SLEEP_SPEED_M_S * SLEEP_SPEED_M_S) {
+            return false;
+        }
+        // Forces at the end positions were evaluated by the second half step.
+        if self.factored_for.is_none() {
+            self.evaluate_bending();
+        }
+        self.scratch[0] = DVec3::ZERO;
+        self.scratch[1] = DVec3::ZERO;
+        for a in 2..n {
+            let mut f = self.elastic_force[a] + env.gravity_m_s2 * self.mass[a];
+            if a == n - 1 {
+                f += env.tip_force_n;
+            }
+            self.scratch[a] = f * self.inv_mass[a];
+        }
+        let chain = Chain { rest_len: &self.rest_len, inv_mass: &self.inv_mass };
+        if !self.projector.project_velocities(
+            &chain,
+            &self.x,
+            &mut self.scratch,
+            &self.contact,
+            DVec3::ZERO,
+        ) {
+            return false;
+        }
+        self.scratch[2..]
+            .iter()
+            .all(|a| a.length_squared() < SLEEP_ACCELERATION_M_S2 * SLEEP_ACCELERATION_M_S2)
+    }
+}
