@@ -1,1 +1,173 @@
-//! The render pipeline as one pure function: recording and settings in, drawings out.
+//! The render pipeline as plain functions, one per stage, so the CLI, the `bench` command, the
+//! examples and the tests all run the same code:
+//! recording -> contact poses ([`simulate_recording`]) -> sweeps ([`sweep_strokes`]) ->
+//! [`Drawing`] (SVG/PDF) and, separately, contact poses -> canvas ([`paint_recording`]).
+//! Each stage is only run when an output needs it; nothing here reads or writes files.
+
+use std::time::Instant;
+
+use rayon::prelude::*;
+use serde::Serialize;
+
+use crate::brush::{Brush, BrushParams};
+use crate::input::Recording;
+use crate::path::BrushPath;
+use crate::raster::{Canvas, PaintSettings};
+use crate::stats::Stats;
+use crate::stroke::{simulate_stroke, DriverSettings, StrokeContacts, StrokeSimulation};
+use crate::vector::{sweep_bristle, Drawing, Paint, StrokeSweeps};
+
+/// Default curve-fit tolerance of the vector output, mm.
+pub const DEFAULT_TOLERANCE_MM: f64 = 0.01;
+/// Default blank border around a drawing, mm.
+pub const DEFAULT_MARGIN_MM: f64 = 2.0;
+
+/// Simulates every stroke of a recording with one brush. Strokes are independent (each starts
+/// from a brush at rest above the canvas), so a hover between strokes costs nothing.
+pub fn simulate_recording(
+    recording: &Recording,
+    brush: &Brush,
+    driver: &DriverSettings,
+    stats: &mut Stats,
+) -> Vec<StrokeSimulation> {
+    let start = Instant::now();
+    let sims = recording
+        .strokes
+        .iter()
+        .map(|stroke| simulate_stroke(brush, &BrushPath::new(stroke), driver, stats))
+        .collect();
+    stats.time_s.physics += start.elapsed().as_secs_f64();
+    sims
+}
+
+/// The paint of a brush's vector sweeps.
+pub fn vector_paint(brush: &Brush) -> Paint {
+    Paint { color: brush.color_rgb(), opacity: brush.params.opacity.clamp(0.0, 1.0) }
+}
+
+/// Sweeps every bristle that touched the canvas, bristles in parallel (collected in bristle
+/// order, so the result does not depend on the thread count). Bristles that never touched get
+/// no envelope work at all.
+pub fn sweep_strokes(
+    contacts: &[&StrokeContacts],
+    tolerance_mm: f64,
+    paint: Paint,
+    stats: &mut Stats,
+) -> Vec<StrokeSweeps> {
+    let start = Instant::now();
+    let out = contacts
+        .iter()
+        .map(|stroke| {
+            let sweeps: Vec<_> = stroke
+                .bristles
+                .par_iter()
+                .filter(|b| !b.runs.is_empty())
+                .filter_map(|b| sweep_bristle(b, tolerance_mm))
+                .collect();
+            stats.swept_bristles += sweeps.len() as u64;
+            stats.unswept_bristles += (stroke.bristles.len() - sweeps.len()) as u64;
+            for s in &sweeps {
+                stats.hull_pieces += s.hull_pieces;
+                stats.curve_segments += s.curve_segments;
+            }
+            StrokeSweeps { sweeps, paint }
+        })
+        .collect();
+    stats.time_s.sweep += start.elapsed().as_secs_f64();
+    out
+}
+
+/// Bounds (x, y, w, h, mm) of every contact ellipse of every stroke, grown by `margin_mm`; the
+/// vector drawing and the raster canvas both use it, so their pixels line up. `None` when
+/// nothing touched the canvas.
+pub fn contact_bounds(strokes: &[&StrokeContacts], margin_mm: f64) -> Option<[f64; 4]> {
+    let mut lo = [f64::INFINITY; 2];
+    let mut hi = [f64::NEG_INFINITY; 2];
+    for pose in strokes.iter().flat_map(|s| &s.bristles).flat_map(|b| &b.runs).flatten() {
+        // Half extents of a rotated ellipse along x and y.
+        let (s, c) = pose.angle_rad.sin_cos();
+        let [a, b] = pose.radii_mm;
+        let ex = ((a * c).powi(2) + (b * s).powi(2)).sqrt();
+        let ey = ((a * s).powi(2) + (b * c).powi(2)).sqrt();
+        for (k, e) in [ex, ey].into_iter().enumerate() {
+            lo[k] = lo[k].min(pose.center_mm[k] - e);
+            hi[k] = hi[k].max(pose.center_mm[k] + e);
+        }
+    }
+    if !(lo[0].is_finite() && lo[1].is_finite() && hi[0].is_finite() && hi[1].is_finite()) {
+        return None;
+    }
+    let m = margin_mm.max(0.0);
+    Some([lo[0] - m, lo[1] - m, hi[0] - lo[0] + 2.0 * m, hi[1] - lo[1] + 2.0 * m])
+}
+
+/// The view box of a render: the contacts' bounds, else the document page, else a 1 mm box.
+pub fn view_box_mm(
+    strokes: &[&StrokeContacts],
+    recording: &Recording,
+    margin_mm: f64,
+) -> [f64; 4] {
+    contact_bounds(strokes, margin_mm)
+        .or_else(|| recording.document_size_mm.map(|[w, h]| [0.0, 0.0, w.max(1.0), h.max(1.0)]))
+        .unwrap_or([0.0, 0.0, 1.0, 1.0])
+}
+
+/// What a drawing's `<metadata>` records, so a file can be re-rendered with the same result.
+#[derive(Serialize)]
+struct RenderMetadata<'a> {
+    generator: String,
+    brush: &'a BrushParams,
+    physics_step_mm: f64,
+    stamp_spacing: f64,
+    vertices_per_bristle: usize,
+    tolerance_mm: f64,
+}
+
+/// The settings a drawing was made with, as the JSON stored in its metadata.
+pub fn metadata_json(brush: &Brush, driver: &DriverSettings, tolerance_mm: f64) -> String {
+    let meta = RenderMetadata {
+        generator: format!("bristle {}", env!("CARGO_PKG_VERSION")),
+        brush: &brush.params,
+        physics_step_mm: driver.physics_step_mm,
+        stamp_spacing: driver.stamp_spacing,
+        vertices_per_bristle: driver.vertices_per_bristle,
+        tolerance_mm,
+    };
+    serde_json::to_string(&meta).unwrap_or_else(|_| "{}".to_string())
+}
+
+/// Assembles the drawing the SVG and PDF writers take.
+pub fn drawing(
+    strokes: Vec<StrokeSweeps>,
+    view_box_mm: [f64; 4],
+    metadata_json: String,
+    tolerance_mm: f64,
+) -> Drawing {
+    Drawing { view_box_mm, strokes, metadata_json, tolerance_mm }
+}
+
+/// The raster paint of a brush with the given paint-transfer settings.
+pub fn raster_paint(brush: &Brush, load: f32, wetness: f32, mixing: f32) -> PaintSettings {
+    let [r, g, b] = brush.color_rgb();
+    PaintSettings {
+        color_rgb: [r as f32 / 255.0, g as f32 / 255.0, b as f32 / 255.0],
+        opacity: brush.params.opacity.clamp(0.0, 1.0) as f32,
+        load,
+        wetness,
+        mixing,
+    }
+}
+
+/// Paints the strokes onto `canvas` in order, so later strokes pick up earlier ones.
+pub fn paint_recording(
+    canvas: &mut Canvas,
+    strokes: &[&StrokeContacts],
+    paint: &PaintSettings,
+    stats: &mut Stats,
+) {
+    let start = Instant::now();
+    for stroke in strokes {
+        canvas.paint_stroke(stroke, paint, stats);
+    }
+    stats.time_s.raster += start.elapsed().as_secs_f64();
+}
