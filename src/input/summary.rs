@@ -99,7 +99,7 @@ pub fn summarize(rec: &Recording) -> RecordingSummary {
                 .samples
                 .windows(2)
                 .map(|w| (w[1].x_mm - w[0].x_mm).hypot(w[1].y_mm - w[0].y_mm))
-                .sum();
+                .fold(0.0, |a, b| a + b);
             StrokeSummary {
                 samples: s.samples.len(),
                 start_s,

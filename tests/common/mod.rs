@@ -1,0 +1,63 @@
+//! Shared helpers for integration tests: where the corpus and fixtures are, and running the
+//! real `bristle` binary.
+#![allow(dead_code)]
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+/// The shared corpus of real recordings: `$BRISTLE_CORPUS` if set, else
+/// `$CARGO_MANIFEST_DIR/../shared/corpus` (a clone next to `shared/`), else
+/// `$CARGO_MANIFEST_DIR/../../shared/corpus` (a worktree one level deeper). `None` (and a
+/// printed message) when none exists, so tests can skip.
+pub fn corpus_dir() -> Option<PathBuf> {
+    let manifest = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let candidates = std::env::var_os("BRISTLE_CORPUS")
+        .map(PathBuf::from)
+        .into_iter()
+        .chain([manifest.join("../shared/corpus"), manifest.join("../../shared/corpus")]);
+    for dir in candidates {
+        if dir.is_dir() {
+            return Some(dir);
+        }
+    }
+    eprintln!("skipping: corpus not found (set BRISTLE_CORPUS or place it at ../shared/corpus)");
+    None
+}
+
+/// A file of the corpus, or `None` (with a message) when the corpus is absent.
+pub fn corpus_file(relative: &str) -> Option<PathBuf> {
+    let path = corpus_dir()?.join(relative);
+    assert!(path.is_file(), "corpus present but {} missing", path.display());
+    Some(path)
+}
+
+/// The bundled fixtures (always present).
+pub fn fixtures_dir() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("fixtures")
+}
+
+pub fn fixture(relative: &str) -> PathBuf {
+    fixtures_dir().join(relative)
+}
+
+/// Runs the real binary with `args`.
+pub fn bristle(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_bristle"))
+        .args(args)
+        .output()
+        .expect("cannot start the bristle binary")
+}
+
+/// A fresh scratch directory for one test.
+pub fn scratch_dir(test: &str) -> PathBuf {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(test);
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).expect("cannot create scratch dir");
+    dir
+}
+
+/// Asserts `a` and `b` agree to within `tol`.
+#[track_caller]
+pub fn assert_close(a: f64, b: f64, tol: f64) {
+    assert!((a - b).abs() <= tol, "{a} differs from {b} by more than {tol}");
+}
