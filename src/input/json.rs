@@ -72,7 +72,9 @@ impl JsonSample {
 
 pub(crate) fn read(bytes: &[u8]) -> Result<RawRecording> {
     let file: File = serde_json::from_slice(bytes).map_err(|e| {
-        BristleError::input(format!("invalid recording JSON: {e}")).at(format!(
+        let message = e.to_string();
+        let message = message.rsplit_once(" at line ").map_or(message.as_str(), |(m, _)| m);
+        BristleError::input(format!("invalid recording JSON: {message}")).at(format!(
             "line {}, column {}",
             e.line(),
             e.column()

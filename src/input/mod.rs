@@ -194,7 +194,7 @@ pub fn read_recording(bytes: &[u8], name: &str, format: Option<InputFormat>) -> 
 
 fn read_any(bytes: &[u8], name: &str, format: Option<InputFormat>) -> Result<Recording> {
     if bytes.is_empty() {
-        return Err(BristleError::input("file is empty"));
+        return Err(BristleError::input("file is empty").at("line 1"));
     }
     let inflated;
     let content: &[u8] = if sniff::is_gzip(bytes) {
@@ -339,14 +339,15 @@ fn validate(stroke: &RawStroke) -> Result<()> {
         }
         if stroke.has_time {
             if s.t_s < 0.0 {
-                return Err(BristleError::input(format!("negative time {} s", s.t_s))
+                return Err(BristleError::input(format!("negative time {} s", shown(s.t_s)))
                     .at(stroke.sample_place(i)));
             }
             if let Some(prev) = last_t {
                 if s.t_s < prev {
                     return Err(BristleError::input(format!(
                         "time runs backwards ({} s after {} s)",
-                        s.t_s, prev
+                        shown(s.t_s),
+                        shown(prev)
                     ))
                     .at(stroke.sample_place(i)));
                 }
@@ -377,6 +378,16 @@ fn synthesize_time(strokes: &mut [Stroke], timed: &[bool]) {
             s.t_s = clock;
             last = Some((s.x_mm, s.y_mm));
         }
+    }
+}
+
+/// A number for a message: rounded to 9 decimals so unit conversions do not show as
+/// 0.004999999999999999.
+pub(crate) fn shown(v: f64) -> f64 {
+    if v.is_finite() && v.abs() < 1e9 {
+        (v * 1e9).round() / 1e9
+    } else {
+        v
     }
 }
 
@@ -415,11 +426,22 @@ pub(crate) fn utf8(bytes: &[u8]) -> Result<&str> {
 /// Parses XML with roxmltree, turning its error into "line L, column C: message".
 pub(crate) fn parse_xml(text: &str) -> Result<roxmltree::Document<'_>> {
     let opts = roxmltree::ParsingOptions { allow_dtd: true, ..Default::default() };
-    roxmltree::Document::parse_with_options(text, opts).map_err(|e| {
-        let pos = e.pos();
-        BristleError::input(format!("malformed XML: {e}"))
-            .at(format!("line {}, column {}", pos.row, pos.col))
-    })
+    roxmltree::Document::parse_with_options(text, opts).map_err(|e| xml_error(text, &e))
+}
+
+/// A roxmltree error as "line L, column C: malformed XML: ..."; a file that ends too early is
+/// placed at its end (roxmltree reports the start).
+pub(crate) fn xml_error(text: &str, e: &roxmltree::Error) -> BristleError {
+    let (row, col) = match e {
+        roxmltree::Error::UnexpectedEndOfStream | roxmltree::Error::UnclosedRootNode => {
+            let line = text.rsplit('\n').next().unwrap_or("");
+            (line_of(text, text.len()), line.chars().count() + 1)
+        }
+        _ => (e.pos().row as usize, e.pos().col as usize),
+    };
+    let message = e.to_string();
+    let message = message.split(" at ").next().unwrap_or(&message);
+    BristleError::input(format!("malformed XML: {message}")).at(format!("line {row}, column {col}"))
 }
 
 /// Line of an XML node's start, for error places.

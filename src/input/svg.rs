@@ -10,7 +10,7 @@
 
 use kurbo::{BezPath, PathEl, Point};
 
-use super::{default_sample, RawRecording, RawStroke, DEFAULT_DPI, MM_PER_IN};
+use super::{default_sample, xml_error, RawRecording, RawStroke, DEFAULT_DPI, MM_PER_IN};
 use crate::error::{BristleError, Result};
 
 /// Largest distance between the flattened polyline and the curve, mm.
@@ -23,8 +23,13 @@ struct Found {
 }
 
 pub(crate) fn read(bytes: &[u8]) -> Result<RawRecording> {
-    let tree = usvg::Tree::from_data(bytes, &usvg::Options::default())
-        .map_err(|e| BristleError::input(format!("cannot read SVG: {e}")))?;
+    let tree = usvg::Tree::from_data(bytes, &usvg::Options::default()).map_err(|e| match e {
+        usvg::Error::ParsingFailed(xml) => {
+            let text = String::from_utf8_lossy(bytes);
+            xml_error(&text, &xml)
+        }
+        other => BristleError::input(format!("cannot read SVG: {other}")).at("root <svg>"),
+    })?;
     let mm_per_px = MM_PER_IN / DEFAULT_DPI;
     let mut found = Vec::new();
     collect(tree.root(), mm_per_px, &mut found);
