@@ -639,3 +639,46 @@ fn post_process(traces: Vec<(RawStroke, TraceExtra)>) -> Vec<RawStroke> {
         })
         .collect()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn values(text: &str) -> Vec<(Option<Mode>, f64)> {
+        tokenize(text)
+            .unwrap()
+            .into_iter()
+            .map(|t| match t.value {
+                Value::Number(v) => (t.mode, v),
+                Value::Same => (t.mode, f64::INFINITY),
+                Value::Missing => (t.mode, f64::NEG_INFINITY),
+            })
+            .collect()
+    }
+
+    #[test]
+    fn packed_values_split_at_signs_prefixes_and_second_points() {
+        let m = Some(Mode::First);
+        assert_eq!(values("1-2'3"), [(None, 1.0), (None, -2.0), (m, 3.0)]);
+        assert_eq!(values("1.5.5 +2e2"), [(None, 1.5), (None, 0.5), (None, 200.0)]);
+        assert_eq!(
+            values("\"-3 !4 * T"),
+            [
+                (Some(Mode::Second), -3.0),
+                (Some(Mode::Explicit), 4.0),
+                (None, f64::INFINITY),
+                (None, 1.0)
+            ]
+        );
+        assert!(tokenize("1 x").is_err());
+    }
+
+    #[test]
+    fn prefixes_stay_in_force_per_channel() {
+        let format = Format::default_xy();
+        // X: explicit, then first differences; Y: second differences from point 3 on.
+        let pts = decode("10 100,'1'10,2\"0,3 5", &format, "trace 1").unwrap();
+        let xy: Vec<(f64, f64)> = pts.iter().map(|p| (p[0], p[1])).collect();
+        assert_eq!(xy, [(10.0, 100.0), (11.0, 110.0), (13.0, 120.0), (16.0, 135.0)]);
+    }
+}
