@@ -349,10 +349,12 @@ fn decode(text: &str, format: &Format, place: &str) -> Result<Vec<Vec<f64>>> {
     let mut last = vec![0.0f64; n];
     let mut velocity = vec![0.0f64; n];
     let mut points = Vec::new();
+    let point_count = text.split(',').count();
     for (pi, point_text) in text.split(',').enumerate() {
         let sample_place = || format!("{place}, sample {}", pi + 1);
         let tokens = tokenize(point_text).map_err(|m| BristleError::input(m).at(sample_place()))?;
-        if tokens.is_empty() && text.trim().is_empty() {
+        if tokens.is_empty() && (text.trim().is_empty() || pi == point_count - 1) {
+            // An empty trace, or a trailing comma.
             break;
         }
         if tokens.len() < regular || tokens.len() > n {
@@ -609,13 +611,11 @@ fn build_stroke(
 /// pressure; times start at 0 at the file's earliest timed sample (InkML times are often
 /// absolute clock readings).
 fn post_process(traces: Vec<(RawStroke, TraceExtra)>) -> Vec<RawStroke> {
-    let samples_of = |want_max: bool| {
-        traces
-            .iter()
-            .filter(move |(s, e)| s.has_pressure && e.pressure_without_max == want_max)
-            .flat_map(|(s, _)| s.samples.iter())
-    };
-    let max_free = samples_of(true).map(|s| s.pressure).fold(0.0f64, f64::max);
+    let max_free = traces
+        .iter()
+        .filter(|(s, e)| s.has_pressure && e.pressure_without_max)
+        .flat_map(|(s, _)| s.samples.iter().map(|x| x.pressure))
+        .fold(0.0f64, f64::max);
     let t0 = traces
         .iter()
         .filter(|(s, _)| s.has_time)
@@ -680,5 +680,14 @@ mod tests {
         let pts = decode("10 100,'1'10,2\"0,3 5", &format, "trace 1").unwrap();
         let xy: Vec<(f64, f64)> = pts.iter().map(|p| (p[0], p[1])).collect();
         assert_eq!(xy, [(10.0, 100.0), (11.0, 110.0), (13.0, 120.0), (16.0, 135.0)]);
+    }
+
+    #[test]
+    fn trailing_comma_is_tolerated_but_empty_points_are_not() {
+        let format = Format::default_xy();
+        assert_eq!(decode("1 2, 3 4,", &format, "trace 1").unwrap().len(), 2);
+        assert_eq!(decode("  ", &format, "trace 1").unwrap().len(), 0);
+        let err = decode("1 2,, 3 4", &format, "trace 1").unwrap_err();
+        assert_eq!(err.to_string(), "trace 1, sample 2: 0 values for 2 channels (X Y)");
     }
 }
