@@ -323,8 +323,10 @@ fn walk<'a, 'input>(
                     None => group_format.cloned().unwrap_or_else(|| state.current.clone()),
                 };
                 let time_offset = parse_attr_f64(node, "timeOffset", &place)?;
-                let text = node.text().unwrap_or("");
-                let points = decode(text, &format, &place)?;
+                // Comments or CDATA may split the data into several text nodes.
+                let text: String =
+                    node.descendants().filter(Node::is_text).filter_map(|n| n.text()).collect();
+                let points = decode(&text, &format, &place)?;
                 state.strokes.push(build_stroke(&format, &points, time_offset, place)?);
             }
             _ => {}

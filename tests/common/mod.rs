@@ -5,23 +5,24 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-/// The shared corpus of real recordings: `$BRISTLE_CORPUS` if set, else
+/// The shared corpus of real recordings: `$BRISTLE_CORPUS` if set (and only that), else
 /// `$CARGO_MANIFEST_DIR/../shared/corpus` (a clone next to `shared/`), else
 /// `$CARGO_MANIFEST_DIR/../../shared/corpus` (a worktree one level deeper). `None` (and a
 /// printed message) when none exists, so tests can skip.
 pub fn corpus_dir() -> Option<PathBuf> {
     let manifest = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let candidates = std::env::var_os("BRISTLE_CORPUS")
-        .map(PathBuf::from)
-        .into_iter()
-        .chain([manifest.join("../shared/corpus"), manifest.join("../../shared/corpus")]);
-    for dir in candidates {
-        if dir.is_dir() {
-            return Some(dir);
-        }
+    let candidates = match std::env::var_os("BRISTLE_CORPUS") {
+        // An explicit choice is the only candidate (set it to a missing path to skip).
+        Some(dir) => vec![PathBuf::from(dir)],
+        None => vec![manifest.join("../shared/corpus"), manifest.join("../../shared/corpus")],
+    };
+    let found = candidates.into_iter().find(|dir| dir.is_dir());
+    if found.is_none() {
+        eprintln!(
+            "skipping: corpus not found (set BRISTLE_CORPUS or place it at ../shared/corpus)"
+        );
     }
-    eprintln!("skipping: corpus not found (set BRISTLE_CORPUS or place it at ../shared/corpus)");
-    None
+    found
 }
 
 /// A file of the corpus, or `None` (with a message) when the corpus is absent.
