@@ -143,3 +143,40 @@ fn mutated_corpus_files_never_panic() {
         }
     }
 }
+
+#[test]
+fn deep_nesting_is_read_or_refused_without_overflow() {
+    // Right at the limit (in a test thread's small stack) and far beyond it.
+    for n in [997usize, 200_000] {
+        let nest = |open: &str, close: &str, inner: &str| {
+            format!("{}{inner}{}", open.repeat(n), close.repeat(n))
+        };
+        let files = [
+            (
+                "d.inkml",
+                format!(
+                    "<ink>{}</ink>",
+                    nest("<traceGroup>", "</traceGroup>", "<trace>1 2</trace>")
+                ),
+            ),
+            (
+                "d.svg",
+                format!(
+                    "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"10\" height=\"10\">{}</svg>",
+                    nest("<g>", "</g>", "<path d=\"M0 0 L 1 1\" stroke=\"black\"/>")
+                ),
+            ),
+            ("d.xopp", format!("<xournal>{}</xournal>", nest("<a>", "</a>", ""))),
+        ];
+        for (name, text) in files {
+            let result = read_recording(text.as_bytes(), name, None);
+            if n > 1000 {
+                let err = result.unwrap_err().to_string();
+                assert_eq!(err, format!("{name}: line 1: elements nested more than 1000 deep"));
+            } else if name != "d.svg" {
+                // (usvg has its own, lower limit on the number of nodes.)
+                assert!(result.is_ok(), "{name}: {:?}", result.err());
+            }
+        }
+    }
+}

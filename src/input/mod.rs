@@ -425,8 +425,42 @@ pub(crate) fn utf8(bytes: &[u8]) -> Result<&str> {
 
 /// Parses XML with roxmltree, turning its error into "line L, column C: message".
 pub(crate) fn parse_xml(text: &str) -> Result<roxmltree::Document<'_>> {
+    check_xml_depth(text)?;
     let opts = roxmltree::ParsingOptions { allow_dtd: true, ..Default::default() };
     roxmltree::Document::parse_with_options(text, opts).map_err(|e| xml_error(text, &e))
+}
+
+/// Deepest element nesting we accept; real recordings use a handful of levels, and far deeper
+/// documents would overflow the stack of the recursive XML parsers.
+pub const MAX_XML_DEPTH: usize = 1000;
+
+/// Refuses XML nested deeper than [`MAX_XML_DEPTH`], by a quick scan of the tags (before any
+/// recursive parser sees the text).
+pub(crate) fn check_xml_depth(text: &str) -> Result<()> {
+    let b = text.as_bytes();
+    let mut depth = 0usize;
+    let mut i = 0;
+    while let Some(off) = b[i..].iter().position(|&c| c == b'<') {
+        i += off + 1;
+        match b.get(i) {
+            Some(b'/') => depth = depth.saturating_sub(1),
+            Some(b'!') | Some(b'?') | None => {}
+            Some(_) => {
+                let end = b[i..].iter().position(|&c| c == b'>').map_or(b.len(), |e| i + e);
+                if end == 0 || b.get(end - 1) != Some(&b'/') {
+                    depth += 1;
+                    if depth > MAX_XML_DEPTH {
+                        return Err(BristleError::input(format!(
+                            "elements nested more than {MAX_XML_DEPTH} deep"
+                        ))
+                        .at(format!("line {}", line_of(text, i))));
+                    }
+                }
+                i = end;
+            }
+        }
+    }
+    Ok(())
 }
 
 /// A roxmltree error as "line L, column C: malformed XML: ..."; a file that ends too early is
@@ -509,6 +543,15 @@ mod tests {
         assert!((t.azimuth_rad - std::f64::consts::FRAC_PI_2).abs() < 1e-12);
         // The axis leans toward +y for a positive y tilt.
         assert!(t.axis()[1] > 0.0);
+    }
+
+    #[test]
+    fn deep_xml_is_refused_before_parsing() {
+        let deep = format!("<a>{}{}</a>", "<b>".repeat(MAX_XML_DEPTH), "</b>".repeat(1000));
+        let err = check_xml_depth(&deep).unwrap_err();
+        assert_eq!(err.to_string(), "line 1: elements nested more than 1000 deep");
+        let flat = format!("<a>{}</a>", "<b/><c x='1'></c>".repeat(5000));
+        assert!(check_xml_depth(&flat).is_ok());
     }
 
     #[test]

@@ -10,7 +10,9 @@
 
 use kurbo::{BezPath, PathEl, Point};
 
-use super::{default_sample, xml_error, RawRecording, RawStroke, DEFAULT_DPI, MM_PER_IN};
+use super::{
+    check_xml_depth, default_sample, xml_error, RawRecording, RawStroke, DEFAULT_DPI, MM_PER_IN,
+};
 use crate::error::{BristleError, Result};
 
 /// Largest distance between the flattened polyline and the curve, mm.
@@ -23,6 +25,7 @@ struct Found {
 }
 
 pub(crate) fn read(bytes: &[u8]) -> Result<RawRecording> {
+    check_xml_depth(&String::from_utf8_lossy(bytes))?;
     let tree = usvg::Tree::from_data(bytes, &usvg::Options::default()).map_err(|e| match e {
         usvg::Error::ParsingFailed(xml) => {
             let text = String::from_utf8_lossy(bytes);
