@@ -442,9 +442,17 @@ pub(crate) fn check_xml_depth(text: &str) -> Result<()> {
     let mut i = 0;
     while let Some(off) = b[i..].iter().position(|&c| c == b'<') {
         i += off + 1;
+        let rest = &b[i..];
+        let skip_to = |end: &[u8]| {
+            rest.windows(end.len()).position(|w| w == end).map_or(b.len(), |p| i + p + end.len())
+        };
         match b.get(i) {
             Some(b'/') => depth = depth.saturating_sub(1),
-            Some(b'!') | Some(b'?') | None => {}
+            // Comments, CDATA and processing instructions may hold a `<` that opens nothing.
+            Some(b'!') if rest.starts_with(b"!--") => i = skip_to(b"-->"),
+            Some(b'!') if rest.starts_with(b"![CDATA[") => i = skip_to(b"]]>"),
+            Some(b'?') => i = skip_to(b"?>"),
+            Some(b'!') | None => {}
             Some(_) => {
                 let end = b[i..].iter().position(|&c| c == b'>').map_or(b.len(), |e| i + e);
                 if end == 0 || b.get(end - 1) != Some(&b'/') {
@@ -550,7 +558,8 @@ mod tests {
         let deep = format!("<a>{}{}</a>", "<b>".repeat(MAX_XML_DEPTH), "</b>".repeat(1000));
         let err = check_xml_depth(&deep).unwrap_err();
         assert_eq!(err.to_string(), "line 1: elements nested more than 1000 deep");
-        let flat = format!("<a>{}</a>", "<b/><c x='1'></c>".repeat(5000));
+        let flat =
+            format!("<a>{}</a>", "<b/><c x='1'></c><!-- <d> --><![CDATA[<e>]]>".repeat(5000));
         assert!(check_xml_depth(&flat).is_ok());
     }
 
