@@ -201,9 +201,14 @@ fn read_any(bytes: &[u8], name: &str, format: Option<InputFormat>) -> Result<Rec
         inflated = sniff::gunzip(bytes)?;
         &inflated
     } else {
-        let wants_xopp = format.or_else(|| sniff::format_of_extension(name));
-        // Xournal++ always writes gzip; uncompressed Xournal XML is accepted too.
-        if wants_xopp == Some(InputFormat::Xopp) && sniff::sniff(bytes) != Some(InputFormat::Xopp) {
+        // Xournal++ always writes gzip; uncompressed Xournal XML is accepted too. Content of
+        // another known format in a file named .xopp is read as that format.
+        let sniffed = sniff::sniff(bytes);
+        let forced_xopp = format == Some(InputFormat::Xopp) && sniffed != Some(InputFormat::Xopp);
+        let named_xopp = format.is_none()
+            && sniffed.is_none()
+            && sniff::format_of_extension(name) == Some(InputFormat::Xopp);
+        if forced_xopp || named_xopp {
             return Err(BristleError::input(
                 "not a gzip file (an .xopp file is gzip-compressed Xournal++ XML)",
             )
