@@ -323,8 +323,10 @@ fn walk<'a, 'input>(
                     None => group_format.cloned().unwrap_or_else(|| state.current.clone()),
                 };
                 let time_offset = parse_attr_f64(node, "timeOffset", &place)?;
-                let text = node.text().unwrap_or("");
-                let points = decode(text, &format, &place)?;
+                // Comments or CDATA may split the data into several text nodes.
+                let text: String =
+                    node.descendants().filter(Node::is_text).filter_map(|n| n.text()).collect();
+                let points = decode(&text, &format, &place)?;
                 state.strokes.push(build_stroke(&format, &points, time_offset, place)?);
             }
             _ => {}
@@ -349,10 +351,12 @@ fn decode(text: &str, format: &Format, place: &str) -> Result<Vec<Vec<f64>>> {
     let mut last = vec![0.0f64; n];
     let mut velocity = vec![0.0f64; n];
     let mut points = Vec::new();
+    let point_count = text.split(',').count();
     for (pi, point_text) in text.split(',').enumerate() {
         let sample_place = || format!("{place}, sample {}", pi + 1);
         let tokens = tokenize(point_text).map_err(|m| BristleError::input(m).at(sample_place()))?;
-        if tokens.is_empty() && text.trim().is_empty() {
+        if tokens.is_empty() && (text.trim().is_empty() || pi == point_count - 1) {
+            // An empty trace, or a trailing comma.
             break;
         }
         if tokens.len() < regular || tokens.len() > n {
@@ -609,13 +613,11 @@ fn build_stroke(
 /// pressure; times start at 0 at the file's earliest timed sample (InkML times are often
 /// absolute clock readings).
 fn post_process(traces: Vec<(RawStroke, TraceExtra)>) -> Vec<RawStroke> {
-    let samples_of = |want_max: bool| {
-        traces
-            .iter()
-            .filter(move |(s, e)| s.has_pressure && e.pressure_without_max == want_max)
-            .flat_map(|(s, _)| s.samples.iter())
-    };
-    let max_free = samples_of(true).map(|s| s.pressure).fold(0.0f64, f64::max);
+    let max_free = traces
+        .iter()
+        .filter(|(s, e)| s.has_pressure && e.pressure_without_max)
+        .flat_map(|(s, _)| s.samples.iter().map(|x| x.pressure))
+        .fold(0.0f64, f64::max);
     let t0 = traces
         .iter()
         .filter(|(s, _)| s.has_time)
@@ -638,4 +640,56 @@ fn post_process(traces: Vec<(RawStroke, TraceExtra)>) -> Vec<RawStroke> {
             stroke
         })
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn values(text: &str) -> Vec<(Option<Mode>, f64)> {
+        tokenize(text)
+            .unwrap()
+            .into_iter()
+            .map(|t| match t.value {
+                Value::Number(v) => (t.mode, v),
+                Value::Same => (t.mode, f64::INFINITY),
+                Value::Missing => (t.mode, f64::NEG_INFINITY),
+            })
+            .collect()
+    }
+
+    #[test]
+    fn packed_values_split_at_signs_prefixes_and_second_points() {
+        let m = Some(Mode::First);
+        assert_eq!(values("1-2'3"), [(None, 1.0), (None, -2.0), (m, 3.0)]);
+        assert_eq!(values("1.5.5 +2e2"), [(None, 1.5), (None, 0.5), (None, 200.0)]);
+        assert_eq!(
+            values("\"-3 !4 * T"),
+            [
+                (Some(Mode::Second), -3.0),
+                (Some(Mode::Explicit), 4.0),
+                (None, f64::INFINITY),
+                (None, 1.0)
+            ]
+        );
+        assert!(tokenize("1 x").is_err());
+    }
+
+    #[test]
+    fn prefixes_stay_in_force_per_channel() {
+        let format = Format::default_xy();
+        // X: explicit, then first differences; Y: second differences from point 3 on.
+        let pts = decode("10 100,'1'10,2\"0,3 5", &format, "trace 1").unwrap();
+        let xy: Vec<(f64, f64)> = pts.iter().map(|p| (p[0], p[1])).collect();
+        assert_eq!(xy, [(10.0, 100.0), (11.0, 110.0), (13.0, 120.0), (16.0, 135.0)]);
+    }
+
+    #[test]
+    fn trailing_comma_is_tolerated_but_empty_points_are_not() {
+        let format = Format::default_xy();
+        assert_eq!(decode("1 2, 3 4,", &format, "trace 1").unwrap().len(), 2);
+        assert_eq!(decode("  ", &format, "trace 1").unwrap().len(), 0);
+        let err = decode("1 2,, 3 4", &format, "trace 1").unwrap_err();
+        assert_eq!(err.to_string(), "trace 1, sample 2: 0 values for 2 channels (X Y)");
+    }
 }

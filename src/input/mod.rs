@@ -194,16 +194,21 @@ pub fn read_recording(bytes: &[u8], name: &str, format: Option<InputFormat>) -> 
 
 fn read_any(bytes: &[u8], name: &str, format: Option<InputFormat>) -> Result<Recording> {
     if bytes.is_empty() {
-        return Err(BristleError::input("file is empty"));
+        return Err(BristleError::input("file is empty").at("line 1"));
     }
     let inflated;
     let content: &[u8] = if sniff::is_gzip(bytes) {
         inflated = sniff::gunzip(bytes)?;
         &inflated
     } else {
-        let wants_xopp = format.or_else(|| sniff::format_of_extension(name));
-        // Xournal++ always writes gzip; uncompressed Xournal XML is accepted too.
-        if wants_xopp == Some(InputFormat::Xopp) && sniff::sniff(bytes) != Some(InputFormat::Xopp) {
+        // Xournal++ always writes gzip; uncompressed Xournal XML is accepted too. Content of
+        // another known format in a file named .xopp is read as that format.
+        let sniffed = sniff::sniff(bytes);
+        let forced_xopp = format == Some(InputFormat::Xopp) && sniffed != Some(InputFormat::Xopp);
+        let named_xopp = format.is_none()
+            && sniffed.is_none()
+            && sniff::format_of_extension(name) == Some(InputFormat::Xopp);
+        if forced_xopp || named_xopp {
             return Err(BristleError::input(
                 "not a gzip file (an .xopp file is gzip-compressed Xournal++ XML)",
             )
@@ -339,14 +344,15 @@ fn validate(stroke: &RawStroke) -> Result<()> {
         }
         if stroke.has_time {
             if s.t_s < 0.0 {
-                return Err(BristleError::input(format!("negative time {} s", s.t_s))
+                return Err(BristleError::input(format!("negative time {} s", shown(s.t_s)))
                     .at(stroke.sample_place(i)));
             }
             if let Some(prev) = last_t {
                 if s.t_s < prev {
                     return Err(BristleError::input(format!(
                         "time runs backwards ({} s after {} s)",
-                        s.t_s, prev
+                        shown(s.t_s),
+                        shown(prev)
                     ))
                     .at(stroke.sample_place(i)));
                 }
@@ -377,6 +383,16 @@ fn synthesize_time(strokes: &mut [Stroke], timed: &[bool]) {
             s.t_s = clock;
             last = Some((s.x_mm, s.y_mm));
         }
+    }
+}
+
+/// A number for a message: rounded to 9 decimals so unit conversions do not show as
+/// 0.004999999999999999.
+pub(crate) fn shown(v: f64) -> f64 {
+    if v.is_finite() && v.abs() < 1e9 {
+        (v * 1e9).round() / 1e9
+    } else {
+        v
     }
 }
 
@@ -414,12 +430,65 @@ pub(crate) fn utf8(bytes: &[u8]) -> Result<&str> {
 
 /// Parses XML with roxmltree, turning its error into "line L, column C: message".
 pub(crate) fn parse_xml(text: &str) -> Result<roxmltree::Document<'_>> {
+    check_xml_depth(text)?;
     let opts = roxmltree::ParsingOptions { allow_dtd: true, ..Default::default() };
-    roxmltree::Document::parse_with_options(text, opts).map_err(|e| {
-        let pos = e.pos();
-        BristleError::input(format!("malformed XML: {e}"))
-            .at(format!("line {}, column {}", pos.row, pos.col))
-    })
+    roxmltree::Document::parse_with_options(text, opts).map_err(|e| xml_error(text, &e))
+}
+
+/// Deepest element nesting we accept; real recordings use a handful of levels, and far deeper
+/// documents would overflow the stack of the recursive XML parsers.
+pub const MAX_XML_DEPTH: usize = 1000;
+
+/// Refuses XML nested deeper than [`MAX_XML_DEPTH`], by a quick scan of the tags (before any
+/// recursive parser sees the text).
+pub(crate) fn check_xml_depth(text: &str) -> Result<()> {
+    let b = text.as_bytes();
+    let mut depth = 0usize;
+    let mut i = 0;
+    while let Some(off) = b[i..].iter().position(|&c| c == b'<') {
+        i += off + 1;
+        let rest = &b[i..];
+        let skip_to = |end: &[u8]| {
+            rest.windows(end.len()).position(|w| w == end).map_or(b.len(), |p| i + p + end.len())
+        };
+        match b.get(i) {
+            Some(b'/') => depth = depth.saturating_sub(1),
+            // Comments, CDATA and processing instructions may hold a `<` that opens nothing.
+            Some(b'!') if rest.starts_with(b"!--") => i = skip_to(b"-->"),
+            Some(b'!') if rest.starts_with(b"![CDATA[") => i = skip_to(b"]]>"),
+            Some(b'?') => i = skip_to(b"?>"),
+            Some(b'!') | None => {}
+            Some(_) => {
+                let end = b[i..].iter().position(|&c| c == b'>').map_or(b.len(), |e| i + e);
+                if end == 0 || b.get(end - 1) != Some(&b'/') {
+                    depth += 1;
+                    if depth > MAX_XML_DEPTH {
+                        return Err(BristleError::input(format!(
+                            "elements nested more than {MAX_XML_DEPTH} deep"
+                        ))
+                        .at(format!("line {}", line_of(text, i))));
+                    }
+                }
+                i = end;
+            }
+        }
+    }
+    Ok(())
+}
+
+/// A roxmltree error as "line L, column C: malformed XML: ..."; a file that ends too early is
+/// placed at its end (roxmltree reports the start).
+pub(crate) fn xml_error(text: &str, e: &roxmltree::Error) -> BristleError {
+    let (row, col) = match e {
+        roxmltree::Error::UnexpectedEndOfStream | roxmltree::Error::UnclosedRootNode => {
+            let line = text.rsplit('\n').next().unwrap_or("");
+            (line_of(text, text.len()), line.chars().count() + 1)
+        }
+        _ => (e.pos().row as usize, e.pos().col as usize),
+    };
+    let message = e.to_string();
+    let message = message.split(" at ").next().unwrap_or(&message);
+    BristleError::input(format!("malformed XML: {message}")).at(format!("line {row}, column {col}"))
 }
 
 /// Line of an XML node's start, for error places.
@@ -487,6 +556,16 @@ mod tests {
         assert!((t.azimuth_rad - std::f64::consts::FRAC_PI_2).abs() < 1e-12);
         // The axis leans toward +y for a positive y tilt.
         assert!(t.axis()[1] > 0.0);
+    }
+
+    #[test]
+    fn deep_xml_is_refused_before_parsing() {
+        let deep = format!("<a>{}{}</a>", "<b>".repeat(MAX_XML_DEPTH), "</b>".repeat(1000));
+        let err = check_xml_depth(&deep).unwrap_err();
+        assert_eq!(err.to_string(), "line 1: elements nested more than 1000 deep");
+        let flat =
+            format!("<a>{}</a>", "<b/><c x='1'></c><!-- <d> --><![CDATA[<e>]]>".repeat(5000));
+        assert!(check_xml_depth(&flat).is_ok());
     }
 
     #[test]
