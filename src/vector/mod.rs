@@ -1,1 +1,123 @@
 //! Vector output: each bristle's sweep as one closed nonzero path, SVG and PDF (SPEC.md 9).
+//!
+//! Owns the geometry from contact poses to fitted paths ([`sweep_bristle`]), the exact reference
+//! ([`hull_union_path`]), the exactness metrics ([`check`]) and the writers ([`write_svg`],
+//! [`write_pdf`]). Algorithm, tolerance and output structure: docs/VECTOR.md.
+
+pub mod check;
+pub mod ellipse;
+pub mod envelope;
+pub mod fit;
+pub mod hull;
+pub mod pdf;
+pub mod svg;
+
+use kurbo::{BezPath, PathEl, Rect, Shape};
+
+use crate::stroke::BristleContacts;
+
+pub use hull::{hull_piece_count, hull_union_path, hull_union_path_with};
+pub use pdf::write_pdf;
+pub use svg::write_svg;
+
+/// Default fit tolerance, mm.
+pub const DEFAULT_TOLERANCE_MM: f64 = 0.01;
+
+/// One bristle's sweep over a stroke: a closed path per run stretch, nonzero fill.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Sweep {
+    /// Bristle id (as in the poses).
+    pub id: u32,
+    /// Positively oriented subpaths; winding >= 0, non-zero exactly on the swept area.
+    pub path: BezPath,
+    /// Hulls of consecutive poses the sweep stands for (one per single-pose run).
+    pub hull_pieces: u64,
+    /// Curve and line segments in `path`.
+    pub curve_segments: u64,
+    /// True when some step was written as its exact hull or some range as exact pieces.
+    pub fell_back: bool,
+}
+
+/// The sweep of one bristle, curve-fitted within `tolerance_mm`; None when it never touched.
+pub fn sweep_bristle(contacts: &BristleContacts, tolerance_mm: f64) -> Option<Sweep> {
+    let tol = if tolerance_mm.is_finite() && tolerance_mm > 0.0 {
+        tolerance_mm
+    } else {
+        DEFAULT_TOLERANCE_MM
+    };
+    let mut path = BezPath::new();
+    let mut fell_back = false;
+    let mut hull_pieces = 0;
+    for run in &contacts.runs {
+        let ellipses = hull::run_ellipses(run);
+        hull_pieces += match ellipses.len() {
+            0 => 0,
+            1 => 1,
+            n => n as u64 - 1,
+        };
+        for chain in envelope::run_chains(&ellipses) {
+            fell_back |= chain.hull_fallback;
+            let report = fit::fit_chain(&chain.segs, tol, &mut path);
+            fell_back |= report.exact_ranges > 0;
+        }
+    }
+    if path.elements().is_empty() {
+        return None;
+    }
+    Some(Sweep {
+        id: contacts.id,
+        curve_segments: segment_count(&path),
+        path,
+        hull_pieces,
+        fell_back,
+    })
+}
+
+/// Drawing segments (lines, quadratics, cubics) of a path.
+pub fn segment_count(path: &BezPath) -> u64 {
+    path.elements().iter().filter(|el| !matches!(el, PathEl::MoveTo(_) | PathEl::ClosePath)).count()
+        as u64
+}
+
+/// Fill paint of a stroke: sRGB colour and opacity in [0, 1].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Paint {
+    pub color: [u8; 3],
+    pub opacity: f64,
+}
+
+/// The sweeps of one stroke and its paint.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StrokeSweeps {
+    pub sweeps: Vec<Sweep>,
+    pub paint: Paint,
+}
+
+/// Everything a vector writer needs.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Drawing {
+    /// x, y, width, height, mm.
+    pub view_box_mm: [f64; 4],
+    pub strokes: Vec<StrokeSweeps>,
+    /// Settings and seed, written into the file so it can be re-rendered.
+    pub metadata_json: String,
+    /// The fit tolerance, mm: sets how many digits coordinates get.
+    pub tolerance_mm: f64,
+}
+
+/// View box (x, y, w, h, mm) around all sweeps with `margin_mm` on every side; a 1 mm box at
+/// the origin when there is nothing to draw.
+pub fn drawing_bounds(strokes: &[StrokeSweeps], margin_mm: f64) -> [f64; 4] {
+    let bounds = strokes
+        .iter()
+        .flat_map(|s| &s.sweeps)
+        .filter(|s| !s.path.elements().is_empty())
+        .map(|s| s.path.bounding_box())
+        .reduce(|a, b| a.union(b));
+    let Some(r) = bounds.filter(|r| r.is_finite()) else {
+        return [0.0, 0.0, 1.0, 1.0];
+    };
+    let m = margin_mm.max(0.0);
+    let r = Rect::new(r.x0 - m, r.y0 - m, r.x1 + m, r.y1 + m);
+    [r.x0, r.y0, r.width().max(1e-3), r.height().max(1e-3)]
+}

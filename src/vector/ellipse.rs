@@ -1,0 +1,275 @@
+//! Contact ellipses and the exact boundary pieces the sweeps are built from.
+//!
+//! Convention used throughout `vector`: a normal angle `theta` gives the unit normal
+//! `n = (cos theta, sin theta)` in document coordinates, and boundaries are traversed with
+//! `theta` increasing. That is a positive (shoelace area > 0) orientation; on a y-down page it
+//! looks clockwise, which does not matter for nonzero fill as long as every piece agrees.
+
+use kurbo::{Arc, BezPath, Point, Vec2};
+
+use crate::stroke::ContactPose;
+
+/// Smallest half axis accepted, mm: keeps degenerate poses finite.
+const MIN_RADIUS_MM: f64 = 1e-9;
+
+/// An ellipse: centre, unit major axis `u`, half axes `a` (along `u`) and `b`, mm.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Ellipse {
+    pub center: Point,
+    pub u: Vec2,
+    pub a: f64,
+    pub b: f64,
+}
+
+impl Ellipse {
+    /// The pose's ellipse, or None for a pose with non-finite numbers.
+    pub fn from_pose(pose: &ContactPose) -> Option<Ellipse> {
+        let [x, y] = pose.center_mm;
+        let [ra, rb] = pose.radii_mm;
+        let all_finite = [x, y, ra, rb, pose.angle_rad].iter().all(|v| v.is_finite());
+        if !all_finite {
+            return None;
+        }
+        let b = rb.abs().min(ra.abs()).max(MIN_RADIUS_MM);
+        let a = rb.abs().max(ra.abs()).max(b);
+        // Keep `a` along `angle_rad` even if the radii came swapped.
+        let angle = if ra.abs() >= rb.abs() {
+            pose.angle_rad
+        } else {
+            pose.angle_rad + std::f64::consts::FRAC_PI_2
+        };
+        Some(Ellipse { center: Point::new(x, y), u: Vec2::new(angle.cos(), angle.sin()), a, b })
+    }
+
+    /// The minor axis direction, `u` turned by +90 degrees.
+    pub fn v(&self) -> Vec2 {
+        Vec2::new(-self.u.y, self.u.x)
+    }
+
+    /// `sqrt(a^2 (u.n)^2 + b^2 (v.n)^2)`: the support of the centred ellipse.
+    fn radial_support(&self, n: Vec2) -> f64 {
+        let nu = self.u.dot(n);
+        let nv = self.v().dot(n);
+        (self.a * self.a * nu * nu + self.b * self.b * nv * nv).sqrt()
+    }
+
+    /// Support function `h(n) = c.n + sqrt(a^2 (u.n)^2 + b^2 (v.n)^2)`.
+    pub fn support(&self, n: Vec2) -> f64 {
+        self.center.to_vec2().dot(n) + self.radial_support(n)
+    }
+
+    /// The boundary point whose outward normal is `n` (unit).
+    pub fn support_point(&self, n: Vec2) -> Point {
+        self.point_at(self.phi_of_normal(n))
+    }
+
+    /// Ellipse parameter `phi` (point `c + a cos(phi) u + b sin(phi) v`) of the boundary point
+    /// with outward normal `n`.
+    pub fn phi_of_normal(&self, n: Vec2) -> f64 {
+        (self.b * self.v().dot(n)).atan2(self.a * self.u.dot(n))
+    }
+
+    pub fn point_at(&self, phi: f64) -> Point {
+        let (s, c) = phi.sin_cos();
+        self.center + self.u * (self.a * c) + self.v() * (self.b * s)
+    }
+
+    /// d point / d phi.
+    pub fn deriv_at(&self, phi: f64) -> Vec2 {
+        let (s, c) = phi.sin_cos();
+        self.u * (-self.a * s) + self.v() * (self.b * c)
+    }
+
+    /// Rotation of the major axis, rad.
+    pub fn angle(&self) -> f64 {
+        self.u.y.atan2(self.u.x)
+    }
+}
+
+/// Unit normal of angle `theta`.
+pub fn normal(theta: f64) -> Vec2 {
+    let (s, c) = theta.sin_cos();
+    Vec2::new(c, s)
+}
+
+/// `x` wrapped into (-pi, pi].
+pub fn wrap_pi(x: f64) -> f64 {
+    use std::f64::consts::{PI, TAU};
+    let r = (x + PI).rem_euclid(TAU) - PI;
+    if r <= -PI {
+        r + TAU
+    } else {
+        r
+    }
+}
+
+/// One exact piece of a boundary chain: a straight segment or an elliptic arc.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Seg {
+    Line(Point, Point),
+    /// Arc of `e` from parameter `phi0` through the signed sweep `dphi` (rad).
+    Arc {
+        e: Ellipse,
+        phi0: f64,
+        dphi: f64,
+    },
+}
+
+impl Seg {
+    /// The arc of `e` from normal angle `theta0` through the signed normal-angle sweep
+    /// `dtheta` (any number of turns).
+    pub fn arc_by_normals(e: Ellipse, theta0: f64, dtheta: f64) -> Seg {
+        let phi0 = e.phi_of_normal(normal(theta0));
+        let phi1 = e.phi_of_normal(normal(theta0 + dtheta));
+        // phi - theta stays within (-pi/2, pi/2) along the ellipse, so the parameter sweep is the
+        // normal sweep corrected by less than pi.
+        let dphi = dtheta + wrap_pi(phi1 - phi0 - dtheta);
+        Seg::Arc { e, phi0, dphi }
+    }
+
+    pub fn eval(&self, t: f64) -> Point {
+        match *self {
+            Seg::Line(p0, p1) => p0.lerp(p1, t),
+            Seg::Arc { e, phi0, dphi } => e.point_at(phi0 + dphi * t),
+        }
+    }
+
+    /// d point / d t.
+    pub fn deriv(&self, t: f64) -> Vec2 {
+        match *self {
+            Seg::Line(p0, p1) => p1 - p0,
+            Seg::Arc { e, phi0, dphi } => e.deriv_at(phi0 + dphi * t) * dphi,
+        }
+    }
+
+    pub fn start(&self) -> Point {
+        match *self {
+            Seg::Line(p0, _) => p0,
+            Seg::Arc { .. } => self.eval(0.0),
+        }
+    }
+
+    pub fn end(&self) -> Point {
+        match *self {
+            Seg::Line(_, p1) => p1,
+            Seg::Arc { .. } => self.eval(1.0),
+        }
+    }
+
+    /// Length, mm (arcs by an 8-point midpoint rule: ample for parametrizing a chain).
+    pub fn length(&self) -> f64 {
+        match *self {
+            Seg::Line(p0, p1) => (p1 - p0).hypot(),
+            Seg::Arc { .. } => {
+                const N: usize = 8;
+                (0..N).map(|i| self.deriv((i as f64 + 0.5) / N as f64).hypot()).sum::<f64>()
+                    / N as f64
+            }
+        }
+    }
+
+    /// The piece between local parameters `t0 < t1`.
+    pub fn sub(&self, t0: f64, t1: f64) -> Seg {
+        match *self {
+            Seg::Line(..) => Seg::Line(self.eval(t0), self.eval(t1)),
+            Seg::Arc { e, phi0, dphi } => {
+                Seg::Arc { e, phi0: phi0 + dphi * t0, dphi: dphi * (t1 - t0) }
+            }
+        }
+    }
+
+    /// Arcs traversed against the positive orientation (fishtails and turn-back loops).
+    pub fn is_reversed_arc(&self) -> bool {
+        matches!(*self, Seg::Arc { dphi, .. } if dphi < 0.0)
+    }
+
+    /// Appends this piece to `path` (which must already be at `self.start()`); arcs become
+    /// cubics within `accuracy_mm`.
+    pub fn append_to(&self, path: &mut BezPath, accuracy_mm: f64) {
+        match *self {
+            Seg::Line(_, p1) => path.line_to(p1),
+            Seg::Arc { e, phi0, dphi } => {
+                let arc = Arc {
+                    center: e.center,
+                    radii: Vec2::new(e.a, e.b),
+                    start_angle: phi0,
+                    sweep_angle: dphi,
+                    x_rotation: e.angle(),
+                };
+                for el in arc.append_iter(accuracy_mm) {
+                    path.push(el);
+                }
+            }
+        }
+    }
+}
+
+/// Appends a closed chain of pieces to `path` as one subpath.
+pub fn append_chain(chain: &[Seg], path: &mut BezPath, accuracy_mm: f64) {
+    let Some(first) = chain.first() else {
+        return;
+    };
+    path.move_to(first.start());
+    for seg in chain {
+        seg.append_to(path, accuracy_mm);
+    }
+    path.close_path();
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::f64::consts::PI;
+
+    fn ellipse() -> Ellipse {
+        Ellipse::from_pose(&ContactPose {
+            t_s: 0.0,
+            stamp: 0,
+            center_mm: [1.0, 2.0],
+            radii_mm: [3.0, 1.0],
+            angle_rad: 0.5,
+        })
+        .unwrap()
+    }
+
+    #[test]
+    fn support_point_attains_support_and_has_that_normal() {
+        let e = ellipse();
+        for k in 0..32 {
+            let theta = k as f64 * PI / 16.0;
+            let n = normal(theta);
+            let p = e.support_point(n);
+            assert!((p.to_vec2().dot(n) - e.support(n)).abs() < 1e-12);
+            // The tangent at the support point is perpendicular to n.
+            let d = e.deriv_at(e.phi_of_normal(n));
+            assert!(d.dot(n).abs() < 1e-12 * d.hypot());
+            // and turns positively: n x d > 0.
+            assert!(n.cross(d) > 0.0);
+        }
+    }
+
+    #[test]
+    fn arc_by_normals_keeps_turns() {
+        let e = ellipse();
+        for &(t0, dt) in &[(0.3, 2.0 * PI), (1.0, -0.2), (-3.0, 4.0), (2.0, 0.0)] {
+            let Seg::Arc { dphi, .. } = Seg::arc_by_normals(e, t0, dt) else { unreachable!() };
+            assert!((dphi - dt).abs() < PI / 2.0, "{t0} {dt} {dphi}");
+            let s = Seg::arc_by_normals(e, t0, dt);
+            assert!((s.end() - e.support_point(normal(t0 + dt))).hypot() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn swapped_radii_keep_major_along_angle() {
+        let pose = ContactPose {
+            t_s: 0.0,
+            stamp: 0,
+            center_mm: [0.0, 0.0],
+            radii_mm: [1.0, 3.0],
+            angle_rad: 0.0,
+        };
+        let e = Ellipse::from_pose(&pose).unwrap();
+        assert_eq!(e.a, 3.0);
+        assert!((e.point_at(0.0) - Point::new(0.0, 3.0)).hypot() < 1e-12);
+    }
+}

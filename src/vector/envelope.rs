@@ -1,0 +1,196 @@
+//! Envelope outlines: one closed chain per stretch of a run, replacing its many hulls.
+//!
+//! For a stretch of poses k..=m whose consecutive hulls H_i all have exactly two tangents, the
+//! outline is: the start cap (H_k's back arc on E_k), the right tangents forward joined by arcs
+//! of the ellipses between them, the end cap (H_{m-1}'s front arc on E_m), and the left tangents
+//! backward joined the same way. Where the motion turns back those joining arcs become the
+//! turn-back arcs.
+//!
+//! Why it is exact: at every inner pose j the two joining arcs are chosen so that, as chains,
+//! (front arc of H_{j-1}) + (back arc of H_j) = (joining arcs at j) + one positive turn of E_j.
+//! Summing hull boundaries then gives `w_outline = #hulls containing x - #inner ellipses
+//! containing x`. Each inner ellipse E_j lies in both H_{j-1} and H_j, so within any block of
+//! consecutive hulls containing x the ellipses counted are fewer than the hulls: the winding is
+//! at least 1 on the union and 0 outside it, never negative. Steps with other than two
+//! tangents (one ellipse containing the other: growth in place, a pause; four tangents: a flat
+//! ellipse turning fast) break the stretch and are written as their exact hulls.
+//!
+//! Fishtails: on the inner side of a turn, the joining arc runs backward between two tangents
+//! that cross. The little loop (X, P, arc, Q) lies in both neighbouring hulls and outside E_j,
+//! where the winding is at least 2, so removing it (cutting both tangents at their crossing X)
+//! keeps it at least 1 (the same block argument with the loop subtracted). That leaves a
+//! clean inner envelope with small corners, which fits in few curves.
+
+use std::f64::consts::{FRAC_PI_2, TAU};
+
+use super::ellipse::{wrap_pi, Ellipse, Seg};
+use super::hull::{hull_chain, pair_hull, PairHull};
+
+/// A closed chain of a run's sweep, and whether it is an exact hull used as a fallback.
+#[derive(Debug, Clone)]
+pub struct Chain {
+    pub segs: Vec<Seg>,
+    /// True for a hull written because the envelope does not apply to that step.
+    pub hull_fallback: bool,
+}
+
+/// The closed chains (positively oriented) whose nonzero union is the sweep of one run.
+pub fn run_chains(ellipses: &[Ellipse]) -> Vec<Chain> {
+    let mut chains = Vec::new();
+    if ellipses.len() == 1 {
+        chains.push(Chain {
+            segs: vec![Seg::arc_by_normals(ellipses[0], 0.0, TAU)],
+            hull_fallback: false,
+        });
+        return chains;
+    }
+    // Tangent angles (right, left) of the regular steps in the current stretch.
+    let mut stretch: Vec<(f64, f64)> = Vec::new();
+    let mut stretch_start = 0;
+    for i in 0..ellipses.len().saturating_sub(1) {
+        let (a, b) = (&ellipses[i], &ellipses[i + 1]);
+        match pair_hull(a, b) {
+            PairHull::Regular { right, left } => {
+                if stretch.is_empty() {
+                    stretch_start = i;
+                }
+                stretch.push((right, left));
+            }
+            other => {
+                if !stretch.is_empty() {
+                    chains.push(outline(&ellipses[stretch_start..], &stretch));
+                    stretch.clear();
+                }
+                chains.push(Chain { segs: hull_chain(a, b, &other), hull_fallback: true });
+            }
+        }
+    }
+    if !stretch.is_empty() {
+        chains.push(outline(&ellipses[stretch_start..], &stretch));
+    }
+    chains
+}
+
+/// Joining arcs (right, left) at an inner pose between steps `prev` and `next` (tangent angles
+/// (right, left) each), in signed normal angle, with one positive turn taken out of the sum of
+/// the hulls' front and back arcs.
+fn joining_sweeps(prev: (f64, f64), next: (f64, f64)) -> (f64, f64) {
+    let front = (prev.1 - prev.0).rem_euclid(TAU);
+    let back = (next.0 - next.1).rem_euclid(TAU);
+    let mut right = wrap_pi(next.0 - prev.0);
+    let mut left = wrap_pi(prev.1 - next.1);
+    let turns = ((front + back - TAU - right - left) / TAU).round() as i64;
+    for _ in 0..turns.unsigned_abs() {
+        // Add (or remove) a full turn where it leaves the smaller arcs.
+        if turns > 0 {
+            if right <= left {
+                right += TAU;
+            } else {
+                left += TAU;
+            }
+        } else if right >= left {
+            right -= TAU;
+        } else {
+            left -= TAU;
+        }
+    }
+    (right, left)
+}
+
+/// The outline of poses `e[0..=steps.len()]` with tangent angles `steps`.
+fn outline(e: &[Ellipse], steps: &[(f64, f64)]) -> Chain {
+    let m = steps.len();
+    let mut joins = Vec::with_capacity(m.saturating_sub(1));
+    for j in 1..m {
+        joins.push(joining_sweeps(steps[j - 1], steps[j]));
+    }
+    let support = |k: usize, theta: f64| e[k].support_point(super::ellipse::normal(theta));
+    let mut segs = Vec::with_capacity(4 * m + 2);
+    // Start cap: H_0's back arc on E_0, left tangent to right tangent.
+    let (r0, l0) = steps[0];
+    segs.push(Seg::arc_by_normals(e[0], l0, (r0 - l0).rem_euclid(TAU)));
+    for i in 0..m {
+        let r = steps[i].0;
+        segs.push(Seg::Line(support(i, r), support(i + 1, r)));
+        if i + 1 < m {
+            segs.push(Seg::arc_by_normals(e[i + 1], r, joins[i].0));
+        }
+    }
+    let (rm, lm) = steps[m - 1];
+    segs.push(Seg::arc_by_normals(e[m], rm, (lm - rm).rem_euclid(TAU)));
+    for i in (0..m).rev() {
+        let l = steps[i].1;
+        segs.push(Seg::Line(support(i + 1, l), support(i, l)));
+        if i > 0 {
+            segs.push(Seg::arc_by_normals(e[i], l, joins[i - 1].1));
+        }
+    }
+    trim_fishtails(&mut segs);
+    Chain { segs, hull_fallback: false }
+}
+
+/// Where segment p0-p1 crosses segment q0-q1, as the parameter along p0-p1.
+fn crossing(p0: kurbo::Point, p1: kurbo::Point, q0: kurbo::Point, q1: kurbo::Point) -> Option<f64> {
+    let d = p1 - p0;
+    let e = q1 - q0;
+    let denom = d.cross(e);
+    if denom.abs() <= 1e-300 {
+        return None;
+    }
+    let w = q0 - p0;
+    let s = w.cross(e) / denom;
+    let t = w.cross(d) / denom;
+    ((0.0..=1.0).contains(&s) && (0.0..=1.0).contains(&t)).then_some(s)
+}
+
+/// Removes the small backward loops of the inner envelope (see the module notes).
+fn trim_fishtails(segs: &mut Vec<Seg>) {
+    let mut out: Vec<Seg> = Vec::with_capacity(segs.len());
+    let mut i = 0;
+    while i < segs.len() {
+        let seg = segs[i];
+        if let (Seg::Arc { dphi, .. }, Some(Seg::Line(p0, p1)), Some(&Seg::Line(q0, q1))) =
+            (seg, out.last().copied(), segs.get(i + 1))
+        {
+            // Normal sweep and parameter sweep share sign and are within pi/2 of each other.
+            if dphi < 0.0 && dphi > -FRAC_PI_2 {
+                if let Some(s) = crossing(p0, p1, q0, q1) {
+                    let x = p0.lerp(p1, s);
+                    // Only a positively oriented loop X, P, Q carries the extra winding.
+                    if (p1 - x).cross(q0 - x) >= 0.0 {
+                        if let Some(last) = out.last_mut() {
+                            *last = Seg::Line(p0, x);
+                        }
+                        segs[i + 1] = Seg::Line(x, q1);
+                        i += 1;
+                        continue;
+                    }
+                }
+            }
+        }
+        out.push(seg);
+        i += 1;
+    }
+    *segs = out;
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn joining_sweeps_straight_motion_are_zero() {
+        // Motion along +x twice: right = -pi/2, left = pi/2.
+        let s = (-FRAC_PI_2, FRAC_PI_2);
+        let (r, l) = joining_sweeps(s, s);
+        assert!(r.abs() < 1e-15 && l.abs() < 1e-15);
+    }
+
+    #[test]
+    fn joining_sweeps_turn_back_sum_to_zero() {
+        // +x then -x: right goes -pi/2 -> pi/2; the two arcs must cancel (front + back = 2 pi).
+        let (r, l) = joining_sweeps((-FRAC_PI_2, FRAC_PI_2), (FRAC_PI_2, -FRAC_PI_2));
+        assert!((r + l).abs() < 1e-12, "{r} {l}");
+        assert!((r.abs() - std::f64::consts::PI).abs() < 1e-12);
+    }
+}

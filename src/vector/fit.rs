@@ -1,0 +1,234 @@
+//! Curve fitting of exact chains with kurbo, verified piece by piece.
+//!
+//! A closed chain is cut at its corners (tangent turning more than [`CORNER_RAD`]) and around
+//! backward arcs (cusps), and each smooth run of pieces is fitted by kurbo's `fit_to_cubic`
+//! under recursive halving (the scheme of `fit_to_bezpath`, kept here so each cubic's source
+//! range is known). Every cubic is then checked both ways against its source range: source
+//! samples to the cubic (kurbo nearest) and cubic samples to the source (local search). A
+//! cubic that fails is split again; below [`MAX_DEPTH`] halvings the exact pieces are written
+//! instead, so the output never strays more than the tolerance from the exact chain.
+
+use kurbo::{
+    fit_to_cubic, BezPath, CubicBez, CurveFitSample, ParamCurve, ParamCurveFit, ParamCurveNearest,
+    Point, Vec2,
+};
+
+use super::ellipse::Seg;
+
+/// Tangent turn (rad) at a joint beyond which the chain is cut instead of fitted across.
+pub const CORNER_RAD: f64 = 0.3;
+/// Halvings before a range is written exactly.
+const MAX_DEPTH: u32 = 12;
+/// Samples per cubic in the verification, each way.
+const CHECK_SAMPLES: usize = 16;
+
+/// What fitting one chain produced.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct FitReport {
+    /// Ranges written as exact pieces because no verified cubic was found.
+    pub exact_ranges: u64,
+}
+
+/// A smooth run of chain pieces, parametrized over [0, 1] by approximate arc length.
+struct SmoothRun<'a> {
+    segs: &'a [Seg],
+    /// Parameter at the start of each piece, plus 1.0 at the end.
+    knots: Vec<f64>,
+}
+
+impl<'a> SmoothRun<'a> {
+    fn new(segs: &'a [Seg]) -> SmoothRun<'a> {
+        let lengths: Vec<f64> = segs.iter().map(|s| s.length().max(1e-300)).collect();
+        let total: f64 = lengths.iter().sum();
+        let mut knots = Vec::with_capacity(segs.len() + 1);
+        let mut acc = 0.0;
+        for l in &lengths {
+            knots.push(acc / total);
+            acc += l;
+        }
+        knots.push(1.0);
+        SmoothRun { segs, knots }
+    }
+
+    /// Piece index and local parameter at `t`; at a knot, `sign < 0` picks the piece before.
+    fn locate(&self, t: f64, sign: f64) -> (usize, f64) {
+        let n = self.segs.len();
+        let t = t.clamp(0.0, 1.0);
+        // First knot strictly greater than t (or >= for the left side).
+        let idx = if sign < 0.0 {
+            self.knots[1..n].partition_point(|&k| k < t)
+        } else {
+            self.knots[1..n].partition_point(|&k| k <= t)
+        };
+        let (k0, k1) = (self.knots[idx], self.knots[idx + 1]);
+        let local = if k1 > k0 { (t - k0) / (k1 - k0) } else { 0.0 };
+        (idx, local.clamp(0.0, 1.0))
+    }
+
+    fn point(&self, t: f64) -> Point {
+        let (i, u) = self.locate(t, 1.0);
+        self.segs[i].eval(u)
+    }
+
+    /// The exact pieces between parameters t0 < t1, appended to `path`.
+    fn append_exact(&self, t0: f64, t1: f64, path: &mut BezPath, accuracy_mm: f64) {
+        let (i0, u0) = self.locate(t0, 1.0);
+        let (i1, u1) = self.locate(t1, -1.0);
+        for i in i0..=i1 {
+            let a = if i == i0 { u0 } else { 0.0 };
+            let b = if i == i1 { u1 } else { 1.0 };
+            if b > a {
+                self.segs[i].sub(a, b).append_to(path, accuracy_mm);
+            }
+        }
+    }
+
+    /// Distance from `q` to the run between parameters t0 and t1, by sampling then a local
+    /// golden-section search.
+    fn distance_to(&self, q: Point, t0: f64, t1: f64) -> f64 {
+        const N: usize = 4 * CHECK_SAMPLES;
+        let step = (t1 - t0) / N as f64;
+        let dist = |t: f64| (self.point(t) - q).hypot();
+        let (mut best_t, mut best) = (t0, dist(t0));
+        for k in 1..=N {
+            let t = t0 + step * k as f64;
+            let d = dist(t);
+            if d < best {
+                best = d;
+                best_t = t;
+            }
+        }
+        let (mut lo, mut hi) = ((best_t - step).max(t0), (best_t + step).min(t1));
+        const G: f64 = 0.618_033_988_749_894_9;
+        for _ in 0..40 {
+            let m1 = hi - G * (hi - lo);
+            let m2 = lo + G * (hi - lo);
+            if dist(m1) < dist(m2) {
+                hi = m2;
+            } else {
+                lo = m1;
+            }
+        }
+        best.min(dist(0.5 * (lo + hi)))
+    }
+
+    fn cubic_within(&self, c: &CubicBez, t0: f64, t1: f64, tol: f64) -> bool {
+        (1..CHECK_SAMPLES).all(|k| {
+            let f = k as f64 / CHECK_SAMPLES as f64;
+            let p = self.point(t0 + (t1 - t0) * f);
+            c.nearest(p, 1e-9).distance_sq <= tol * tol
+                && self.distance_to(c.eval(f), t0, t1) <= tol
+        })
+    }
+}
+
+impl ParamCurveFit for SmoothRun<'_> {
+    fn sample_pt_tangent(&self, t: f64, sign: f64) -> CurveFitSample {
+        let (i, u) = self.locate(t, sign);
+        let seg = &self.segs[i];
+        CurveFitSample { p: seg.eval(u), tangent: seg.deriv(u) }
+    }
+
+    fn sample_pt_deriv(&self, t: f64) -> (Point, Vec2) {
+        let (i, u) = self.locate(t, 1.0);
+        let seg = &self.segs[i];
+        let scale = 1.0 / (self.knots[i + 1] - self.knots[i]).max(1e-300);
+        (seg.eval(u), seg.deriv(u) * scale)
+    }
+
+    fn break_cusp(&self, _range: std::ops::Range<f64>) -> Option<f64> {
+        // Runs are cut at corners and cusps before fitting.
+        None
+    }
+}
+
+fn fit_range(
+    run: &SmoothRun,
+    t0: f64,
+    t1: f64,
+    tol: f64,
+    depth: u32,
+    path: &mut BezPath,
+    report: &mut FitReport,
+) {
+    if let Some((c, _)) = fit_to_cubic(run, t0..t1, tol) {
+        if run.cubic_within(&c, t0, t1, tol) {
+            path.curve_to(c.p1, c.p2, c.p3);
+            return;
+        }
+    }
+    if depth >= MAX_DEPTH {
+        run.append_exact(t0, t1, path, tol * 0.25);
+        report.exact_ranges += 1;
+        return;
+    }
+    let mid = 0.5 * (t0 + t1);
+    fit_range(run, t0, mid, tol, depth + 1, path, report);
+    fit_range(run, mid, t1, tol, depth + 1, path, report);
+}
+
+/// Tangent turn between the end of `a` and the start of `b`, rad (pi for a reversal).
+fn joint_turn(a: &Seg, b: &Seg) -> f64 {
+    let da = a.deriv(1.0);
+    let db = b.deriv(0.0);
+    if da.hypot2() == 0.0 || db.hypot2() == 0.0 {
+        return 0.0;
+    }
+    da.cross(db).atan2(da.dot(db)).abs()
+}
+
+/// Appends the closed `chain`, curve-fitted within `tol` mm, to `path` as one subpath.
+pub fn fit_chain(chain: &[Seg], tol: f64, path: &mut BezPath) -> FitReport {
+    let mut report = FitReport::default();
+    let segs: Vec<Seg> = chain.iter().copied().filter(|s| s.length() > 1e-12).collect();
+    if segs.is_empty() {
+        return report;
+    }
+    let n = segs.len();
+    // A cut before piece i when the joint is a corner, or around a backward arc.
+    let cut_before = |i: usize| {
+        let prev = &segs[(i + n - 1) % n];
+        let cur = &segs[i];
+        prev.is_reversed_arc() || cur.is_reversed_arc() || joint_turn(prev, cur) > CORNER_RAD
+    };
+    let cuts: Vec<usize> = (0..n).filter(|&i| cut_before(i)).collect();
+    let first = cuts.first().copied().unwrap_or(0);
+    let rotated: Vec<Seg> = segs[first..].iter().chain(&segs[..first]).copied().collect();
+    let mut bounds: Vec<usize> = cuts.iter().map(|&c| (c + n - first) % n).collect();
+    if bounds.is_empty() {
+        bounds.push(0);
+    }
+    bounds.push(n);
+    path.move_to(rotated[0].start());
+    for w in bounds.windows(2) {
+        let piece = &rotated[w[0]..w[1]];
+        if piece.len() == 1 && piece[0].is_reversed_arc() {
+            piece[0].append_to(path, tol * 0.25);
+            continue;
+        }
+        let run = SmoothRun::new(piece);
+        fit_range(&run, 0.0, 1.0, tol, 0, path, &mut report);
+    }
+    path.close_path();
+    report
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::vector::ellipse::Ellipse;
+    use kurbo::Shape;
+
+    #[test]
+    fn full_circle_fits_in_few_cubics_and_keeps_area() {
+        let e = Ellipse { center: Point::new(1.0, 1.0), u: Vec2::new(1.0, 0.0), a: 2.0, b: 2.0 };
+        let chain = [Seg::arc_by_normals(e, 0.0, std::f64::consts::TAU)];
+        let mut path = BezPath::new();
+        let report = fit_chain(&chain, 0.01, &mut path);
+        assert_eq!(report.exact_ranges, 0);
+        let cubics = path.segments().count();
+        assert!((2..=6).contains(&cubics), "{cubics}");
+        let want = std::f64::consts::PI * 4.0;
+        assert!((path.area() - want).abs() < 0.01 * 4.0 * std::f64::consts::PI);
+    }
+}

@@ -1,0 +1,238 @@
+//! The exact hull of two consecutive contact ellipses, from the support function
+//! `max(h_A, h_B)` (SPEC.md 9), and the union of such hulls: the exact reference and fallback.
+//!
+//! The hull's boundary, by increasing normal angle, is arcs of A where `h_A > h_B`, arcs of B
+//! where `h_B > h_A`, and common tangents at the roots of `f = h_B - h_A` (0, 2 or 4 of them).
+
+use std::f64::consts::TAU;
+
+use kurbo::BezPath;
+
+use super::ellipse::{append_chain, normal, Ellipse, Seg};
+use crate::stroke::BristleContacts;
+
+/// Normal angles sampled to bracket the roots of `h_B - h_A`. Two roots closer than the spacing
+/// can be missed only where `h_B - h_A` stays within about `a * (TAU / N)^2 / 8` of zero, far
+/// below any tolerance we offer for bristle-sized ellipses.
+const ROOT_SAMPLES: usize = 64;
+
+/// Arc accuracy of the reference path, mm.
+pub const REFERENCE_ACCURACY_MM: f64 = 1e-5;
+
+/// How the hull of two ellipses A (earlier) and B (later) is bounded.
+#[derive(Debug, Clone, PartialEq)]
+pub enum PairHull {
+    /// One contains the other (`b_outer`: B is the outer one): no common tangents.
+    Contained { b_outer: bool },
+    /// Two tangents: `right` where `h_B - h_A` turns positive (B's front arc starts), `left`
+    /// where it turns negative. The motion's advancing side is B's arc from `right` to `left`.
+    Regular { right: f64, left: f64 },
+    /// Four or more tangents (a turning flat ellipse): boundary from the sorted roots.
+    /// Each root is (theta, rising) with rising = `h_B - h_A` turns positive there.
+    General(Vec<(f64, bool)>),
+}
+
+fn gap(a: &Ellipse, b: &Ellipse, theta: f64) -> f64 {
+    let n = normal(theta);
+    b.support(n) - a.support(n)
+}
+
+/// d gap / d theta = (p_B - p_A) . n'(theta), with p the support points.
+fn gap_slope(a: &Ellipse, b: &Ellipse, theta: f64) -> f64 {
+    let n = normal(theta);
+    let dn = normal(theta + std::f64::consts::FRAC_PI_2);
+    (b.support_point(n) - a.support_point(n)).dot(dn)
+}
+
+/// The root of `gap` in [lo, hi] (sign change bracketed), by safeguarded Newton.
+fn refine_root(a: &Ellipse, b: &Ellipse, mut lo: f64, mut hi: f64) -> f64 {
+    let f_lo = gap(a, b, lo);
+    let rising = f_lo < 0.0;
+    let mut x = 0.5 * (lo + hi);
+    for _ in 0..60 {
+        let f = gap(a, b, x);
+        if f == 0.0 {
+            return x;
+        }
+        if (f < 0.0) == rising {
+            lo = x;
+        } else {
+            hi = x;
+        }
+        let slope = gap_slope(a, b, x);
+        let newton = x - f / slope;
+        let next =
+            if slope != 0.0 && newton > lo && newton < hi { newton } else { 0.5 * (lo + hi) };
+        if (next - x).abs() < 1e-14 || hi - lo < 1e-14 {
+            return next;
+        }
+        x = next;
+    }
+    x
+}
+
+/// Classifies the hull of `a` then `b`.
+pub fn pair_hull(a: &Ellipse, b: &Ellipse) -> PairHull {
+    let mut f = [0.0; ROOT_SAMPLES];
+    for (k, fk) in f.iter_mut().enumerate() {
+        *fk = gap(a, b, TAU * k as f64 / ROOT_SAMPLES as f64);
+    }
+    let scale = a.a.max(b.a) + (b.center - a.center).hypot();
+    let max_abs = f.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    if max_abs <= 1e-12 * scale {
+        // The same ellipse twice.
+        return PairHull::Contained { b_outer: true };
+    }
+    // Samples within rounding of zero take the sign of the larger neighbour side; counting
+    // them as positive keeps the bracket logic simple and only affects tangencies.
+    let positive: Vec<bool> = f.iter().map(|&v| v > 0.0).collect();
+    let mut roots = Vec::new();
+    for k in 0..ROOT_SAMPLES {
+        let k1 = (k + 1) % ROOT_SAMPLES;
+        if positive[k] != positive[k1] {
+            let lo = TAU * k as f64 / ROOT_SAMPLES as f64;
+            let hi = lo + TAU / ROOT_SAMPLES as f64;
+            roots.push((refine_root(a, b, lo, hi), positive[k1]));
+        }
+    }
+    match roots.len() {
+        0 => PairHull::Contained { b_outer: positive[0] },
+        2 => {
+            let (r, l) =
+                if roots[0].1 { (roots[0].0, roots[1].0) } else { (roots[1].0, roots[0].0) };
+            PairHull::Regular { right: r, left: l }
+        }
+        _ => PairHull::General(roots),
+    }
+}
+
+/// The hull's boundary as a closed, positively oriented chain.
+pub fn hull_chain(a: &Ellipse, b: &Ellipse, hull: &PairHull) -> Vec<Seg> {
+    let roots: Vec<(f64, bool)> = match hull {
+        PairHull::Contained { b_outer } => {
+            let e = if *b_outer { *b } else { *a };
+            return vec![Seg::arc_by_normals(e, 0.0, TAU)];
+        }
+        PairHull::Regular { right, left } => vec![(*right, true), (*left, false)],
+        PairHull::General(roots) => roots.clone(),
+    };
+    let mut chain = Vec::with_capacity(2 * roots.len());
+    for (i, &(theta, rising)) in roots.iter().enumerate() {
+        let n = normal(theta);
+        let (from, to) = if rising { (a, b) } else { (b, a) };
+        chain.push(Seg::Line(from.support_point(n), to.support_point(n)));
+        let next = roots[(i + 1) % roots.len()].0;
+        let sweep = (next - theta).rem_euclid(TAU);
+        chain.push(Seg::arc_by_normals(*to, theta, sweep));
+    }
+    chain
+}
+
+/// Poses of a run as ellipses (poses with non-finite numbers dropped).
+pub fn run_ellipses(run: &[crate::stroke::ContactPose]) -> Vec<Ellipse> {
+    run.iter().filter_map(Ellipse::from_pose).collect()
+}
+
+/// Closed, positively oriented chains whose nonzero union is the exact sweep of one run: the
+/// hull of every consecutive pair (the single ellipse for a one-pose run).
+pub fn run_hull_chains(ellipses: &[Ellipse]) -> Vec<Vec<Seg>> {
+    match ellipses {
+        [] => Vec::new(),
+        [e] => vec![vec![Seg::arc_by_normals(*e, 0.0, TAU)]],
+        _ => ellipses
+            .windows(2)
+            .map(|w| hull_chain(&w[0], &w[1], &pair_hull(&w[0], &w[1])))
+            .collect(),
+    }
+}
+
+/// The exact reference (and last-resort fallback): positively oriented hulls of consecutive
+/// poses of every run, arcs as cubics within `accuracy_mm`.
+pub fn hull_union_path_with(contacts: &BristleContacts, accuracy_mm: f64) -> BezPath {
+    let mut path = BezPath::new();
+    for run in &contacts.runs {
+        for chain in run_hull_chains(&run_ellipses(run)) {
+            append_chain(&chain, &mut path, accuracy_mm);
+        }
+    }
+    path
+}
+
+/// [`hull_union_path_with`] at [`REFERENCE_ACCURACY_MM`].
+pub fn hull_union_path(contacts: &BristleContacts) -> BezPath {
+    hull_union_path_with(contacts, REFERENCE_ACCURACY_MM)
+}
+
+/// Hull pieces of a bristle: one per consecutive pair, one per single-pose run.
+pub fn hull_piece_count(contacts: &BristleContacts) -> u64 {
+    contacts
+        .runs
+        .iter()
+        .map(|r| match run_ellipses(r).len() {
+            0 => 0,
+            1 => 1,
+            n => n as u64 - 1,
+        })
+        .sum()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use kurbo::{Point, Shape, Vec2};
+
+    fn circle(x: f64, y: f64, r: f64) -> Ellipse {
+        Ellipse { center: Point::new(x, y), u: Vec2::new(1.0, 0.0), a: r, b: r }
+    }
+
+    #[test]
+    fn translated_circles_have_tangents_at_right_angles_to_motion() {
+        let a = circle(0.0, 0.0, 1.0);
+        let b = circle(3.0, 0.0, 1.0);
+        let PairHull::Regular { right, left } = pair_hull(&a, &b) else { panic!("not regular") };
+        // Motion along +x: right side normal is -y (theta = -pi/2), left +y.
+        assert!((normal(right) - Vec2::new(0.0, -1.0)).hypot() < 1e-12);
+        assert!((normal(left) - Vec2::new(0.0, 1.0)).hypot() < 1e-12);
+        let mut path = BezPath::new();
+        append_chain(&hull_chain(&a, &b, &pair_hull(&a, &b)), &mut path, 1e-7);
+        // Stadium area: 2 r * d + pi r^2, positive orientation.
+        let want = 2.0 * 3.0 + std::f64::consts::PI;
+        assert!((path.area() - want).abs() < 1e-6, "{}", path.area());
+    }
+
+    #[test]
+    fn growth_in_place_is_containment() {
+        let a = circle(0.0, 0.0, 1.0);
+        let b = circle(0.1, 0.0, 1.5);
+        assert_eq!(pair_hull(&a, &b), PairHull::Contained { b_outer: true });
+        assert_eq!(pair_hull(&b, &a), PairHull::Contained { b_outer: false });
+        assert_eq!(pair_hull(&a, &a), PairHull::Contained { b_outer: true });
+    }
+
+    #[test]
+    fn crossed_flat_ellipses_have_four_tangents() {
+        let a = Ellipse { center: Point::ZERO, u: Vec2::new(1.0, 0.0), a: 2.0, b: 0.2 };
+        let b = Ellipse { u: Vec2::new(0.0, 1.0), ..a };
+        let hull = pair_hull(&a, &b);
+        let PairHull::General(roots) = &hull else { panic!("{hull:?}") };
+        assert_eq!(roots.len(), 4);
+        let mut path = BezPath::new();
+        append_chain(&hull_chain(&a, &b, &hull), &mut path, 1e-7);
+        // Hull of a plus sign: the square with corners cut... check against support: area between
+        // the diamond (|x|+|y| <= 2, area 8) and the square of side 4 (16).
+        let area = path.area();
+        assert!(area > 8.0 && area < 16.0, "{area}");
+        // Every boundary point lies on the support of the hull.
+        for theta in (0..16).map(|k| k as f64 * TAU / 16.0) {
+            let n = normal(theta);
+            let h = a.support(n).max(b.support(n));
+            let mut hp = f64::MIN;
+            kurbo::flatten(&path, 1e-7, |el| {
+                if let Some(p) = el.end_point() {
+                    hp = hp.max(p.to_vec2().dot(n));
+                }
+            });
+            assert!((hp - h).abs() < 1e-6, "{theta}: {hp} vs {h}");
+        }
+    }
+}

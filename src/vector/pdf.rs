@@ -1,0 +1,3 @@
+pub fn write_pdf(_d: &super::Drawing) -> Vec<u8> {
+    Vec::new()
+}

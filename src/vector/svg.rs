@@ -1,0 +1,3 @@
+pub fn write_svg(_d: &super::Drawing) -> String {
+    String::new()
+}
