@@ -1,0 +1,347 @@
+//! Stamps: the contact ellipses of all bristles at one instant, rasterized with analytic
+//! anti-aliased coverage into a mask that covers only the stamp's bounds.
+//!
+//! Coverage model: exact horizontal coverage on `SUBROWS` sub-scanlines per pixel row (the
+//! scheme resvg / tiny-skia use, so the preview matches the vector output rendered there).
+//! Per sub-scanline the ellipse's span is solved analytically; a pixel inside the spans of
+//! all sub-scanlines of its row gets coverage 1 without further work, and only the pixels at
+//! the span ends accumulate partial overlaps. Ellipses thinner than a pixel are widened to
+//! half axes of at least 0.5 px and their coverage scaled by the area ratio, so a hairline
+//! bristle keeps its area (the usual hairline treatment) instead of falling between samples.
+//! The union of a stamp's ellipses is the per-pixel maximum of their coverages.
+
+use crate::stroke::{ContactPose, StrokeContacts};
+
+/// A contact ellipse in canvas pixels: pixel `(i, j)` is the unit square `[i, i+1] x [j, j+1]`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EllipsePx {
+    pub center: [f64; 2],
+    /// Half axes `a` (along `angle_rad`) and `b`, px.
+    pub radii: [f64; 2],
+    pub angle_rad: f64,
+}
+
+impl EllipsePx {
+    /// The pose in pixels of a canvas whose top-left corner is at `origin_mm`, at `px_per_mm`.
+    /// `None` for poses that are not finite or have no area.
+    pub fn from_pose(pose: &ContactPose, origin_mm: [f64; 2], px_per_mm: f64) -> Option<Self> {
+        let e = EllipsePx {
+            center: [
+                (pose.center_mm[0] - origin_mm[0]) * px_per_mm,
+                (pose.center_mm[1] - origin_mm[1]) * px_per_mm,
+            ],
+            radii: [pose.radii_mm[0] * px_per_mm, pose.radii_mm[1] * px_per_mm],
+            angle_rad: pose.angle_rad,
+        };
+        let finite =
+            e.center.iter().chain(&e.radii).all(|v| v.is_finite()) && e.angle_rad.is_finite();
+        (finite && e.radii[0] > 0.0 && e.radii[1] > 0.0).then_some(e)
+    }
+
+    /// Area, px^2.
+    pub fn area(&self) -> f64 {
+        std::f64::consts::PI * self.radii[0] * self.radii[1]
+    }
+
+    /// Axis-aligned bounds `[x0, y0, x1, y1]` of the pixels it may touch (x1, y1 exclusive).
+    pub fn pixel_bounds(&self) -> [i64; 4] {
+        let g = Geometry::new(self);
+        [
+            (self.center[0] - g.ex).floor() as i64,
+            (self.center[1] - g.ey).floor() as i64,
+            (self.center[0] + g.ex).ceil() as i64,
+            (self.center[1] + g.ey).ceil() as i64,
+        ]
+    }
+}
+
+/// Sub-scanlines per pixel row.
+pub const SUBROWS: usize = 4;
+
+/// Half axes below this (px) are widened (see the module notes).
+const MIN_HALF_AXIS_PX: f64 = 0.5;
+
+/// The widened ellipse and its row-span quadratic `A dx^2 + B dx dy + C dy^2 = 1`.
+struct Geometry {
+    /// `1 / (a b)^2` of the widened ellipse.
+    inv_ab2: f64,
+    /// Coverage scale that restores the area of a widened ellipse.
+    gain: f32,
+    qa: f64,
+    qb: f64,
+    /// Half extents of the (widened) ellipse along x and y, px.
+    ex: f64,
+    ey: f64,
+}
+
+impl Geometry {
+    fn new(e: &EllipsePx) -> Self {
+        let (a0, b0) = (e.radii[0].max(e.radii[1]), e.radii[0].min(e.radii[1]));
+        // When the caller swapped the axes, the major axis is perpendicular to angle_rad.
+        let angle = if e.radii[0] >= e.radii[1] {
+            e.angle_rad
+        } else {
+            e.angle_rad + std::f64::consts::FRAC_PI_2
+        };
+        let a = a0.max(MIN_HALF_AXIS_PX);
+        let b = b0.max(MIN_HALF_AXIS_PX);
+        let gain = ((a0 * b0) / (a * b)).min(1.0) as f32;
+        let (sin, cos) = angle.sin_cos();
+        let (ia2, ib2) = (1.0 / (a * a), 1.0 / (b * b));
+        Geometry {
+            inv_ab2: ia2 * ib2,
+            gain,
+            qa: cos * cos * ia2 + sin * sin * ib2,
+            qb: 2.0 * cos * sin * (ia2 - ib2),
+            ex: (a * a * cos * cos + b * b * sin * sin).sqrt(),
+            ey: (a * a * sin * sin + b * b * cos * cos).sqrt(),
+        }
+    }
+
+    /// The ellipse's x-span `(left, right)` relative to the centre at row offset `dy`, or
+    /// `None` beyond its top and bottom.
+    #[inline]
+    fn span(&self, dy: f64) -> Option<(f64, f64)> {
+        // disc/4 of the row quadratic; 4AC - B^2 = 4 / (a b)^2.
+        let disc = self.qa - dy * dy * self.inv_ab2;
+        if disc < 0.0 {
+            return None;
+        }
+        let root = disc.sqrt();
+        let mid = -0.5 * self.qb * dy;
+        let inv = 1.0 / self.qa;
+        Some(((mid - root) * inv, (mid + root) * inv))
+    }
+}
+
+/// A stamp's coverage, `w x h` pixels from canvas pixel `(x0, y0)`, row-major, 0..1.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct StampMask {
+    pub x0: i64,
+    pub y0: i64,
+    pub w: usize,
+    pub h: usize,
+    pub coverage: Vec<f32>,
+    /// Per row, the half-open range of columns that may be non-zero (empty when `lo >= hi`).
+    pub row_spans: Vec<(u32, u32)>,
+}
+
+impl StampMask {
+    /// Coverage at canvas pixel (x, y), 0 outside the mask.
+    pub fn at(&self, x: i64, y: i64) -> f32 {
+        let (i, j) = (x - self.x0, y - self.y0);
+        if i < 0 || j < 0 || i as usize >= self.w || j as usize >= self.h {
+            return 0.0;
+        }
+        self.coverage[j as usize * self.w + i as usize]
+    }
+
+    /// Sum of coverage, px^2.
+    pub fn area(&self) -> f64 {
+        self.coverage.iter().map(|&c| c as f64).sum()
+    }
+
+    fn reset(&mut self, bounds: [i64; 4]) {
+        self.x0 = bounds[0];
+        self.y0 = bounds[1];
+        self.w = (bounds[2] - bounds[0]).max(0) as usize;
+        self.h = (bounds[3] - bounds[1]).max(0) as usize;
+        self.coverage.clear();
+        self.coverage.resize(self.w * self.h, 0.0);
+        self.row_spans.clear();
+        self.row_spans.resize(self.h, (u32::MAX, 0));
+    }
+}
+
+/// Union of the pixel bounds of `ellipses`, clipped to `clip` = `[x0, y0, x1, y1]`.
+pub fn stamp_bounds(ellipses: &[EllipsePx], clip: [i64; 4]) -> [i64; 4] {
+    let mut b = [i64::MAX, i64::MAX, i64::MIN, i64::MIN];
+    for e in ellipses {
+        let eb = e.pixel_bounds();
+        b = [b[0].min(eb[0]), b[1].min(eb[1]), b[2].max(eb[2]), b[3].max(eb[3])];
+    }
+    let c = [b[0].max(clip[0]), b[1].max(clip[1]), b[2].min(clip[2]), b[3].min(clip[3])];
+    if c[0] >= c[2] || c[1] >= c[3] {
+        [clip[0], clip[1], clip[0], clip[1]]
+    } else {
+        c
+    }
+}
+
+/// Rasterizes the union of `ellipses` into `mask`, covering only their bounds within `clip`
+/// (the canvas, `[x0, y0, x1, y1]` in pixels). The mask's buffers are reused.
+pub fn rasterize_stamp(ellipses: &[EllipsePx], clip: [i64; 4], mask: &mut StampMask) {
+    mask.reset(stamp_bounds(ellipses, clip));
+    if mask.w == 0 || mask.h == 0 {
+        return;
+    }
+    for e in ellipses {
+        rasterize_ellipse(e, mask);
+    }
+    for span in &mut mask.row_spans {
+        if span.0 >= span.1 {
+            *span = (0, 0);
+        }
+    }
+}
+
+fn rasterize_ellipse(e: &EllipsePx, mask: &mut StampMask) {
+    let g = Geometry::new(e);
+    let [cx, cy] = e.center;
+    let row_lo = ((cy - g.ey).floor() as i64).max(mask.y0);
+    let row_hi = ((cy + g.ey).ceil() as i64).min(mask.y0 + mask.h as i64);
+    let (mx0, mx1) = (mask.x0, mask.x0 + mask.w as i64);
+    let weight = g.gain / SUBROWS as f32;
+    let mut spans = [(0.0f64, 0.0f64); SUBROWS];
+    for y in row_lo..row_hi {
+        let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+        let (mut full_lo, mut full_hi) = (f64::NEG_INFINITY, f64::INFINITY);
+        let mut n = 0;
+        for s in 0..SUBROWS {
+            let dy = y as f64 + (s as f64 + 0.5) / SUBROWS as f64 - cy;
+            if let Some((l, r)) = g.span(dy) {
+                let (l, r) = (cx + l, cx + r);
+                spans[n] = (l, r);
+                n += 1;
+                lo = lo.min(l);
+                hi = hi.max(r);
+                full_lo = full_lo.max(l);
+                full_hi = full_hi.min(r);
+            }
+        }
+        if n == 0 {
+            continue;
+        }
+        let x_lo = (lo.floor() as i64).max(mx0);
+        let x_hi = (hi.ceil() as i64).min(mx1);
+        if x_lo >= x_hi {
+            continue;
+        }
+        // Pixels inside the spans of every sub-scanline.
+        let (in_lo, in_hi) = if n == SUBROWS && full_lo.ceil() < full_hi.floor() {
+            ((full_lo.ceil() as i64).clamp(x_lo, x_hi), (full_hi.floor() as i64).clamp(x_lo, x_hi))
+        } else {
+            (x_hi, x_hi)
+        };
+        let row = (y - mask.y0) as usize;
+        let cells = &mut mask.coverage[row * mask.w..(row + 1) * mask.w];
+        let partial = |x: i64| -> f32 {
+            let (x0, x1) = (x as f64, x as f64 + 1.0);
+            let covered: f64 =
+                spans[..n].iter().map(|&(l, r)| (r.min(x1) - l.max(x0)).max(0.0)).sum();
+            covered as f32 * weight
+        };
+        for x in (x_lo..in_lo).chain(in_hi..x_hi) {
+            let cell = &mut cells[(x - mx0) as usize];
+            *cell = cell.max(partial(x));
+        }
+        for cell in &mut cells[(in_lo - mx0) as usize..(in_hi - mx0) as usize] {
+            *cell = cell.max(g.gain);
+        }
+        let span = &mut mask.row_spans[row];
+        span.0 = span.0.min((x_lo - mx0) as u32);
+        span.1 = span.1.max((x_hi - mx0) as u32);
+    }
+}
+
+/// One stamp of a stroke: its index and the contacting bristles' ellipses (with bristle ids),
+/// in bristle order.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Stamp {
+    pub index: u32,
+    pub bristle_ids: Vec<u32>,
+    pub ellipses: Vec<EllipsePx>,
+}
+
+/// Regroups a stroke's per-bristle contact runs into stamps, in stamp order, converting to
+/// canvas pixels. Poses that are not finite or have no area are dropped.
+pub fn stamps_from_contacts(
+    contacts: &StrokeContacts,
+    origin_mm: [f64; 2],
+    px_per_mm: f64,
+) -> Vec<Stamp> {
+    let mut all: Vec<(u32, usize, u32, EllipsePx)> = Vec::new();
+    for (order, bristle) in contacts.bristles.iter().enumerate() {
+        for pose in bristle.runs.iter().flatten() {
+            if let Some(e) = EllipsePx::from_pose(pose, origin_mm, px_per_mm) {
+                all.push((pose.stamp, order, bristle.id, e));
+            }
+        }
+    }
+    // Stable on (stamp, bristle order): deterministic whatever the input order of runs.
+    all.sort_by_key(|&(stamp, order, _, _)| (stamp, order));
+    let mut stamps: Vec<Stamp> = Vec::new();
+    for (stamp, _, id, e) in all {
+        match stamps.last_mut() {
+            Some(s) if s.index == stamp => {
+                s.bristle_ids.push(id);
+                s.ellipses.push(e);
+            }
+            _ => stamps.push(Stamp { index: stamp, bristle_ids: vec![id], ellipses: vec![e] }),
+        }
+    }
+    stamps
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn mask_of(e: EllipsePx) -> StampMask {
+        let mut m = StampMask::default();
+        rasterize_stamp(&[e], [-1000, -1000, 1000, 1000], &mut m);
+        m
+    }
+
+    #[test]
+    fn area_matches_ellipse_for_sizes_and_angles() {
+        for &(a, b) in &[(20.0, 8.0), (6.0, 3.0), (3.0, 0.2), (0.3, 0.1), (40.0, 1.2)] {
+            for k in 0..8 {
+                let angle = k as f64 * 0.41;
+                let e = EllipsePx { center: [10.3, -4.7], radii: [a, b], angle_rad: angle };
+                let m = mask_of(e);
+                // Sub-scanline sampling is least exact for ellipses a few pixels across.
+                let tolerance = if b < 2.0 { 0.03 } else { 0.01 };
+                let rel = (m.area() - e.area()).abs() / e.area();
+                assert!(
+                    rel < tolerance,
+                    "a {a} b {b} angle {angle}: area {} vs {}",
+                    m.area(),
+                    e.area()
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn interior_is_one_and_far_outside_is_zero() {
+        let e = EllipsePx { center: [0.0, 0.0], radii: [10.0, 5.0], angle_rad: 0.3 };
+        let m = mask_of(e);
+        assert_eq!(m.at(0, 0), 1.0);
+        assert_eq!(m.at(-1, -1), 1.0);
+        assert_eq!(m.at(0, 12), 0.0);
+        assert_eq!(m.at(14, 0), 0.0);
+        // A boundary pixel has partial coverage.
+        let edge = m.at(-10, -4);
+        assert!(edge > 0.0 && edge < 1.0, "{edge}");
+    }
+
+    #[test]
+    fn union_is_max_not_sum() {
+        let e = EllipsePx { center: [0.0, 0.0], radii: [3.0, 0.2], angle_rad: 0.0 };
+        let mut m = StampMask::default();
+        rasterize_stamp(&[e], [-100, -100, 100, 100], &mut m);
+        let single = m.area();
+        rasterize_stamp(&[e, e], [-100, -100, 100, 100], &mut m);
+        assert_eq!(m.area(), single);
+    }
+
+    #[test]
+    fn bounds_are_clipped_to_the_canvas() {
+        let e = EllipsePx { center: [2.0, 2.0], radii: [10.0, 10.0], angle_rad: 0.0 };
+        let mut m = StampMask::default();
+        rasterize_stamp(&[e], [0, 0, 50, 50], &mut m);
+        assert_eq!((m.x0, m.y0, m.w, m.h), (0, 0, 12, 12));
+        assert_eq!(m.at(0, 0), 1.0);
+    }
+}
