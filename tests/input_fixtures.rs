@@ -202,4 +202,24 @@ fn inspect_json_and_format_override() {
     assert_eq!(out.status.code(), Some(2));
     let out = bristle(&["inspect", "--input-format", "png", path.to_str().unwrap()]);
     assert_eq!(out.status.code(), Some(2));
+    let stderr = String::from_utf8(out.stderr).unwrap();
+    assert!(stderr.contains("unknown input format `png` (known: json, inkml, mypaint, xopp, svg)"));
+}
+
+#[test]
+fn inspect_reads_standard_input() {
+    use std::io::Write;
+    use std::process::{Command, Stdio};
+    let bytes = std::fs::read(fixture("xopp/synthetic.xopp")).unwrap();
+    let mut child = Command::new(env!("CARGO_BIN_EXE_bristle"))
+        .args(["inspect", "--summary", "-"])
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .spawn()
+        .unwrap();
+    child.stdin.take().unwrap().write_all(&bytes).unwrap();
+    let out = child.wait_with_output().unwrap();
+    assert_eq!(out.status.code(), Some(0));
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert!(text.starts_with("-: xopp, 3 strokes, 7 samples"), "{text}");
 }

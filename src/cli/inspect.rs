@@ -18,15 +18,11 @@ pub struct InspectArgs {
     #[arg(long)]
     pub json: bool,
     /// Read every file as this format instead of sniffing it (json, inkml, mypaint, xopp, svg).
-    #[arg(long, value_name = "FORMAT", value_parser = parse_format)]
+    #[arg(long, value_name = "FORMAT", value_parser = InputFormat::from_name)]
     pub input_format: Option<InputFormat>,
     /// Leave out the per-stroke lines (text) or list (JSON).
     #[arg(long)]
     pub summary: bool,
-}
-
-fn parse_format(s: &str) -> std::result::Result<InputFormat, String> {
-    InputFormat::from_name(s).map_err(|e| e.message)
 }
 
 #[derive(Serialize)]

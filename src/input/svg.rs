@@ -46,47 +46,38 @@ pub(crate) fn read(bytes: &[u8]) -> Result<RawRecording> {
             Some(w) if widest > 0.0 => Some((w / widest).clamp(0.0, 1.0)),
             _ => None,
         };
-        let mut subpath = 0;
-        let mut current: Option<RawStroke> = None;
-        let finish = |s: Option<RawStroke>, out: &mut RawRecording| {
-            if let Some(s) = s {
-                out.strokes.push(s);
-            }
-        };
-        kurbo::flatten(f.path.iter(), FLATTEN_TOLERANCE_MM, |el| {
-            let (p, start) = match el {
-                PathEl::MoveTo(p) => (p, true),
-                PathEl::LineTo(p) => (p, false),
-                PathEl::ClosePath => {
-                    // Close back to the subpath's first point.
-                    let first = current.as_ref().and_then(|s| s.samples.first()).copied();
-                    if let (Some(s), Some(first)) = (current.as_mut(), first) {
-                        s.samples.push(first);
-                    }
-                    return;
-                }
-                _ => return,
-            };
-            if start || current.is_none() {
-                finish(current.take(), &mut out);
-                subpath += 1;
-                let mut s = RawStroke::new(format!("{}, subpath {subpath}", f.place));
-                s.has_pressure = pressure.is_some();
-                current = Some(s);
-            }
-            if let Some(s) = current.as_mut() {
-                let mut sample = default_sample(p.x, p.y);
-                if let Some(pr) = pressure {
-                    sample.pressure = pr;
-                }
-                if s.samples.last().map(|l| (l.x_mm, l.y_mm)) != Some((p.x, p.y)) {
-                    s.samples.push(sample);
-                }
-            }
-        });
-        finish(current.take(), &mut out);
+        out.strokes.extend(flatten(&f, pressure));
     }
     Ok(out)
+}
+
+/// One stroke per subpath of the flattened path; repeated points are merged.
+fn flatten(f: &Found, pressure: Option<f64>) -> Vec<RawStroke> {
+    let mut strokes: Vec<RawStroke> = Vec::new();
+    kurbo::flatten(f.path.iter(), FLATTEN_TOLERANCE_MM, |el| {
+        let p = match el {
+            PathEl::MoveTo(p) => {
+                let mut s = RawStroke::new(format!("{}, subpath {}", f.place, strokes.len() + 1));
+                s.has_pressure = pressure.is_some();
+                strokes.push(s);
+                p
+            }
+            PathEl::LineTo(p) => p,
+            // Back to the subpath's first point.
+            PathEl::ClosePath => match strokes.last().and_then(|s| s.samples.first()) {
+                Some(first) => Point::new(first.x_mm, first.y_mm),
+                None => return,
+            },
+            _ => return,
+        };
+        let Some(stroke) = strokes.last_mut() else { return };
+        if stroke.samples.last().map(|l| (l.x_mm, l.y_mm)) != Some((p.x, p.y)) {
+            let mut sample = default_sample(p.x, p.y);
+            sample.pressure = pressure.unwrap_or(sample.pressure);
+            stroke.samples.push(sample);
+        }
+    });
+    strokes
 }
 
 fn collect(group: &usvg::Group, mm_per_px: f64, out: &mut Vec<Found>) {
