@@ -6,6 +6,7 @@
 //! vector sweeps ([`vector`], SVG/PDF) and raster stamps ([`raster`], PNG/TIFF).
 //! No module here reads or writes files; the `bristle` binary does all I/O.
 
+pub mod bench;
 pub mod brush;
 pub mod error;
 pub mod input;

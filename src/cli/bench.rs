@@ -1,10 +1,246 @@
-//! `bristle bench`.
+//! `bristle bench`: run time against error for every knob, printed as a table and written as
+//! CSV, JSON and an SVG plot (one panel per knob, default marked, Pareto front drawn).
 
+use std::fmt::Write as _;
+
+use bristle::bench::{knob_sweeps, pareto_front, sweep_knob, Knob, Row, Settings};
 use bristle::error::{BristleError, Result};
+use bristle::input::read_recording;
+use serde::Serialize;
+
+use super::brush_args::{BrushArgs, DriverArgs};
+use super::io::{read_input, write_atomic, write_json};
+
+/// Recordings benched when none are given (bundled real captures).
+const DEFAULT_INPUTS: [&str; 3] = [
+    "fixtures/json/perfect_freehand_waves.json",
+    "fixtures/json/perfect_freehand_corners.json",
+    "fixtures/json/perfect_freehand_hey.json",
+];
 
 #[derive(clap::Args)]
-pub struct BenchArgs {}
+pub struct BenchArgs {
+    /// Recordings to bench (default: the bundled perfect-freehand captures).
+    #[arg(value_name = "INPUT")]
+    pub inputs: Vec<String>,
+    /// Fewer settings per knob, one timing per setting, first recording only.
+    #[arg(long)]
+    pub quick: bool,
+    /// Folder for bench.csv, bench.json and bench.svg.
+    #[arg(long, value_name = "DIR", default_value = "bench-out")]
+    pub out: String,
+    /// Timed repeats per setting (the median is reported).
+    #[arg(long, value_name = "N")]
+    pub repeats: Option<usize>,
+    /// Only these knobs (comma separated): physics_step_mm, stamp_spacing, vertices,
+    /// bristles, tolerance_mm.
+    #[arg(long, value_name = "KNOBS", value_delimiter = ',')]
+    pub knobs: Vec<String>,
+    /// Curve-fit tolerance of the default settings, mm.
+    #[arg(long, value_name = "MM", default_value_t = bristle::pipeline::DEFAULT_TOLERANCE_MM)]
+    pub tolerance: f64,
+    #[command(flatten)]
+    pub brush: BrushArgs,
+    #[command(flatten)]
+    pub driver: DriverArgs,
+}
 
-pub fn run(_args: BenchArgs) -> Result<i32> {
-    Err(BristleError::usage("`bristle bench` is not implemented yet"))
+#[derive(Serialize)]
+struct BenchReport<'a> {
+    quick: bool,
+    inputs: &'a [String],
+    threads: usize,
+    rows: &'a [Row],
+}
+
+pub fn run(args: BenchArgs) -> Result<i32> {
+    let defaults = Settings {
+        brush: args.brush.params()?,
+        driver: args.driver.settings()?,
+        tolerance_mm: args.tolerance,
+    };
+    let mut inputs: Vec<String> = if args.inputs.is_empty() {
+        DEFAULT_INPUTS.iter().map(|s| s.to_string()).collect()
+    } else {
+        args.inputs.clone()
+    };
+    if args.quick {
+        inputs.truncate(1);
+    }
+    let repeats = args.repeats.unwrap_or(if args.quick { 1 } else { 3 });
+    let mut sweeps = knob_sweeps(&defaults, args.quick);
+    if !args.knobs.is_empty() {
+        for k in &args.knobs {
+            if !Knob::ALL.iter().any(|knob| knob.name() == k) {
+                return Err(BristleError::usage(format!("unknown knob {k:?} for --knobs")));
+            }
+        }
+        sweeps.retain(|s| args.knobs.iter().any(|k| k == s.knob.name()));
+    }
+
+    let mut rows = Vec::new();
+    for input in &inputs {
+        let recording = read_recording(&read_input(input)?, input, None)?;
+        for sweep in &sweeps {
+            let knob_rows = sweep_knob(input, &recording, &defaults, sweep, repeats)?;
+            for row in &knob_rows {
+                eprintln!("{}", table_line(row));
+            }
+            rows.extend(knob_rows);
+        }
+    }
+
+    std::fs::create_dir_all(&args.out).map_err(|e| {
+        BristleError::usage(format!("cannot create output folder: {e}")).in_file(&args.out)
+    })?;
+    let dir = std::path::Path::new(&args.out);
+    let path = |name: &str| dir.join(name).to_string_lossy().into_owned();
+    write_atomic(&path("bench.csv"), csv(&rows).as_bytes())?;
+    let report =
+        BenchReport { quick: args.quick, inputs: &inputs, threads: rayon::current_num_threads(), rows: &rows };
+    write_json(&path("bench.json"), &report)?;
+    write_atomic(&path("bench.svg"), plot_svg(&rows).as_bytes())?;
+    print!("{}", table(&rows));
+    println!("wrote {}, {} and {}", path("bench.csv"), path("bench.json"), path("bench.svg"));
+    Ok(0)
+}
+
+fn table_line(r: &Row) -> String {
+    format!(
+        "{:<28} {:<16} {:>8} {:>9.4} {:>9.4} {:>10.5} {:>10.5} {:>10} {:>10}",
+        short_name(&r.input),
+        r.knob.name(),
+        format!("{}{}", r.setting, if r.is_default { "*" } else { "" }),
+        r.wall_s,
+        r.cpu_s,
+        r.hausdorff_mm,
+        r.area_error_mm,
+        r.tip_rms_mm.map(|v| format!("{v:.5}")).unwrap_or_else(|| "-".into()),
+        r.output_bytes
+    )
+}
+
+fn short_name(path: &str) -> String {
+    std::path::Path::new(path)
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_else(|| path.to_string())
+}
+
+/// The table printed to standard output (also pasted into BENCHMARKS.md).
+fn table(rows: &[Row]) -> String {
+    let mut out = format!(
+        "{:<28} {:<16} {:>8} {:>9} {:>9} {:>10} {:>10} {:>10} {:>10}\n",
+        "input", "knob", "setting", "wall_s", "cpu_s", "hausdorff", "area_err", "tip_rms", "bytes"
+    );
+    for r in rows {
+        out.push_str(&table_line(r));
+        out.push('\n');
+    }
+    out.push_str("(* = default; errors in mm against the knob's finest setting)\n");
+    out
+}
+
+fn csv(rows: &[Row]) -> String {
+    let mut out = String::from(
+        "input,knob,setting,is_default,wall_s,cpu_s,hausdorff_mm,area_error_mm,tip_rms_mm,\
+         output_bytes,curve_segments\n",
+    );
+    for r in rows {
+        let _ = writeln!(
+            out,
+            "{},{},{},{},{:.6},{:.6},{:.6},{:.6},{},{},{}",
+            r.input,
+            r.knob.name(),
+            r.setting,
+            r.is_default,
+            r.wall_s,
+            r.cpu_s,
+            r.hausdorff_mm,
+            r.area_error_mm,
+            r.tip_rms_mm.map(|v| format!("{v:.6}")).unwrap_or_default(),
+            r.output_bytes,
+            r.curve_segments
+        );
+    }
+    out
+}
+
+/// One panel per knob: wall time (log) against Hausdorff error (log), every recording's
+/// points, the default ringed, the Pareto front as a line.
+fn plot_svg(rows: &[Row]) -> String {
+    let knobs: Vec<Knob> = Knob::ALL.into_iter().filter(|k| rows.iter().any(|r| r.knob == *k)).collect();
+    let (pw, ph, pad) = (360.0, 260.0, 50.0);
+    let width = pw * knobs.len().max(1) as f64;
+    let mut s = format!(
+        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{width}\" height=\"{ph}\" \
+         viewBox=\"0 0 {width} {ph}\" font-family=\"sans-serif\" font-size=\"11\">\n\
+         <rect width=\"{width}\" height=\"{ph}\" fill=\"white\"/>\n"
+    );
+    for (i, knob) in knobs.iter().enumerate() {
+        let panel: Vec<&Row> = rows.iter().filter(|r| r.knob == *knob).collect();
+        let x0 = i as f64 * pw;
+        let floor = 1e-6;
+        let ex: Vec<f64> = panel.iter().map(|r| r.hausdorff_mm.max(floor).log10()).collect();
+        let ty: Vec<f64> = panel.iter().map(|r| r.wall_s.max(1e-6).log10()).collect();
+        let range = |v: &[f64]| {
+            let lo = v.iter().cloned().fold(f64::INFINITY, f64::min);
+            let hi = v.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
+            if (hi - lo).abs() < 1e-9 {
+                (lo - 0.5, hi + 0.5)
+            } else {
+                (lo - 0.05 * (hi - lo), hi + 0.05 * (hi - lo))
+            }
+        };
+        let ((elo, ehi), (tlo, thi)) = (range(&ex), range(&ty));
+        let px = |e: f64| x0 + pad + (e - elo) / (ehi - elo) * (pw - 1.5 * pad);
+        let py = |t: f64| ph - pad + -(t - tlo) / (thi - tlo) * (ph - 1.6 * pad);
+        let _ = writeln!(
+            s,
+            "<text x=\"{:.1}\" y=\"18\" font-weight=\"bold\">{}</text>\n\
+             <text x=\"{:.1}\" y=\"{:.1}\">Hausdorff error, mm (log: 1e{:.1} .. 1e{:.1})</text>\n\
+             <text x=\"{:.1}\" y=\"{:.1}\" transform=\"rotate(-90 {:.1} {:.1})\">wall time, s (log: 1e{:.1} .. 1e{:.1})</text>\n\
+             <rect x=\"{:.1}\" y=\"{:.1}\" width=\"{:.1}\" height=\"{:.1}\" fill=\"none\" stroke=\"#999\"/>",
+            x0 + pad,
+            knob.name(),
+            x0 + pad,
+            ph - 15.0,
+            elo,
+            ehi,
+            x0 + 15.0,
+            ph - pad,
+            x0 + 15.0,
+            ph - pad,
+            tlo,
+            thi,
+            x0 + pad,
+            0.6 * pad,
+            pw - 1.5 * pad,
+            ph - 1.6 * pad,
+        );
+        let front = pareto_front(&panel);
+        let mut front_pts: Vec<(f64, f64)> = front.iter().map(|&j| (px(ex[j]), py(ty[j]))).collect();
+        front_pts.sort_by(|a, b| a.0.total_cmp(&b.0));
+        if front_pts.len() > 1 {
+            let pts: Vec<String> = front_pts.iter().map(|(x, y)| format!("{x:.1},{y:.1}")).collect();
+            let _ = writeln!(
+                s,
+                "<polyline points=\"{}\" fill=\"none\" stroke=\"#d62728\" stroke-width=\"1.5\"/>",
+                pts.join(" ")
+            );
+        }
+        for (j, r) in panel.iter().enumerate() {
+            let (x, y) = (px(ex[j]), py(ty[j]));
+            let _ = writeln!(s, "<circle cx=\"{x:.1}\" cy=\"{y:.1}\" r=\"3\" fill=\"#1f77b4\"/>");
+            if r.is_default {
+                let _ = writeln!(
+                    s,
+                    "<circle cx=\"{x:.1}\" cy=\"{y:.1}\" r=\"7\" fill=\"none\" stroke=\"#2ca02c\" stroke-width=\"2\"/>"
+                );
+            }
+            let _ = writeln!(s, "<text x=\"{:.1}\" y=\"{:.1}\" fill=\"#555\">{}</text>", x + 5.0, y - 5.0, r.setting);
+        }
+    }
+    s.push_str("</svg>\n");
+    s
 }

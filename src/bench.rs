@@ -1,0 +1,383 @@
+//! Run time against error for every speed/accuracy knob (SPEC.md 12): each knob is swept over
+//! a range of settings on the given recordings, every run is timed (wall and CPU) and compared
+//! with a reference run at the knob's finest setting. The CLI (`bristle bench`) prints and
+//! writes the rows; this module only computes them.
+//!
+//! Errors: the per-stroke union of all bristle sweeps against the reference run's union
+//! (Hausdorff distance and symmetric-difference area over perimeter, mm), and the RMS distance
+//! of every bristle tip at fixed arc lengths (mm). For the fit tolerance the reference is the
+//! exact union of the pose hulls of the same run.
+
+use std::time::Instant;
+
+use kurbo::BezPath;
+use serde::Serialize;
+
+use crate::brush::{Brush, BrushParams};
+use crate::error::Result;
+use crate::input::Recording;
+use crate::pipeline;
+use crate::stats::Stats;
+use crate::stroke::{DriverSettings, StrokeSimulation};
+use crate::vector::check::{compare, Resolution};
+use crate::vector::{hull_union_path, write_svg, StrokeSweeps};
+
+/// Arc length between tip probes in every bench run, mm.
+const TIP_PROBE_SPACING_MM: f64 = 0.5;
+/// Scanline and boundary-sample spacing of the error measurement, mm.
+const MEASURE_RESOLUTION: Resolution =
+    Resolution { flatten_mm: 0.0005, row_mm: 0.0025, sample_mm: 0.0025 };
+
+/// A speed/accuracy knob.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Knob {
+    /// Arc length between physics steps, mm.
+    PhysicsStep,
+    /// Stamp spacing, fraction of the bristle diameter.
+    StampSpacing,
+    /// Vertices per bristle.
+    Vertices,
+    /// Bristle count (coverage-preserving diameter).
+    Bristles,
+    /// Curve-fit tolerance, mm.
+    Tolerance,
+}
+
+impl Knob {
+    pub const ALL: [Knob; 5] =
+        [Knob::PhysicsStep, Knob::StampSpacing, Knob::Vertices, Knob::Bristles, Knob::Tolerance];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Knob::PhysicsStep => "physics_step_mm",
+            Knob::StampSpacing => "stamp_spacing",
+            Knob::Vertices => "vertices",
+            Knob::Bristles => "bristles",
+            Knob::Tolerance => "tolerance_mm",
+        }
+    }
+}
+
+/// The settings a knob is swept over, coarse to fine, and its reference (finest) setting.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct KnobSweep {
+    pub knob: Knob,
+    pub settings: Vec<f64>,
+    pub default: f64,
+    pub reference: f64,
+}
+
+/// The sweeps of a bench: `quick` keeps three or four settings per knob.
+pub fn knob_sweeps(defaults: &Settings, quick: bool) -> Vec<KnobSweep> {
+    let d = defaults;
+    let bristles = d.brush.bristles as f64;
+    let sweep = |knob, full: &[f64], short: &[f64], default: f64, reference: f64| KnobSweep {
+        knob,
+        settings: if quick { short.to_vec() } else { full.to_vec() },
+        default,
+        reference,
+    };
+    vec![
+        sweep(
+            Knob::PhysicsStep,
+            &[2.0, 1.0, 0.5, 0.25, 0.125],
+            &[1.0, 0.5, 0.25],
+            d.driver.physics_step_mm,
+            0.0625,
+        ),
+        sweep(
+            Knob::StampSpacing,
+            &[2.0, 1.0, 0.5, 0.25],
+            &[2.0, 1.0, 0.5],
+            d.driver.stamp_spacing,
+            0.125,
+        ),
+        sweep(
+            Knob::Vertices,
+            &[3.0, 4.0, 6.0, 8.0],
+            &[3.0, 4.0, 6.0],
+            d.driver.vertices_per_bristle as f64,
+            12.0,
+        ),
+        sweep(
+            Knob::Bristles,
+            &[(bristles / 8.0).round(), (bristles / 4.0).round(), (bristles / 2.0).round(), bristles],
+            &[(bristles / 4.0).round(), (bristles / 2.0).round(), bristles],
+            bristles,
+            bristles * 2.0,
+        ),
+        sweep(
+            Knob::Tolerance,
+            &[0.1, 0.05, 0.02, 0.01, 0.005],
+            &[0.1, 0.03, 0.01],
+            d.tolerance_mm,
+            0.0,
+        ),
+    ]
+}
+
+/// The settings one bench run renders with.
+#[derive(Debug, Clone)]
+pub struct Settings {
+    pub brush: BrushParams,
+    pub driver: DriverSettings,
+    pub tolerance_mm: f64,
+}
+
+impl Settings {
+    fn with(&self, knob: Knob, value: f64) -> Settings {
+        let mut s = self.clone();
+        match knob {
+            Knob::PhysicsStep => s.driver.physics_step_mm = value,
+            Knob::StampSpacing => s.driver.stamp_spacing = value,
+            Knob::Vertices => s.driver.vertices_per_bristle = value.round().max(3.0) as usize,
+            Knob::Bristles => s.brush.bristles = value.round().clamp(1.0, 4096.0) as u32,
+            Knob::Tolerance => s.tolerance_mm = value,
+        }
+        s
+    }
+}
+
+/// One row of the table: a knob at one setting on one recording.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Row {
+    pub input: String,
+    pub knob: Knob,
+    pub setting: f64,
+    pub is_default: bool,
+    /// Median wall time of the run over the repeats, s.
+    pub wall_s: f64,
+    /// CPU time of that run (all threads), s.
+    pub cpu_s: f64,
+    /// Largest per-stroke Hausdorff distance to the reference, mm.
+    pub hausdorff_mm: f64,
+    /// Symmetric-difference area over the reference perimeter, all strokes, mm.
+    pub area_error_mm: f64,
+    /// RMS distance of the bristle tips to the reference's at fixed arc lengths, mm (absent
+    /// where the bristles are not the same ones, i.e. for the bristle count).
+    pub tip_rms_mm: Option<f64>,
+    pub output_bytes: u64,
+    pub curve_segments: u64,
+}
+
+/// What one run produced.
+struct RunOutput {
+    sims: Vec<StrokeSimulation>,
+    sweeps: Vec<StrokeSweeps>,
+    output_bytes: u64,
+    stats: Stats,
+}
+
+/// Renders `recording` to SVG bytes in memory with `settings`: the work a user's render does,
+/// minus the file write.
+fn run_once(recording: &Recording, settings: &Settings) -> Result<RunOutput> {
+    let brush = Brush::build(&settings.brush)?;
+    let mut driver = settings.driver.clone();
+    driver.tip_probe_spacing_mm = TIP_PROBE_SPACING_MM;
+    let mut stats = Stats::default();
+    let sims = pipeline::simulate_recording(recording, &brush, &driver, &mut stats);
+    let contacts: Vec<_> = sims.iter().map(|s| &s.contacts).collect();
+    let paint = pipeline::vector_paint(&brush);
+    let sweeps = pipeline::sweep_strokes(&contacts, settings.tolerance_mm, paint, &mut stats);
+    let view_box = pipeline::view_box_mm(&contacts, recording, pipeline::DEFAULT_MARGIN_MM);
+    let meta = pipeline::metadata_json(&brush, &driver, settings.tolerance_mm);
+    let drawing = pipeline::drawing(sweeps, view_box, meta, settings.tolerance_mm);
+    let output_bytes = write_svg(&drawing).len() as u64;
+    Ok(RunOutput { sims, sweeps: drawing.strokes, output_bytes, stats })
+}
+
+/// All sweeps of a stroke as one path: all subpaths are positively oriented, so its nonzero
+/// fill is the stroke's painted area.
+fn stroke_union(sweeps: &StrokeSweeps) -> BezPath {
+    let mut path = BezPath::new();
+    for s in &sweeps.sweeps {
+        path.extend(s.path.iter());
+    }
+    path
+}
+
+/// Errors of a run against a reference: (max Hausdorff, area error, tip RMS).
+fn errors(run: &RunOutput, reference: &RunOutput, same_bristles: bool) -> (f64, f64, Option<f64>) {
+    let mut hausdorff: f64 = 0.0;
+    let (mut xor, mut perimeter) = (0.0, 0.0);
+    for (a, b) in run.sweeps.iter().zip(&reference.sweeps) {
+        let (pa, pb) = (stroke_union(a), stroke_union(b));
+        if pa.elements().is_empty() && pb.elements().is_empty() {
+            continue;
+        }
+        let c = compare(&pa, &pb, MEASURE_RESOLUTION);
+        hausdorff = hausdorff.max(c.hausdorff_mm);
+        xor += c.symmetric_difference_mm2;
+        perimeter += c.reference_perimeter_mm;
+    }
+    let area_error = if perimeter > 0.0 { xor / perimeter } else { 0.0 };
+    let tip_rms = same_bristles.then(|| tip_rms_mm(&run.sims, &reference.sims));
+    (hausdorff, area_error, tip_rms)
+}
+
+/// Errors of a run's fitted sweeps against the exact hull union of its own poses.
+fn fit_errors(run: &RunOutput) -> (f64, f64) {
+    let mut hausdorff: f64 = 0.0;
+    let (mut xor, mut perimeter) = (0.0, 0.0);
+    for (sim, sweeps) in run.sims.iter().zip(&run.sweeps) {
+        let mut exact = BezPath::new();
+        for b in sim.contacts.bristles.iter().filter(|b| !b.runs.is_empty()) {
+            exact.extend(hull_union_path(b).iter());
+        }
+        let fitted = stroke_union(sweeps);
+        if exact.elements().is_empty() && fitted.elements().is_empty() {
+            continue;
+        }
+        let c = compare(&fitted, &exact, MEASURE_RESOLUTION);
+        hausdorff = hausdorff.max(c.hausdorff_mm);
+        xor += c.symmetric_difference_mm2;
+        perimeter += c.reference_perimeter_mm;
+    }
+    (hausdorff, if perimeter > 0.0 { xor / perimeter } else { 0.0 })
+}
+
+/// RMS distance between matching tip probes (same stroke, same arc length, same bristle), mm.
+fn tip_rms_mm(run: &[StrokeSimulation], reference: &[StrokeSimulation]) -> f64 {
+    let (mut sum, mut n) = (0.0, 0usize);
+    for (a, b) in run.iter().zip(reference) {
+        for (pa, pb) in a.tip_probes.iter().zip(&b.tip_probes) {
+            for (ta, tb) in pa.tips_mm.iter().zip(&pb.tips_mm) {
+                sum += (0..3).map(|k| (ta[k] - tb[k]).powi(2)).sum::<f64>();
+                n += 1;
+            }
+        }
+    }
+    if n == 0 {
+        0.0
+    } else {
+        (sum / n as f64).sqrt()
+    }
+}
+
+/// CPU time of this process so far (all threads), s.
+pub fn process_cpu_s() -> f64 {
+    // SAFETY: getrusage only writes the struct we pass it.
+    let mut usage: libc::rusage = unsafe { std::mem::zeroed() };
+    if unsafe { libc::getrusage(libc::RUSAGE_SELF, &mut usage) } != 0 {
+        return 0.0;
+    }
+    let tv = |t: libc::timeval| t.tv_sec as f64 + t.tv_usec as f64 * 1e-6;
+    tv(usage.ru_utime) + tv(usage.ru_stime)
+}
+
+/// Runs `settings` `repeats` times; returns the run of median wall time with its CPU time.
+fn timed_run(recording: &Recording, settings: &Settings, repeats: usize) -> Result<(RunOutput, f64, f64)> {
+    let mut runs = Vec::new();
+    for _ in 0..repeats.max(1) {
+        let cpu0 = process_cpu_s();
+        let start = Instant::now();
+        let out = run_once(recording, settings)?;
+        let wall = start.elapsed().as_secs_f64();
+        runs.push((out, wall, process_cpu_s() - cpu0));
+    }
+    runs.sort_by(|a, b| a.1.total_cmp(&b.1));
+    let mid = runs.len() / 2;
+    Ok(runs.swap_remove(mid))
+}
+
+/// Sweeps one knob on one recording: the rows, coarse to fine.
+pub fn sweep_knob(
+    input: &str,
+    recording: &Recording,
+    defaults: &Settings,
+    sweep: &KnobSweep,
+    repeats: usize,
+) -> Result<Vec<Row>> {
+    let reference = if sweep.knob == Knob::Tolerance {
+        None
+    } else {
+        Some(run_once(recording, &defaults.with(sweep.knob, sweep.reference))?)
+    };
+    let mut rows = Vec::new();
+    for &value in &sweep.settings {
+        let settings = defaults.with(sweep.knob, value);
+        let (out, wall_s, cpu_s) = timed_run(recording, &settings, repeats)?;
+        let (hausdorff_mm, area_error_mm, tip_rms_mm) = match &reference {
+            Some(r) => errors(&out, r, sweep.knob != Knob::Bristles),
+            None => {
+                let (h, a) = fit_errors(&out);
+                (h, a, Some(0.0))
+            }
+        };
+        rows.push(Row {
+            input: input.to_string(),
+            knob: sweep.knob,
+            setting: value,
+            is_default: (value - sweep.default).abs() <= 1e-9 * sweep.default.abs().max(1.0),
+            wall_s,
+            cpu_s,
+            hausdorff_mm,
+            area_error_mm,
+            tip_rms_mm,
+            output_bytes: out.output_bytes,
+            curve_segments: out.stats.curve_segments,
+        });
+    }
+    Ok(rows)
+}
+
+/// Indices of the rows on the Pareto front of (wall time, Hausdorff error): no other row is
+/// both faster and more accurate.
+pub fn pareto_front(rows: &[&Row]) -> Vec<usize> {
+    let mut order: Vec<usize> = (0..rows.len()).collect();
+    order.sort_by(|&a, &b| {
+        rows[a].wall_s.total_cmp(&rows[b].wall_s).then(rows[a].hausdorff_mm.total_cmp(&rows[b].hausdorff_mm))
+    });
+    let mut front = Vec::new();
+    let mut best = f64::INFINITY;
+    for i in order {
+        if rows[i].hausdorff_mm < best {
+            best = rows[i].hausdorff_mm;
+            front.push(i);
+        }
+    }
+    front
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn row(wall_s: f64, hausdorff_mm: f64) -> Row {
+        Row {
+            input: String::new(),
+            knob: Knob::PhysicsStep,
+            setting: 0.0,
+            is_default: false,
+            wall_s,
+            cpu_s: wall_s,
+            hausdorff_mm,
+            area_error_mm: 0.0,
+            tip_rms_mm: None,
+            output_bytes: 0,
+            curve_segments: 0,
+        }
+    }
+
+    #[test]
+    fn pareto_front_drops_dominated_rows() {
+        let rows = [row(1.0, 0.5), row(2.0, 0.6), row(3.0, 0.1), row(0.5, 0.9)];
+        let refs: Vec<&Row> = rows.iter().collect();
+        let mut front = pareto_front(&refs);
+        front.sort();
+        // (2.0, 0.6) is slower and less accurate than (1.0, 0.5).
+        assert_eq!(front, vec![0, 2, 3]);
+    }
+
+    #[test]
+    fn cpu_clock_advances_with_work() {
+        let t0 = process_cpu_s();
+        let mut x = 0.0f64;
+        for i in 0..20_000_000u64 {
+            x += (i as f64).sqrt();
+        }
+        assert!(x > 0.0);
+        assert!(process_cpu_s() > t0);
+    }
+}
