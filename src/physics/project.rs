@@ -190,6 +190,53 @@ impl Projector {
         }
     }
 
+    /// Removes from accelerations `a` what the edge constraints carry: afterwards the second
+    /// derivative of every |e_j|^2 vanishes given velocities `v` (so the centripetal part of the
+    /// tension is included). False if degenerate.
+    pub fn project_accelerations(
+        &mut self,
+        chain: &Chain,
+        x: &[DVec3],
+        a: &mut [DVec3],
+        v: &[DVec3],
+    ) -> bool {
+        for (c, r) in self.rhs.iter_mut().enumerate() {
+            let j = c + 1;
+            let dv = v[j + 1] - v[j];
+            *r = 2.0 * (x[j + 1] - x[j]).dot(a[j + 1] - a[j]) + 2.0 * dv.length_squared();
+        }
+        self.assemble_free(chain, x);
+        if !self.solve() {
+            return false;
+        }
+        self.apply_free(chain, x, a);
+        true
+    }
+
+    /// `assemble` without contact filtering.
+    fn assemble_free(&mut self, chain: &Chain, x: &[DVec3]) {
+        let m = self.diag.len();
+        for c in 0..m {
+            let j = c + 1;
+            let e = x[j + 1] - x[j];
+            let l2 = e.length_squared();
+            self.diag[c] = 4.0 * l2 * (chain.inv_mass[j] + chain.inv_mass[j + 1]);
+            if c + 1 < m {
+                self.off[c] = -4.0 * chain.inv_mass[j + 1] * e.dot(x[j + 2] - x[j + 1]);
+            }
+        }
+    }
+
+    /// `apply` without contact filtering.
+    fn apply_free(&self, chain: &Chain, x: &[DVec3], y: &mut [DVec3]) {
+        for (c, &lambda) in self.rhs.iter().enumerate() {
+            let j = c + 1;
+            let g = (x[j + 1] - x[j]) * (2.0 * lambda);
+            y[j] += g * chain.inv_mass[j];
+            y[j + 1] -= g * chain.inv_mass[j + 1];
+        }
+    }
+
     /// Projects `v` onto the tangent space of the edge constraints at `x` (with the velocities
     /// of kinematic vertices as given), so no edge is stretching. False if degenerate.
     pub fn project_velocities(

@@ -43,11 +43,19 @@ pub struct Rod {
     kb_rest: Vec<DVec3>,
     root_target: [DVec3; 2],
     asleep: bool,
+    /// Steps whose Newton projection did not converge and used follow-the-leader.
+    projection_fallbacks: u64,
     last_env: Option<Environment>,
-    /// (h/2, damping) for which `system` holds the factorisation at the current positions.
-    factored_for: Option<(f64, f64)>,
+    /// (h/2, h, damping) for which `system` holds the factorisation at the current positions.
+    factored_for: Option<(f64, f64, f64)>,
     // Scratch, sized once: no allocation per step.
     terms: Vec<BendTerm>,
+    /// Unit direction of each edge at the positions last evaluated.
+    edge_dir: Vec<DVec3>,
+    /// Axial stiffness EA / l of each edge, N/m.
+    axial_stiffness: Vec<f64>,
+    /// The axial stiffness used in the current factorisation (capped for conditioning).
+    axial_k: Vec<f64>,
     elastic_force: Vec<DVec3>,
     system: BandedSpd,
     rhs: Vec<f64>,
@@ -55,6 +63,8 @@ pub struct Rod {
     x_start: Vec<DVec3>,
     x_drift: Vec<DVec3>,
     scratch: Vec<DVec3>,
+    accel: Vec<DVec3>,
+    accel_scratch: Vec<DVec3>,
     contact: Vec<bool>,
 }
 
@@ -155,6 +165,8 @@ impl Rod {
         let stiffness = voronoi.iter().map(|d| ei / d).collect();
         let terms = n - 2;
         let free = n - 2;
+        let ea = material.youngs_modulus_pa * material.area_m2();
+        let axial_stiffness = rest_len.iter().map(|l| ea / l).collect();
         Ok(Rod {
             material,
             root_target: [x[0], x[1]],
@@ -166,9 +178,13 @@ impl Rod {
             voronoi,
             kb_rest: vec![DVec3::ZERO; terms],
             asleep: false,
+            projection_fallbacks: 0,
             last_env: None,
             factored_for: None,
             terms: vec![BendTerm::default(); terms],
+            edge_dir: vec![DVec3::ZERO; n - 1],
+            axial_stiffness,
+            axial_k: vec![0.0; n - 1],
             elastic_force: vec![DVec3::ZERO; n],
             system: BandedSpd::new(3 * free),
             rhs: vec![0.0; 3 * free],
@@ -176,6 +192,8 @@ impl Rod {
             x_start: x.clone(),
             x_drift: x.clone(),
             scratch: vec![DVec3::ZERO; n],
+            accel: vec![DVec3::ZERO; n],
+            accel_scratch: vec![DVec3::ZERO; n],
             contact: vec![false; n],
             x,
         })
@@ -228,6 +246,11 @@ impl Rod {
     /// Out of contact, with kinetic energy and residual force below the sleep thresholds.
     pub fn asleep(&self) -> bool {
         self.asleep
+    }
+
+    /// Steps so far whose Newton projection fell back to follow-the-leader.
+    pub fn projection_fallbacks(&self) -> u64 {
+        self.projection_fallbacks
     }
 
     pub fn wake(&mut self) {
@@ -294,10 +317,23 @@ impl Rod {
             }
             self.terms[t] = term;
         }
+        // Axial springs of the true stiffness EA/l: they keep the implicit velocity nearly
+        // inextensible (so the explicit position update stays close to the constraints); the
+        // projection then makes the lengths exact, so their force is tiny.
+        for j in 1..self.edge_dir.len() {
+            let e = self.x[j + 1] - self.x[j];
+            let len = e.length();
+            let dir = if len > 0.0 { e / len } else { DVec3::ZERO };
+            self.edge_dir[j] = dir;
+            let f = dir * (self.axial_stiffness[j] * (len - self.rest_len[j]));
+            self.elastic_force[j] += f;
+            self.elastic_force[j + 1] -= f;
+        }
     }
 
-    /// Assembles and factors M (1 + hh c) + hh^2 sum k J^T J over the free vertices.
-    fn factor_system(&mut self, hh: f64, damping: f64) {
+    /// Assembles and factors M (1 + hh c) + hh h H over the free vertices (H: Gauss-Newton
+    /// bending Hessian sum k J^T J plus the axial springs).
+    fn factor_system(&mut self, hh: f64, h: f64, damping: f64) {
         let n = self.x.len();
         self.system.clear();
         let mass_scale = 1.0 + hh * damping;
@@ -308,7 +344,7 @@ impl Rod {
             }
         }
         for (t, term) in self.terms.iter().enumerate() {
-            let k = self.stiffness[t] * hh * hh;
+            let k = self.stiffness[t] * hh * h;
             for p in 0..3 {
                 let va = t + p;
                 if va < 2 {
@@ -332,18 +368,41 @@ impl Rod {
                 }
             }
         }
+        for j in 1..self.edge_dir.len() {
+            // Capped so that hh h k / m stays below 1e8: enough to suppress stretching, and
+            // keeps the factorisation well away from round-off trouble.
+            let k = self.axial_stiffness[j].min(1e8 * self.mass[j + 1] / (hh * h));
+            self.axial_k[j] = k;
+            let d = self.edge_dir[j];
+            let block = DMat3::from_cols(d * d.x, d * d.y, d * d.z) * (k * hh * h);
+            for (va, vb, sign) in [(j, j, 1.0), (j + 1, j + 1, 1.0), (j + 1, j, -1.0)] {
+                if vb < 2 {
+                    continue;
+                }
+                let (ra, rb) = (3 * (va - 2), 3 * (vb - 2));
+                for r in 0..3 {
+                    let cols = if va == vb { r + 1 } else { 3 };
+                    for c in 0..cols {
+                        self.system.add(ra + r, rb + c, sign * block.col(c)[r]);
+                    }
+                }
+            }
+        }
         let mass = &self.mass;
         self.system.factor(|row| mass[row / 3 + 2] * mass_scale);
-        self.factored_for = Some((hh, damping));
+        self.factored_for = Some((hh, h, damping));
     }
 
-    /// Linearised backward Euler over `hh` from the current positions: solves
-    /// (M(1 + hh c) + hh^2 H) dv = hh (f - hh H v - c M (v - v_clamp)) and adds dv.
-    fn implicit_half_step(&mut self, env: &Environment, hh: f64) {
+    /// Half kick of length `hh` with the force taken at the end of the step, x + h v_new (the
+    /// paper's f^{n+1}), linearised: solves
+    /// (M(1 + hh c) + hh h H) dv = hh (f - h H v - c M (v - v_clamp)) and adds dv.
+    /// Looking ahead a full step makes stiff modes decay instead of flipping sign every step
+    /// (the h/2 look-ahead would be the implicit midpoint rule, which does not damp them).
+    fn implicit_half_step(&mut self, env: &Environment, hh: f64, h: f64) {
         let c = env.damping_per_s;
-        if self.factored_for != Some((hh, c)) {
+        if self.factored_for != Some((hh, h, c)) {
             self.evaluate_bending();
-            self.factor_system(hh, c);
+            self.factor_system(hh, h, c);
         }
         let n = self.x.len();
         // scratch = H v over all vertices (roots move with their prescribed velocity).
@@ -358,15 +417,36 @@ impl Rod {
                 self.scratch[t + p] += term.jac[p].transpose() * kw;
             }
         }
-        let v_clamp = self.v[1];
+        for j in 1..self.edge_dir.len() {
+            let d = self.edge_dir[j];
+            let w = d * (self.axial_k[j] * d.dot(self.v[j + 1] - self.v[j]));
+            self.scratch[j + 1] += w;
+            self.scratch[j] -= w;
+        }
+        // Accelerations the constraints let through (the rest the edges carry as tension):
+        // without this the explicit update would be thrown far off the constraints by loads
+        // along the rod, and a rod at equilibrium would keep a velocity of order h f / m.
+        self.accel[0] = DVec3::ZERO;
+        self.accel[1] = DVec3::ZERO;
         for a in 2..n {
-            let m = self.mass[a];
-            let mut f =
-                self.elastic_force[a] + env.gravity_m_s2 * m - (self.v[a] - v_clamp) * (c * m);
+            let mut f = self.elastic_force[a] + env.gravity_m_s2 * self.mass[a];
             if a == n - 1 {
                 f += env.tip_force_n;
             }
-            let r = (f - self.scratch[a] * hh) * hh;
+            self.accel[a] = f * self.inv_mass[a];
+        }
+        let chain = Chain { rest_len: &self.rest_len, inv_mass: &self.inv_mass };
+        self.accel_scratch.copy_from_slice(&self.accel);
+        if self.projector.project_accelerations(&chain, &self.x, &mut self.accel_scratch, &self.v)
+            && self.accel_scratch.iter().all(|a| a.is_finite())
+        {
+            self.accel.copy_from_slice(&self.accel_scratch);
+        }
+        let v_clamp = self.v[1];
+        for a in 2..n {
+            let m = self.mass[a];
+            let f = self.accel[a] * m - (self.v[a] - v_clamp) * (c * m);
+            let r = (f - self.scratch[a] * h) * hh;
             let i = 3 * (a - 2);
             self.rhs[i] = r.x;
             self.rhs[i + 1] = r.y;
@@ -405,7 +485,7 @@ impl Rod {
         }
 
         // a) implicit half step.
-        self.implicit_half_step(&env, hh);
+        self.implicit_half_step(&env, hh, h);
 
         // b-e) collision impulses with continuous detection, explicit position update.
         let plane = env.canvas.map(|c| Plane { point: c.point_m, normal: c.normal });
@@ -439,6 +519,7 @@ impl Rod {
         let chain = Chain { rest_len: &self.rest_len, inv_mass: &self.inv_mass };
         if !self.projector.project_positions(&chain, &mut self.x, &mut self.contact, plane) {
             self.x.copy_from_slice(&self.x_drift);
+            self.projection_fallbacks += 1;
             follow_the_leader(&chain, &mut self.x, &mut self.contact, plane);
         }
 
@@ -448,7 +529,7 @@ impl Rod {
         }
 
         // h) second implicit half step, at the new positions.
-        self.implicit_half_step(&env, hh);
+        self.implicit_half_step(&env, hh, h);
 
         // End of step: the velocity must not push into the canvas nor stretch an edge (the
         // removed normal velocity pays for friction as in b-d).
