@@ -128,6 +128,15 @@ impl Projector {
     ) -> bool {
         let normal = plane.map_or(DVec3::ZERO, |p| p.normal);
         let n = x.len();
+        if let Some(p) = plane {
+            // Contacts slide on the plane; anything that started below it goes onto it.
+            for i in 0..n {
+                if chain.inv_mass[i] > 0.0 && (contact[i] || p.distance(x[i]) < 0.0) {
+                    x[i] = p.snap(x[i]);
+                    contact[i] = true;
+                }
+            }
+        }
         for _round in 0..n {
             let mut converged = false;
             for _ in 0..MAX_ITERATIONS {

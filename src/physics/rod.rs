@@ -484,8 +484,17 @@ impl Rod {
             self.v[r] = (self.root_target[r] - self.x[r]) / h;
         }
 
+        // With the roots and the canvas still, nothing can add energy: remember it so the step
+        // can be kept from creating any (projection of very large violations could).
+        let closed = self.v[0] == DVec3::ZERO
+            && self.v[1] == DVec3::ZERO
+            && env.canvas.is_none_or(|c| c.velocity_m_s == DVec3::ZERO)
+            && env.plasticity.is_none();
+        let kinetic_start = self.kinetic_energy_j();
+
         // a) implicit half step.
         self.implicit_half_step(&env, hh, h);
+        let energy_start = if closed { kinetic_start + self.stored_energy(&env) } else { 0.0 };
 
         // b-e) collision impulses with continuous detection, explicit position update.
         let plane = env.canvas.map(|c| Plane { point: c.point_m, normal: c.normal });
@@ -523,9 +532,16 @@ impl Rod {
             follow_the_leader(&chain, &mut self.x, &mut self.contact, plane);
         }
 
-        // g) velocity correction.
+        // g) velocity correction. Contacts are plastic: lifting a vertex back onto the canvas
+        // must not make it bounce off, so no outward normal velocity is kept from it.
         for i in 2..n {
             self.v[i] += (self.x[i] - self.x_drift[i]) / h;
+            if let (true, Some(c)) = (self.contact[i], env.canvas) {
+                let vn = c.normal.dot(self.v[i] - c.velocity_m_s);
+                if vn > 0.0 {
+                    self.v[i] -= c.normal * vn;
+                }
+            }
         }
 
         // h) second implicit half step, at the new positions.
@@ -555,6 +571,16 @@ impl Rod {
         }
         self.v.copy_from_slice(&self.scratch);
 
+        if closed {
+            let kinetic = self.kinetic_energy_j();
+            let excess = kinetic + self.stored_energy(&env) - energy_start;
+            if excess > 0.0 && kinetic > 0.0 {
+                let scale = ((kinetic - excess).max(0.0) / kinetic).sqrt();
+                for v in &mut self.v[2..] {
+                    *v *= scale;
+                }
+            }
+        }
         if let Some(p) = env.plasticity {
             self.yield_rest_shape(&p, h);
         }
@@ -570,6 +596,19 @@ impl Rod {
             }
         }
         StepReport { skipped_asleep: false, vertices_in_contact: in_contact }
+    }
+
+    /// Bending energy (from the last evaluated terms) plus the potential of gravity and the tip
+    /// force at the current positions, J.
+    fn stored_energy(&self, env: &Environment) -> f64 {
+        let mut e = -env.tip_force_n.dot(self.x[self.x.len() - 1]);
+        for (t, term) in self.terms.iter().enumerate() {
+            e += 0.5 * self.stiffness[t] * term.residual.length_squared();
+        }
+        for i in 2..self.x.len() {
+            e -= self.mass[i] * env.gravity_m_s2.dot(self.x[i]);
+        }
+        e
     }
 
     /// Paper eq. 4: where the bending energy density reaches the threshold, move the rest

@@ -1,0 +1,39 @@
+//! One step of a 6-vertex bristle (4 free segments) pressed on a moving canvas with friction.
+//! Reproduce: `cargo bench --bench rod_step`.
+
+use bristle::physics::{CanvasPlane, Environment, Material, Rod};
+use criterion::{criterion_group, criterion_main, Criterion};
+use glam::DVec3;
+
+fn bristle_in_contact() -> (Rod, Environment) {
+    let material = Material { youngs_modulus_pa: 3e9, density_kg_m3: 1150.0, radius_m: 1e-4 };
+    let dir = DVec3::new(0.3, 0.0, -1.0).normalize();
+    let mut rod = Rod::straight(DVec3::new(0.0, 0.0, 0.012), dir, 0.02, 4, material).unwrap();
+    let env = Environment {
+        gravity_m_s2: DVec3::new(0.0, 0.0, -9.81),
+        canvas: Some(CanvasPlane {
+            point_m: DVec3::ZERO,
+            normal: DVec3::Z,
+            friction: 0.5,
+            // The brush moves at 0.1 m/s over the canvas: in the brush frame the canvas moves.
+            velocity_m_s: DVec3::new(-0.1, 0.0, 0.0),
+        }),
+        damping_per_s: 50.0,
+        ..Default::default()
+    };
+    for _ in 0..200 {
+        rod.step(&env, 1e-3);
+    }
+    (rod, env)
+}
+
+fn rod_step(c: &mut Criterion) {
+    let (mut rod, env) = bristle_in_contact();
+    assert!(rod.step(&env, 1e-3).vertices_in_contact > 0, "the benchmark bristle touches");
+    c.bench_function("rod_step_6_vertices_contact_friction", |b| {
+        b.iter(|| std::hint::black_box(rod.step(std::hint::black_box(&env), 1e-3)))
+    });
+}
+
+criterion_group!(benches, rod_step);
+criterion_main!(benches);
