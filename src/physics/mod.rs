@@ -7,7 +7,7 @@
 //! units and tolerances are described in `docs/PHYSICS.md`.
 //!
 //! Files: [`rod`] (state and step), `bending` (curvature binormal and its Jacobian), `solver`
-//! (banded Cholesky of the block-pentadiagonal implicit system), `project` (fast projection
+//! (block L D L^T of the block-pentadiagonal implicit system), `project` (fast projection
 //! and velocity filtering), [`scenario`] (the `bristle rod` command's model).
 
 mod bending;

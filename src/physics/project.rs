@@ -83,28 +83,27 @@ impl Projector {
     /// vertices that cannot leave it).
     fn solve(&mut self) -> bool {
         let m = self.diag.len();
+        // Forward elimination; `diag` keeps the reciprocal pivots.
         for c in 0..m {
+            let left = if c > 0 { self.off[c - 1].abs() } else { 0.0 };
+            let right = if c + 1 < m { self.off[c].abs() } else { 0.0 };
+            let scale = self.diag[c].abs() + left + right;
             if c > 0 {
-                let f = self.off[c - 1] / self.diag[c - 1];
+                let f = self.off[c - 1] * self.diag[c - 1];
                 self.diag[c] -= f * self.off[c - 1];
                 self.rhs[c] -= f * self.rhs[c - 1];
             }
-            let floor = 1e-14 * (self.diag[c].abs() + self.off_abs(c));
-            if self.diag[c].is_nan() || self.diag[c] <= floor {
+            let pivot = self.diag[c];
+            if pivot.is_nan() || pivot <= 1e-14 * scale || pivot <= 0.0 {
                 return false;
             }
+            self.diag[c] = 1.0 / pivot;
         }
         for c in (0..m).rev() {
             let next = if c + 1 < m { self.off[c] * self.rhs[c + 1] } else { 0.0 };
-            self.rhs[c] = (self.rhs[c] - next) / self.diag[c];
+            self.rhs[c] = (self.rhs[c] - next) * self.diag[c];
         }
         true
-    }
-
-    fn off_abs(&self, c: usize) -> f64 {
-        let a = if c > 0 { self.off[c - 1].abs() } else { 0.0 };
-        let b = if c < self.off.len() { self.off[c].abs() } else { 0.0 };
-        a + b + f64::MIN_POSITIVE
     }
 
     /// Moves vertices by -W grad C^T lambda (lambda in `rhs`).

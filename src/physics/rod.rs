@@ -8,7 +8,7 @@ use glam::{DMat3, DVec3};
 
 use super::bending::curvature;
 use super::project::{follow_the_leader, Chain, Plane, Projector};
-use super::solver::BandedSpd;
+use super::solver::BlockPentadiagonal;
 use super::{Environment, Material, StepReport};
 use crate::error::{BristleError, Result};
 
@@ -57,8 +57,8 @@ pub struct Rod {
     /// The axial stiffness used in the current factorisation (capped for conditioning).
     axial_k: Vec<f64>,
     elastic_force: Vec<DVec3>,
-    system: BandedSpd,
-    rhs: Vec<f64>,
+    system: BlockPentadiagonal,
+    rhs: Vec<DVec3>,
     projector: Projector,
     x_start: Vec<DVec3>,
     x_drift: Vec<DVec3>,
@@ -186,8 +186,8 @@ impl Rod {
             axial_stiffness,
             axial_k: vec![0.0; n - 1],
             elastic_force: vec![DVec3::ZERO; n],
-            system: BandedSpd::new(3 * free),
-            rhs: vec![0.0; 3 * free],
+            system: BlockPentadiagonal::new(free),
+            rhs: vec![DVec3::ZERO; free],
             projector: Projector::new(n - 1),
             x_start: x.clone(),
             x_drift: x.clone(),
@@ -338,10 +338,7 @@ impl Rod {
         self.system.clear();
         let mass_scale = 1.0 + hh * damping;
         for a in 2..n {
-            let r = 3 * (a - 2);
-            for d in 0..3 {
-                self.system.add(r + d, r + d, self.mass[a] * mass_scale);
-            }
+            self.system.diag[a - 2] = DMat3::from_diagonal(DVec3::splat(self.mass[a] * mass_scale));
         }
         for (t, term) in self.terms.iter().enumerate() {
             let k = self.stiffness[t] * hh * h;
@@ -350,20 +347,17 @@ impl Rod {
                 if va < 2 {
                     continue;
                 }
-                let jp_t = term.jac[p].transpose();
+                let jp_t = term.jac[p].transpose() * k;
                 for q in 0..=p {
                     let vb = t + q;
                     if vb < 2 {
                         continue;
                     }
                     let block = jp_t * term.jac[q];
-                    let (ra, rb) = (3 * (va - 2), 3 * (vb - 2));
-                    for r in 0..3 {
-                        let row = block.row(r);
-                        let cols = if p == q { r + 1 } else { 3 };
-                        for s in 0..cols {
-                            self.system.add(ra + r, rb + s, k * row[s]);
-                        }
+                    match p - q {
+                        0 => self.system.diag[va - 2] += block,
+                        1 => self.system.sub1[va - 2] += block,
+                        _ => self.system.sub2[va - 2] += block,
                     }
                 }
             }
@@ -375,21 +369,14 @@ impl Rod {
             self.axial_k[j] = k;
             let d = self.edge_dir[j];
             let block = DMat3::from_cols(d * d.x, d * d.y, d * d.z) * (k * hh * h);
-            for (va, vb, sign) in [(j, j, 1.0), (j + 1, j + 1, 1.0), (j + 1, j, -1.0)] {
-                if vb < 2 {
-                    continue;
-                }
-                let (ra, rb) = (3 * (va - 2), 3 * (vb - 2));
-                for r in 0..3 {
-                    let cols = if va == vb { r + 1 } else { 3 };
-                    for c in 0..cols {
-                        self.system.add(ra + r, rb + c, sign * block.col(c)[r]);
-                    }
-                }
+            self.system.diag[j - 1] += block;
+            if j >= 2 {
+                self.system.diag[j - 2] += block;
+                self.system.sub1[j - 1] -= block;
             }
         }
         let mass = &self.mass;
-        self.system.factor(|row| mass[row / 3 + 2] * mass_scale);
+        self.system.factor(|i| mass[i + 2] * mass_scale);
         self.factored_for = Some((hh, h, damping));
     }
 
@@ -447,15 +434,11 @@ impl Rod {
             let m = self.mass[a];
             let f = self.accel[a] * m - (self.v[a] - v_clamp) * (c * m);
             let r = (f - self.scratch[a] * h) * hh;
-            let i = 3 * (a - 2);
-            self.rhs[i] = r.x;
-            self.rhs[i + 1] = r.y;
-            self.rhs[i + 2] = r.z;
+            self.rhs[a - 2] = r;
         }
         self.system.solve(&mut self.rhs);
         for a in 2..n {
-            let i = 3 * (a - 2);
-            let dv = DVec3::new(self.rhs[i], self.rhs[i + 1], self.rhs[i + 2]);
+            let dv = self.rhs[a - 2];
             if dv.is_finite() {
                 self.v[a] += dv;
             }

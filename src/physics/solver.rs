@@ -1,81 +1,91 @@
 //! Direct O(n) solve of the implicit system: a symmetric positive definite matrix in 3x3 blocks,
-//! block-pentadiagonal (each bending term couples vertices i-1, i, i+1), stored as a scalar
-//! lower band of half-bandwidth 8 and factored by banded Cholesky.
+//! block-pentadiagonal (each bending term couples vertices i-1, i, i+1; all (i-1, i+1) blocks
+//! are kept), factored by block L D L^T (equivalent to a banded factorisation of half-bandwidth
+//! 8 over the 3n scalar unknowns, without pivoting: the matrix is SPD).
 
-/// Scalar half-bandwidth: two neighbouring vertices of 3 unknowns each, minus one.
-pub const BAND: usize = 8;
+use glam::{DMat3, DVec3};
 
-/// Lower band of an SPD matrix: `rows[i][d]` is entry (i, i - d). Factored in place.
+/// The implicit system as 3x3 blocks: `diag[i]` = A(i, i), `sub1[i]` = A(i, i-1), `sub2[i]` =
+/// A(i, i-2), factored as block L D L^T (unit block-lower L with two sub-diagonals): fixed-size
+/// glam blocks, no index arithmetic in the inner loops.
 #[derive(Debug, Clone, Default)]
-pub struct BandedSpd {
-    rows: Vec<[f64; BAND + 1]>,
-    /// Reciprocal of the Cholesky diagonal after `factor`.
-    inv_diag: Vec<f64>,
+pub struct BlockPentadiagonal {
+    pub diag: Vec<DMat3>,
+    pub sub1: Vec<DMat3>,
+    pub sub2: Vec<DMat3>,
+    d_inv: Vec<DMat3>,
 }
 
-impl BandedSpd {
-    pub fn new(n: usize) -> Self {
-        Self { rows: vec![[0.0; BAND + 1]; n], inv_diag: vec![0.0; n] }
-    }
-
-    pub fn clear(&mut self) {
-        for r in &mut self.rows {
-            *r = [0.0; BAND + 1];
+impl BlockPentadiagonal {
+    pub fn new(blocks: usize) -> Self {
+        Self {
+            diag: vec![DMat3::ZERO; blocks],
+            sub1: vec![DMat3::ZERO; blocks],
+            sub2: vec![DMat3::ZERO; blocks],
+            d_inv: vec![DMat3::ZERO; blocks],
         }
     }
 
-    /// Adds `value` to entry (i, j), `j <= i`, `i - j <= BAND`.
-    #[inline]
-    pub fn add(&mut self, i: usize, j: usize, value: f64) {
-        self.rows[i][i - j] += value;
+    pub fn clear(&mut self) {
+        for m in self.diag.iter_mut().chain(&mut self.sub1).chain(&mut self.sub2) {
+            *m = DMat3::ZERO;
+        }
     }
 
-    /// Cholesky factorisation L L^T in place. `min_pivot[i]` is a lower bound the exact pivots
-    /// are known to respect (the lumped mass: the matrix is M + a PSD part, whose Schur
-    /// complements never fall below M's), used to absorb round-off in very stiff systems.
-    pub fn factor(&mut self, min_pivot: impl Fn(usize) -> f64) {
-        let n = self.rows.len();
+    /// Block L D L^T in place: afterwards `sub1`/`sub2` hold L's blocks and `diag` holds D.
+    /// `floor[i]` is a scalar the exact D_i dominates (the lumped mass: the matrix is M plus a
+    /// PSD part); a D_i that round-off made singular is replaced by its diagonal, floored.
+    pub fn factor(&mut self, floor: impl Fn(usize) -> f64) {
+        let n = self.diag.len();
         for i in 0..n {
-            let lo = i.saturating_sub(BAND);
-            for j in lo..=i {
-                let mut sum = self.rows[i][i - j];
-                // Columns k < j shared by rows i and j inside the band.
-                for k in lo..j {
-                    sum -= self.rows[i][i - k] * self.rows[j][j - k];
-                }
-                if j == i {
-                    let floor = min_pivot(i);
-                    let pivot = if sum > floor { sum } else { floor };
-                    let d = pivot.sqrt();
-                    self.rows[i][0] = d;
-                    self.inv_diag[i] = 1.0 / d;
-                } else {
-                    self.rows[i][i - j] = sum * self.inv_diag[j];
-                }
+            let mut d = self.diag[i];
+            if i >= 2 {
+                // L(i, i-2) = A(i, i-2) D(i-2)^-1
+                let a2 = self.sub2[i];
+                let l2 = a2 * self.d_inv[i - 2];
+                self.sub2[i] = l2;
+                // A(i, i-1) - L(i, i-2) D(i-2) L(i-1, i-2)^T, with L(i,i-2) D(i-2) = A(i,i-2).
+                let l_prev = self.sub1[i - 1];
+                self.sub1[i] -= a2 * l_prev.transpose();
+                d -= l2 * a2.transpose();
             }
+            if i >= 1 {
+                let a1 = self.sub1[i];
+                let l1 = a1 * self.d_inv[i - 1];
+                self.sub1[i] = l1;
+                d -= l1 * a1.transpose();
+            }
+            let mut inv = d.inverse();
+            if !(d.determinant() > 0.0 && inv.is_finite()) {
+                let f = floor(i);
+                let diag = DVec3::new(d.x_axis.x.max(f), d.y_axis.y.max(f), d.z_axis.z.max(f));
+                d = DMat3::from_diagonal(diag);
+                inv = DMat3::from_diagonal(diag.recip());
+            }
+            self.diag[i] = d;
+            self.d_inv[i] = inv;
         }
     }
 
     /// Solves A x = b in place using the factorisation.
-    // Index loops mirror the band layout (rows[i][i - k]); iterators would hide it.
-    #[allow(clippy::needless_range_loop)]
-    pub fn solve(&self, b: &mut [f64]) {
-        let n = self.rows.len();
-        for i in 0..n {
-            let lo = i.saturating_sub(BAND);
-            let mut sum = b[i];
-            for k in lo..i {
-                sum -= self.rows[i][i - k] * b[k];
+    pub fn solve(&self, b: &mut [DVec3]) {
+        let n = b.len();
+        for i in 1..n {
+            let mut y = b[i] - self.sub1[i] * b[i - 1];
+            if i >= 2 {
+                y -= self.sub2[i] * b[i - 2];
             }
-            b[i] = sum * self.inv_diag[i];
+            b[i] = y;
         }
-        for i in (0..n).rev() {
-            let hi = (i + BAND).min(n - 1);
-            let mut sum = b[i];
-            for k in i + 1..=hi {
-                sum -= self.rows[k][k - i] * b[k];
+        for (x, d_inv) in b.iter_mut().zip(&self.d_inv) {
+            *x = *d_inv * *x;
+        }
+        for i in (0..n.saturating_sub(1)).rev() {
+            let mut x = b[i] - self.sub1[i + 1].transpose() * b[i + 1];
+            if i + 2 < n {
+                x -= self.sub2[i + 2].transpose() * b[i + 2];
             }
-            b[i] = sum * self.inv_diag[i];
+            b[i] = x;
         }
     }
 }
@@ -86,39 +96,67 @@ mod tests {
     use super::*;
 
     #[test]
-    fn solves_a_banded_spd_system_exactly() {
-        // A = B B^T + I with B lower banded: SPD with half-bandwidth BAND.
-        let n = 20;
+    fn block_ldlt_solves_a_block_pentadiagonal_spd_system() {
+        // A = B B^T + C C^T + I with B blocks at (i, i), (i, i-1) and C at (i, i), (i, i-2).
+        let nb = 7;
+        let n = 3 * nb;
+        let entry =
+            |r: usize, c: usize, salt: usize| ((r * 7 + c * 3 + salt) % 5) as f64 * 0.3 - 0.5;
+        let b = |r: usize, c: usize| {
+            let (br, bc) = (r / 3, c / 3);
+            if bc <= br && br - bc <= 1 {
+                entry(r, c, 1)
+            } else {
+                0.0
+            }
+        };
+        let cc = |r: usize, c: usize| {
+            let (br, bc) = (r / 3, c / 3);
+            if bc <= br && (br - bc == 0 || br - bc == 2) {
+                entry(r, c, 2)
+            } else {
+                0.0
+            }
+        };
         let mut dense = vec![vec![0.0; n]; n];
         for i in 0..n {
             for j in 0..n {
                 let mut s = if i == j { 1.0 } else { 0.0 };
                 for k in 0..n {
-                    let b = |r: usize, c: usize| {
-                        if c <= r && r - c <= BAND / 2 {
-                            ((r * 7 + c * 3) % 5) as f64 * 0.3 - 0.5
-                        } else {
-                            0.0
-                        }
-                    };
-                    s += b(i, k) * b(j, k);
+                    s += b(i, k) * b(j, k) + cc(i, k) * cc(j, k);
                 }
                 dense[i][j] = s;
             }
         }
-        let mut m = BandedSpd::new(n);
-        for i in 0..n {
-            for j in i.saturating_sub(BAND)..=i {
-                m.add(i, j, dense[i][j]);
+        let block_of = |bi: usize, bj: usize| {
+            let col = |c: usize| {
+                DVec3::new(
+                    dense[3 * bi][3 * bj + c],
+                    dense[3 * bi + 1][3 * bj + c],
+                    dense[3 * bi + 2][3 * bj + c],
+                )
+            };
+            DMat3::from_cols(col(0), col(1), col(2))
+        };
+        let mut m = BlockPentadiagonal::new(nb);
+        for bi in 0..nb {
+            m.diag[bi] = block_of(bi, bi);
+            if bi >= 1 {
+                m.sub1[bi] = block_of(bi, bi - 1);
+            }
+            if bi >= 2 {
+                m.sub2[bi] = block_of(bi, bi - 2);
             }
         }
         let x_true: Vec<f64> = (0..n).map(|i| (i as f64 * 0.37).sin()).collect();
-        let mut b: Vec<f64> =
-            (0..n).map(|i| (0..n).map(|j| dense[i][j] * x_true[j]).sum()).collect();
+        let rhs: Vec<f64> = (0..n).map(|i| (0..n).map(|j| dense[i][j] * x_true[j]).sum()).collect();
+        let mut v: Vec<DVec3> =
+            (0..nb).map(|i| DVec3::new(rhs[3 * i], rhs[3 * i + 1], rhs[3 * i + 2])).collect();
         m.factor(|_| 0.0);
-        m.solve(&mut b);
+        m.solve(&mut v);
         for i in 0..n {
-            assert!((b[i] - x_true[i]).abs() < 1e-12, "{i}: {} vs {}", b[i], x_true[i]);
+            let got = v[i / 3][i % 3];
+            assert!((got - x_true[i]).abs() < 1e-12, "{i}: {got} vs {}", x_true[i]);
         }
     }
 }
