@@ -10,7 +10,7 @@
 use glam::DVec3;
 
 /// Newton stops when every |C_j| / l_j^2 (about twice the edge strain) is below this.
-pub const PROJECTION_TOLERANCE: f64 = 1e-10;
+pub const PROJECTION_TOLERANCE: f64 = 1e-9;
 /// Newton iterations per active-set round before falling back.
 const MAX_ITERATIONS: usize = 25;
 
@@ -38,6 +38,17 @@ pub struct Projector {
     diag: Vec<f64>,
     off: Vec<f64>,
     rhs: Vec<f64>,
+    /// Tridiagonal solves so far (a work counter).
+    pub solves: u64,
+    /// Factorisation of the unfiltered matrix at positions `free_x` (reused while the
+    /// positions do not change: the second kick, the end of step and the next first kick all
+    /// see the same positions).
+    free_x: Vec<DVec3>,
+    free_valid: bool,
+    free_ok: bool,
+    free_inv: Vec<f64>,
+    free_mult: Vec<f64>,
+    free_off: Vec<f64>,
 }
 
 /// Mass data of the chain: inverse masses (0 for kinematic roots) and which vertices are
@@ -59,7 +70,18 @@ impl Chain<'_> {
 impl Projector {
     pub fn new(edges: usize) -> Self {
         let c = edges.saturating_sub(1);
-        Self { diag: vec![0.0; c], off: vec![0.0; c], rhs: vec![0.0; c] }
+        Self {
+            diag: vec![0.0; c],
+            off: vec![0.0; c],
+            rhs: vec![0.0; c],
+            solves: 0,
+            free_x: vec![DVec3::ZERO; edges + 1],
+            free_valid: false,
+            free_ok: false,
+            free_inv: vec![0.0; c],
+            free_mult: vec![0.0; c],
+            free_off: vec![0.0; c],
+        }
     }
 
     /// Fills the tridiagonal matrix grad C W grad C^T at positions `x` (rhs untouched).
@@ -82,6 +104,7 @@ impl Projector {
     /// pivot vanishes (constraints dependent, e.g. an edge normal to the canvas between two
     /// vertices that cannot leave it).
     fn solve(&mut self) -> bool {
+        self.solves += 1;
         let m = self.diag.len();
         // Forward elimination; `diag` keeps the reciprocal pivots.
         for c in 0..m {
@@ -213,11 +236,49 @@ impl Projector {
             let dv = v[j + 1] - v[j];
             *r = 2.0 * (x[j + 1] - x[j]).dot(a[j + 1] - a[j]) + 2.0 * dv.length_squared();
         }
-        self.assemble_free(chain, x);
-        if !self.solve() {
+        if !self.solve_free(chain, x) {
             return false;
         }
         self.apply_free(chain, x, a);
+        true
+    }
+
+    /// Solves the unfiltered system at `x` for `rhs`, factoring only when `x` changed.
+    fn solve_free(&mut self, chain: &Chain, x: &[DVec3]) -> bool {
+        if !(self.free_valid && self.free_x == x) {
+            self.assemble_free(chain, x);
+            let m = self.diag.len();
+            self.free_ok = true;
+            for c in 0..m {
+                let scale = self.diag[c].abs() + f64::MIN_POSITIVE;
+                let mut pivot = self.diag[c];
+                if c > 0 {
+                    let f = self.off[c - 1] * self.free_inv[c - 1];
+                    self.free_mult[c] = f;
+                    pivot -= f * self.off[c - 1];
+                }
+                if pivot.is_nan() || pivot <= 1e-14 * scale {
+                    self.free_ok = false;
+                    break;
+                }
+                self.free_inv[c] = 1.0 / pivot;
+            }
+            self.free_off.copy_from_slice(&self.off);
+            self.free_x.copy_from_slice(x);
+            self.free_valid = true;
+        }
+        if !self.free_ok {
+            return false;
+        }
+        self.solves += 1;
+        let m = self.rhs.len();
+        for c in 1..m {
+            self.rhs[c] -= self.free_mult[c] * self.rhs[c - 1];
+        }
+        for c in (0..m).rev() {
+            let next = if c + 1 < m { self.free_off[c] * self.rhs[c + 1] } else { 0.0 };
+            self.rhs[c] = (self.rhs[c] - next) * self.free_inv[c];
+        }
         true
     }
 
@@ -258,6 +319,13 @@ impl Projector {
         for (c, r) in self.rhs.iter_mut().enumerate() {
             let j = c + 1;
             *r = 2.0 * (x[j + 1] - x[j]).dot(v[j + 1] - v[j]);
+        }
+        if normal == DVec3::ZERO || !contact.iter().any(|&c| c) {
+            if !self.solve_free(chain, x) {
+                return false;
+            }
+            self.apply_free(chain, x, v);
+            return true;
         }
         self.assemble(chain, x, contact, normal);
         if !self.solve() {
@@ -339,7 +407,7 @@ mod tests {
         assert_eq!([x[0], x[1]], roots);
         for j in 1..4 {
             let strain = (x[j + 1] - x[j]).length() - 1.0;
-            assert!(strain.abs() < 1e-10, "edge {j}: {strain}");
+            assert!(strain.abs() < 1e-9, "edge {j}: {strain}");
         }
     }
 

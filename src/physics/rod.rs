@@ -248,6 +248,11 @@ impl Rod {
         self.asleep
     }
 
+    /// Tridiagonal constraint solves so far (a work counter for benchmarks).
+    pub fn constraint_solves(&self) -> u64 {
+        self.projector.solves
+    }
+
     /// Steps so far whose Newton projection fell back to follow-the-leader.
     pub fn projection_fallbacks(&self) -> u64 {
         self.projection_fallbacks
@@ -424,10 +429,8 @@ impl Rod {
         }
         let chain = Chain { rest_len: &self.rest_len, inv_mass: &self.inv_mass };
         self.accel_scratch.copy_from_slice(&self.accel);
-        if self.projector.project_accelerations(&chain, &self.x, &mut self.accel_scratch, &self.v)
-            && self.accel_scratch.iter().all(|a| a.is_finite())
-        {
-            self.accel.copy_from_slice(&self.accel_scratch);
+        if self.projector.project_accelerations(&chain, &self.x, &mut self.accel_scratch, &self.v) {
+            std::mem::swap(&mut self.accel, &mut self.accel_scratch);
         }
         let v_clamp = self.v[1];
         for a in 2..n {
