@@ -10,7 +10,7 @@
 use glam::DVec3;
 
 /// Newton stops when every |C_j| / l_j^2 (about twice the edge strain) is below this.
-pub const PROJECTION_TOLERANCE: f64 = 1e-10;
+pub const PROJECTION_TOLERANCE: f64 = 1e-9;
 /// Newton iterations per active-set round before falling back.
 const MAX_ITERATIONS: usize = 25;
 
@@ -38,6 +38,17 @@ pub struct Projector {
     diag: Vec<f64>,
     off: Vec<f64>,
     rhs: Vec<f64>,
+    /// Tridiagonal solves so far (a work counter).
+    pub solves: u64,
+    /// Factorisation of the unfiltered matrix at positions `free_x` (reused while the
+    /// positions do not change: the second kick, the end of step and the next first kick all
+    /// see the same positions).
+    free_x: Vec<DVec3>,
+    free_valid: bool,
+    free_ok: bool,
+    free_inv: Vec<f64>,
+    free_mult: Vec<f64>,
+    free_off: Vec<f64>,
 }
 
 /// Mass data of the chain: inverse masses (0 for kinematic roots) and which vertices are
@@ -59,7 +70,18 @@ impl Chain<'_> {
 impl Projector {
     pub fn new(edges: usize) -> Self {
         let c = edges.saturating_sub(1);
-        Self { diag: vec![0.0; c], off: vec![0.0; c], rhs: vec![0.0; c] }
+        Self {
+            diag: vec![0.0; c],
+            off: vec![0.0; c],
+            rhs: vec![0.0; c],
+            solves: 0,
+            free_x: vec![DVec3::ZERO; edges + 1],
+            free_valid: false,
+            free_ok: false,
+            free_inv: vec![0.0; c],
+            free_mult: vec![0.0; c],
+            free_off: vec![0.0; c],
+        }
     }
 
     /// Fills the tridiagonal matrix grad C W grad C^T at positions `x` (rhs untouched).
@@ -82,29 +104,29 @@ impl Projector {
     /// pivot vanishes (constraints dependent, e.g. an edge normal to the canvas between two
     /// vertices that cannot leave it).
     fn solve(&mut self) -> bool {
+        self.solves += 1;
         let m = self.diag.len();
+        // Forward elimination; `diag` keeps the reciprocal pivots.
         for c in 0..m {
+            let left = if c > 0 { self.off[c - 1].abs() } else { 0.0 };
+            let right = if c + 1 < m { self.off[c].abs() } else { 0.0 };
+            let scale = self.diag[c].abs() + left + right;
             if c > 0 {
-                let f = self.off[c - 1] / self.diag[c - 1];
+                let f = self.off[c - 1] * self.diag[c - 1];
                 self.diag[c] -= f * self.off[c - 1];
                 self.rhs[c] -= f * self.rhs[c - 1];
             }
-            let floor = 1e-14 * (self.diag[c].abs() + self.off_abs(c));
-            if self.diag[c].is_nan() || self.diag[c] <= floor {
+            let pivot = self.diag[c];
+            if pivot.is_nan() || pivot <= 1e-14 * scale || pivot <= 0.0 {
                 return false;
             }
+            self.diag[c] = 1.0 / pivot;
         }
         for c in (0..m).rev() {
             let next = if c + 1 < m { self.off[c] * self.rhs[c + 1] } else { 0.0 };
-            self.rhs[c] = (self.rhs[c] - next) / self.diag[c];
+            self.rhs[c] = (self.rhs[c] - next) * self.diag[c];
         }
         true
-    }
-
-    fn off_abs(&self, c: usize) -> f64 {
-        let a = if c > 0 { self.off[c - 1].abs() } else { 0.0 };
-        let b = if c < self.off.len() { self.off[c].abs() } else { 0.0 };
-        a + b + f64::MIN_POSITIVE
     }
 
     /// Moves vertices by -W grad C^T lambda (lambda in `rhs`).
@@ -128,6 +150,15 @@ impl Projector {
     ) -> bool {
         let normal = plane.map_or(DVec3::ZERO, |p| p.normal);
         let n = x.len();
+        if let Some(p) = plane {
+            // Contacts slide on the plane; anything that started below it goes onto it.
+            for i in 0..n {
+                if chain.inv_mass[i] > 0.0 && (contact[i] || p.distance(x[i]) < 0.0) {
+                    x[i] = p.snap(x[i]);
+                    contact[i] = true;
+                }
+            }
+        }
         for _round in 0..n {
             let mut converged = false;
             for _ in 0..MAX_ITERATIONS {
@@ -190,6 +221,91 @@ impl Projector {
         }
     }
 
+    /// Removes from accelerations `a` what the edge constraints carry: afterwards the second
+    /// derivative of every |e_j|^2 vanishes given velocities `v` (so the centripetal part of the
+    /// tension is included). False if degenerate.
+    pub fn project_accelerations(
+        &mut self,
+        chain: &Chain,
+        x: &[DVec3],
+        a: &mut [DVec3],
+        v: &[DVec3],
+    ) -> bool {
+        for (c, r) in self.rhs.iter_mut().enumerate() {
+            let j = c + 1;
+            let dv = v[j + 1] - v[j];
+            *r = 2.0 * (x[j + 1] - x[j]).dot(a[j + 1] - a[j]) + 2.0 * dv.length_squared();
+        }
+        if !self.solve_free(chain, x) {
+            return false;
+        }
+        self.apply_free(chain, x, a);
+        true
+    }
+
+    /// Solves the unfiltered system at `x` for `rhs`, factoring only when `x` changed.
+    fn solve_free(&mut self, chain: &Chain, x: &[DVec3]) -> bool {
+        if !(self.free_valid && self.free_x == x) {
+            self.assemble_free(chain, x);
+            let m = self.diag.len();
+            self.free_ok = true;
+            for c in 0..m {
+                let scale = self.diag[c].abs() + f64::MIN_POSITIVE;
+                let mut pivot = self.diag[c];
+                if c > 0 {
+                    let f = self.off[c - 1] * self.free_inv[c - 1];
+                    self.free_mult[c] = f;
+                    pivot -= f * self.off[c - 1];
+                }
+                if pivot.is_nan() || pivot <= 1e-14 * scale {
+                    self.free_ok = false;
+                    break;
+                }
+                self.free_inv[c] = 1.0 / pivot;
+            }
+            self.free_off.copy_from_slice(&self.off);
+            self.free_x.copy_from_slice(x);
+            self.free_valid = true;
+        }
+        if !self.free_ok {
+            return false;
+        }
+        self.solves += 1;
+        let m = self.rhs.len();
+        for c in 1..m {
+            self.rhs[c] -= self.free_mult[c] * self.rhs[c - 1];
+        }
+        for c in (0..m).rev() {
+            let next = if c + 1 < m { self.free_off[c] * self.rhs[c + 1] } else { 0.0 };
+            self.rhs[c] = (self.rhs[c] - next) * self.free_inv[c];
+        }
+        true
+    }
+
+    /// `assemble` without contact filtering.
+    fn assemble_free(&mut self, chain: &Chain, x: &[DVec3]) {
+        let m = self.diag.len();
+        for c in 0..m {
+            let j = c + 1;
+            let e = x[j + 1] - x[j];
+            let l2 = e.length_squared();
+            self.diag[c] = 4.0 * l2 * (chain.inv_mass[j] + chain.inv_mass[j + 1]);
+            if c + 1 < m {
+                self.off[c] = -4.0 * chain.inv_mass[j + 1] * e.dot(x[j + 2] - x[j + 1]);
+            }
+        }
+    }
+
+    /// `apply` without contact filtering.
+    fn apply_free(&self, chain: &Chain, x: &[DVec3], y: &mut [DVec3]) {
+        for (c, &lambda) in self.rhs.iter().enumerate() {
+            let j = c + 1;
+            let g = (x[j + 1] - x[j]) * (2.0 * lambda);
+            y[j] += g * chain.inv_mass[j];
+            y[j + 1] -= g * chain.inv_mass[j + 1];
+        }
+    }
+
     /// Projects `v` onto the tangent space of the edge constraints at `x` (with the velocities
     /// of kinematic vertices as given), so no edge is stretching. False if degenerate.
     pub fn project_velocities(
@@ -203,6 +319,13 @@ impl Projector {
         for (c, r) in self.rhs.iter_mut().enumerate() {
             let j = c + 1;
             *r = 2.0 * (x[j + 1] - x[j]).dot(v[j + 1] - v[j]);
+        }
+        if normal == DVec3::ZERO || !contact.iter().any(|&c| c) {
+            if !self.solve_free(chain, x) {
+                return false;
+            }
+            self.apply_free(chain, x, v);
+            return true;
         }
         self.assemble(chain, x, contact, normal);
         if !self.solve() {
@@ -284,7 +407,7 @@ mod tests {
         assert_eq!([x[0], x[1]], roots);
         for j in 1..4 {
             let strain = (x[j + 1] - x[j]).length() - 1.0;
-            assert!(strain.abs() < 1e-10, "edge {j}: {strain}");
+            assert!(strain.abs() < 1e-9, "edge {j}: {strain}");
         }
     }
 
