@@ -30,6 +30,9 @@ enum Command {
     Render(cli::render::RenderArgs),
     /// Measure run time against error for every speed/accuracy knob.
     Bench(cli::bench::BenchArgs),
+    /// Write contact poses as JSON (temporary; `render --poses` will replace it).
+    #[command(hide = true)]
+    Poses(cli::poses::PosesArgs),
 }
 
 fn main() {
@@ -40,6 +43,7 @@ fn main() {
         Command::Brushes(args) => cli::brushes::run(args),
         Command::Render(args) => cli::render::run(args),
         Command::Bench(args) => cli::bench::run(args),
+        Command::Poses(args) => cli::poses::run(args),
     };
     match result {
         Ok(code) => std::process::exit(code),

@@ -97,8 +97,12 @@ pub struct BrushParams {
     pub opacity: f64,
     /// Paint colour, `#rrggbb` or `#rgb`.
     pub color: String,
-    /// Seed of the bristle placement.
+    /// Seed of the bristle placement (and direction jitter).
     pub seed: u64,
+    /// Largest random lean of a bristle from its ideal direction, degrees. Real bristles are
+    /// never perfectly parallel; the jitter also decides which way a bristle pressed straight
+    /// into the canvas bends, which an exactly axial rod cannot.
+    pub jitter_deg: f64,
     /// User pressure curve: points `[stylus, effective]` in 0..1, stylus increasing, joined
     /// linearly from (0, 0) to (1, 1). Empty: effective pressure = stylus pressure.
     pub pressure_curve: Vec<[f64; 2]>,
@@ -157,6 +161,7 @@ impl Brush {
         let max_radius = outline.iter().map(|p| p[0].hypot(p[1])).fold(0.0, f64::max);
         let half_width = outline.iter().map(|p| p[0].abs()).fold(0.0, f64::max);
         let spread = params.tip.fan_spread_deg.to_radians() / 2.0;
+        let mut rng = SplitMix64::new(params.seed ^ 0x6a69_7474_6572);
         let bristles = roots
             .iter()
             .enumerate()
@@ -171,13 +176,14 @@ impl Brush {
                 let lean = spread * (radius / max_radius).min(1.0);
                 let (dx, dy) =
                     if radius > 0.0 { (root[0] / radius, root[1] / radius) } else { (1.0, 0.0) };
-                let direction = [lean.sin() * dx, lean.sin() * dy, lean.cos()];
+                let fan = glam::DVec3::new(lean.sin() * dx, lean.sin() * dy, lean.cos());
+                let direction = jittered(fan, params.jitter_deg.to_radians(), &mut rng);
                 BristleSpec {
                     id: i as u32,
                     diameter_mm,
                     root_mm: [root[0], root[1], 0.0],
                     rest_length_mm: params.length_mm * fraction,
-                    direction,
+                    direction: direction.to_array(),
                 }
             })
             .collect();
@@ -213,6 +219,15 @@ impl Brush {
     pub fn color_rgb(&self) -> [u8; 3] {
         parse_color(&self.params.color).unwrap_or([0, 0, 0])
     }
+}
+
+/// `direction` leaned by a random angle up to `max_rad` toward a random side.
+fn jittered(direction: glam::DVec3, max_rad: f64, rng: &mut SplitMix64) -> glam::DVec3 {
+    let angle = max_rad * rng.next_f64().sqrt();
+    let side = std::f64::consts::TAU * rng.next_f64();
+    let ortho = direction.any_orthonormal_vector();
+    let axis = ortho * side.cos() + direction.cross(ortho) * side.sin();
+    (glam::DQuat::from_axis_angle(axis, angle) * direction).normalize()
 }
 
 /// Young's modulus for stiffness 0..1: log scale, 0.3 GPa (soft) .. 3 GPa (nylon, 0.5) ..
@@ -317,6 +332,9 @@ fn validate(p: &BrushParams) -> Result<()> {
             );
         }
         last = q[0];
+    }
+    if !in_range(p.jitter_deg, 0.0, 30.0) {
+        return bad("jitter_deg", format!("must be in 0..30, got {}", p.jitter_deg));
     }
     let tip = &p.tip;
     if !in_range(tip.fan_spread_deg, 0.0, 170.0) {

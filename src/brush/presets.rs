@@ -31,21 +31,26 @@ pub fn preset(name: &str) -> Option<BrushParams> {
         _ => return None,
     };
     // Profiles: [coordinate, fraction of length]; round tips over the radius, flat over x.
+    // Non-fan tips still splay a little (rim bristles lean 3 degrees out), as a real brush's
+    // belly does, so pressed bristles bend outward rather than into each other.
+    const NATURAL: f64 = 6.0;
     let (along, points, fan_spread_deg): (ProfileAxis, Vec<[f64; 2]>, f64) = match (round, shape) {
         (true, "point") => {
-            (ProfileAxis::Radius, vec![[0.0, 1.0], [0.35, 0.82], [0.7, 0.6], [1.0, 0.4]], 0.0)
+            (ProfileAxis::Radius, vec![[0.0, 1.0], [0.35, 0.82], [0.7, 0.6], [1.0, 0.4]], NATURAL)
         }
-        (true, "blunt") => (ProfileAxis::Radius, vec![[0.0, 1.0], [0.75, 0.97], [1.0, 0.88]], 0.0),
+        (true, "blunt") => {
+            (ProfileAxis::Radius, vec![[0.0, 1.0], [0.75, 0.97], [1.0, 0.88]], NATURAL)
+        }
         (true, "curve") => (
             ProfileAxis::Radius,
             vec![[0.0, 1.0], [0.4, 0.96], [0.7, 0.87], [0.9, 0.76], [1.0, 0.68]],
-            0.0,
+            NATURAL,
         ),
-        (true, "angle") => (ProfileAxis::X, vec![[-1.0, 0.55], [1.0, 1.0]], 0.0),
+        (true, "angle") => (ProfileAxis::X, vec![[-1.0, 0.55], [1.0, 1.0]], NATURAL),
         (true, "fan") => (ProfileAxis::Radius, vec![[0.0, 1.0], [1.0, 0.9]], 50.0),
-        (false, "point") => (ProfileAxis::X, vec![[-1.0, 0.5], [0.0, 1.0], [1.0, 0.5]], 0.0),
+        (false, "point") => (ProfileAxis::X, vec![[-1.0, 0.5], [0.0, 1.0], [1.0, 0.5]], NATURAL),
         (false, "blunt") => {
-            (ProfileAxis::X, vec![[-1.0, 0.92], [-0.85, 1.0], [0.85, 1.0], [1.0, 0.92]], 0.0)
+            (ProfileAxis::X, vec![[-1.0, 0.92], [-0.85, 1.0], [0.85, 1.0], [1.0, 0.92]], NATURAL)
         }
         (false, "curve") => (
             ProfileAxis::X,
@@ -58,9 +63,9 @@ pub fn preset(name: &str) -> Option<BrushParams> {
                 [0.7, 0.86],
                 [1.0, 0.62],
             ],
-            0.0,
+            NATURAL,
         ),
-        (false, "angle") => (ProfileAxis::X, vec![[-1.0, 0.5], [1.0, 1.0]], 0.0),
+        (false, "angle") => (ProfileAxis::X, vec![[-1.0, 0.5], [1.0, 1.0]], NATURAL),
         (false, "fan") => (ProfileAxis::X, vec![[-1.0, 0.9], [0.0, 1.0], [1.0, 0.9]], 70.0),
         _ => return None,
     };
@@ -75,6 +80,7 @@ pub fn preset(name: &str) -> Option<BrushParams> {
         opacity: 0.8,
         color: "#1a1a1a".to_string(),
         seed: 1,
+        jitter_deg: 1.0,
         pressure_curve: Vec::new(),
         tip: Tip {
             cross_section: CrossSection::Named(if round {

@@ -38,7 +38,6 @@ pub struct BrushArgs {
     pub seed: Option<u64>,
 }
 
-#[allow(dead_code)] // used by `poses` and `render` once the driver lands
 impl BrushArgs {
     /// The brush parameters these options ask for (validated later by `Brush::build`).
     pub fn params(&self) -> Result<BrushParams> {
@@ -124,7 +123,6 @@ pub struct DriverArgs {
     pub vertices: usize,
 }
 
-#[allow(dead_code)] // used by `poses` and `render` once the driver lands
 impl DriverArgs {
     pub fn settings(&self) -> Result<bristle::stroke::DriverSettings> {
         let positive = |v: f64, name: &str| {

@@ -5,5 +5,6 @@ pub mod brush_args;
 pub mod brushes;
 pub mod inspect;
 pub mod io;
+pub mod poses;
 pub mod render;
 pub mod rod;

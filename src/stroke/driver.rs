@@ -31,6 +31,10 @@ use crate::physics::{CanvasPlane, Environment, Material, Rod};
 use crate::stats::Stats;
 
 const MM: f64 = 1e-3;
+/// A bristle out of the canvas's reach whose vertices all moved less than this in a step is
+/// at rest, mm (1 nm: far below anything visible; the physics' own sleep test may take
+/// longer to trigger for a bristle bent by gravity).
+const REST_MM: f64 = 1e-6;
 
 /// One stamp (or tip probe) inside a physics interval.
 struct Sample {
@@ -44,7 +48,8 @@ struct Sample {
 /// Environment of one physics step, shared by all bristles.
 struct StepInput {
     h_s: f64,
-    ferrule: FerrulePose,
+    from: FerrulePose,
+    to: FerrulePose,
     env_with_canvas: Environment,
     env_in_air: Environment,
     gravity_brush: DVec3,
@@ -58,6 +63,9 @@ struct BristleState {
     current_mm: Vec<DVec3>,
     /// Gravity (brush frame) of the last integrated step.
     gravity_brush: DVec3,
+    /// Out of reach and (practically) motionless in its last step: not stepped again until
+    /// the canvas comes within reach or gravity turns.
+    at_rest: bool,
     runs: Vec<Vec<ContactPose>>,
     in_run: bool,
     probe_tips: Vec<[f64; 3]>,
@@ -89,8 +97,10 @@ pub fn simulate_stroke(
 
     // Pre-roll: lower the brush from just above the canvas to the first pose, so bristles
     // meet the canvas gradually instead of starting inside it.
+    let mut previous: Option<FerrulePose> = None;
     for (pose, h_s) in pre_roll(brush, &poses[0], &settings) {
-        let input = step_input(&pose, &pose, h_s, &settings);
+        let input = step_input(&previous.unwrap_or(pose), &pose, h_s, &settings);
+        previous = Some(pose);
         if brush_rests(&bristles, &input) {
             stats.resting_brush_steps_skipped += bristles.len() as u64;
             continue;
@@ -323,14 +333,18 @@ fn pre_roll(
 
 fn step_input(from: &FerrulePose, to: &FerrulePose, h_s: f64, s: &DriverSettings) -> StepInput {
     let gravity_brush = to.direction_to_brush(DVec3::new(0.0, 0.0, -s.gravity_m_s2));
-    // The canvas is fixed in document space; in the brush frame it moves opposite to the
-    // ferrule (the frame's own rotation is ignored, as its accelerations are: paper 3.4).
-    let ferrule_velocity_m_s = (to.position_mm - from.position_mm) * MM / h_s;
+    // The canvas is fixed in document space and the brush moves: in the brush frame the
+    // canvas plane starts the step where it is at `from` and moves with the velocity of the
+    // canvas point under the ferrule, normal motion (pressure, tilt) included. So the rod's
+    // continuous collision sees the canvas arrive instead of finding vertices already below it.
+    let foot = DVec3::new(from.position_mm.x, from.position_mm.y, 0.0);
+    let foot_start = from.point_to_brush(foot);
+    let foot_end = to.point_to_brush(foot);
     let canvas = CanvasPlane {
-        point_m: to.point_to_brush(DVec3::ZERO) * MM,
-        normal: to.direction_to_brush(DVec3::Z),
+        point_m: foot_start * MM,
+        normal: from.direction_to_brush(DVec3::Z),
         friction: s.friction,
-        velocity_m_s: to.direction_to_brush(-ferrule_velocity_m_s),
+        velocity_m_s: (foot_end - foot_start) * MM / h_s,
     };
     let base = Environment {
         gravity_m_s2: gravity_brush,
@@ -339,8 +353,9 @@ fn step_input(from: &FerrulePose, to: &FerrulePose, h_s: f64, s: &DriverSettings
     };
     StepInput {
         h_s,
-        ferrule: *to,
-        env_with_canvas: Environment { canvas: Some(canvas), ..base.clone() },
+        from: *from,
+        to: *to,
+        env_with_canvas: Environment { canvas: Some(canvas), ..base },
         env_in_air: base,
         gravity_brush,
     }
@@ -350,7 +365,7 @@ fn step_input(from: &FerrulePose, to: &FerrulePose, h_s: f64, s: &DriverSettings
 /// sleep, and gravity has not turned since they were last stepped.
 fn brush_rests(bristles: &[BristleState], input: &StepInput) -> bool {
     bristles.iter().all(|b| {
-        b.rod.asleep() && !b.can_reach(&input.ferrule) && !b.gravity_turned(input.gravity_brush)
+        b.resting() && !b.can_reach_during(input) && !b.gravity_turned(input.gravity_brush)
     })
 }
 
@@ -379,6 +394,7 @@ impl BristleState {
             previous_mm: current_mm.clone(),
             current_mm,
             gravity_brush: DVec3::new(0.0, 0.0, 0.0),
+            at_rest: false,
             runs: Vec::new(),
             in_run: false,
             probe_tips: Vec::new(),
@@ -392,15 +408,25 @@ impl BristleState {
         root_z - self.spec.rest_length_mm <= 2.0 * self.radius_mm
     }
 
+    fn can_reach_during(&self, input: &StepInput) -> bool {
+        self.can_reach(&input.from) || self.can_reach(&input.to)
+    }
+
+    /// Asleep in the physics, or found at rest by the driver (see `REST_MM`).
+    fn resting(&self) -> bool {
+        self.at_rest || self.rod.asleep()
+    }
+
     fn gravity_turned(&self, g: DVec3) -> bool {
         (g - self.gravity_brush).length() > 1e-9 * g.length().max(1.0)
     }
 
     fn step(&mut self, input: &StepInput) {
-        let reach = self.can_reach(&input.ferrule);
-        if self.rod.asleep() {
+        let reach = self.can_reach_during(input);
+        if self.resting() {
             if reach || self.gravity_turned(input.gravity_brush) {
                 self.rod.wake();
+                self.at_rest = false;
             } else {
                 self.counters.sleeping_skipped += 1;
                 return;
@@ -414,8 +440,13 @@ impl BristleState {
         }
         self.counters.bristle_steps += 1;
         self.gravity_brush = input.gravity_brush;
-        self.current_mm.clear();
-        self.current_mm.extend(self.rod.positions().iter().map(|p| *p / MM));
+        let mut moved: f64 = 0.0;
+        for (old, new) in self.current_mm.iter_mut().zip(self.rod.positions()) {
+            let new = *new / MM;
+            moved = moved.max((new - *old).length());
+            *old = new;
+        }
+        self.at_rest = !reach && moved < REST_MM;
     }
 
     /// Shape in document space at weight `alpha` between the previous and current state.

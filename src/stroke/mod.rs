@@ -4,9 +4,11 @@
 //! Output: [`StrokeContacts`], consumed by both the vector sweeps and the raster stamps.
 
 pub mod contact;
-// `mod driver;` (simulate_stroke) is declared once branch `physics` lands.
+mod driver;
 
 use serde::{Deserialize, Serialize};
+
+pub use driver::simulate_stroke;
 
 /// One bristle's contact with the canvas at one stamp: an ellipse in document space.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -104,4 +106,23 @@ pub struct StrokeSimulation {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
 pub struct PosesFile {
     pub strokes: Vec<StrokeContacts>,
+}
+
+/// Contact poses of every stroke of a recording, in stroke order (each stroke simulated from
+/// a brush at rest).
+pub fn poses_for_recording(
+    recording: &crate::input::Recording,
+    brush: &crate::brush::Brush,
+    settings: &DriverSettings,
+    stats: &mut crate::stats::Stats,
+) -> PosesFile {
+    let strokes = recording
+        .strokes
+        .iter()
+        .map(|stroke| {
+            let path = crate::path::BrushPath::new(stroke);
+            simulate_stroke(brush, &path, settings, stats).contacts
+        })
+        .collect();
+    PosesFile { strokes }
 }
