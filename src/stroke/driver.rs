@@ -69,6 +69,8 @@ struct BristleState {
     runs: Vec<Vec<ContactPose>>,
     in_run: bool,
     probe_tips: Vec<[f64; 3]>,
+    last_stamp_mm: Option<Vec<DVec3>>,
+    own_motion_mm: Vec<f64>,
     counters: Counters,
 }
 
@@ -94,6 +96,7 @@ pub fn simulate_stroke(
     let instants = schedule(path, &settings);
     let poses: Vec<FerrulePose> = instants.iter().map(|p| brush.ferrule_pose(p)).collect();
     let parallel = bristles.len() >= settings.parallel_min_bristles;
+    let record_motion = settings.record_motion;
 
     // Pre-roll: lower the brush from just above the canvas to the first pose, so bristles
     // meet the canvas gradually instead of starting inside it.
@@ -123,7 +126,7 @@ pub fn simulate_stroke(
         probe_s.push(0.0);
     }
     for_each_bristle(&mut bristles, parallel, |b| {
-        b.record(std::slice::from_ref(&first), first_probe.as_slice())
+        b.record(std::slice::from_ref(&first), first_probe.as_slice(), record_motion)
     });
     stamp_count += 1;
 
@@ -143,7 +146,7 @@ pub fn simulate_stroke(
             if !rests {
                 bristle.step(&input);
             }
-            bristle.record(&stamps, &probes);
+            bristle.record(&stamps, &probes, record_motion);
             bristle.previous_mm.clone_from(&bristle.current_mm);
         });
     }
@@ -152,7 +155,11 @@ pub fn simulate_stroke(
     let mut tip_probes: Vec<TipProbe> =
         probe_s.iter().map(|&s_mm| TipProbe { s_mm, tips_mm: Vec::new() }).collect();
     let mut out = Vec::with_capacity(bristles.len());
+    let mut own_motion_mm = Vec::new();
     for b in bristles {
+        if record_motion {
+            own_motion_mm.push(b.own_motion_mm);
+        }
         stats.bristle_steps += b.counters.bristle_steps;
         stats.sleeping_bristle_steps_skipped += b.counters.sleeping_skipped;
         stats.contact_tests_skipped += b.counters.contact_tests_skipped;
@@ -162,7 +169,11 @@ pub fn simulate_stroke(
         }
         out.push(BristleContacts { id: b.spec.id, diameter_mm: b.spec.diameter_mm, runs: b.runs });
     }
-    StrokeSimulation { contacts: StrokeContacts { bristles: out, stamp_count }, tip_probes }
+    StrokeSimulation {
+        contacts: StrokeContacts { bristles: out, stamp_count },
+        tip_probes,
+        own_motion_mm,
+    }
 }
 
 fn first_copy(s: &Sample) -> Sample {
@@ -196,6 +207,7 @@ fn sanitized(s: &DriverSettings) -> DriverSettings {
         stamp_spacing: pick(s.stamp_spacing, d.stamp_spacing, 1e-3, 100.0),
         vertices_per_bristle: s.vertices_per_bristle.clamp(3, 64),
         tip_probe_spacing_mm: pick(s.tip_probe_spacing_mm, 0.0, 0.0, 1e6),
+        record_motion: s.record_motion,
         max_physics_interval_s: pick(s.max_physics_interval_s, d.max_physics_interval_s, 1e-4, 1.0),
         min_step_s: pick(s.min_step_s, d.min_step_s, 1e-6, 1.0),
         max_step_s: pick(s.max_step_s, d.max_step_s, 1e-6, 1.0).max(pick(
@@ -398,6 +410,8 @@ impl BristleState {
             runs: Vec::new(),
             in_run: false,
             probe_tips: Vec::new(),
+            last_stamp_mm: None,
+            own_motion_mm: Vec::new(),
             counters: Counters::default(),
         }
     }
@@ -449,6 +463,19 @@ impl BristleState {
         self.at_rest = !reach && moved < REST_MM;
     }
 
+    fn note_motion(&mut self, alpha: f64) {
+        let now: Vec<DVec3> =
+            self.previous_mm.iter().zip(&self.current_mm).map(|(p, q)| p.lerp(*q, alpha)).collect();
+        let moved = match &self.last_stamp_mm {
+            Some(last) => {
+                last.iter().zip(&now).map(|(a, b)| (*a - *b).length()).fold(0.0, f64::max)
+            }
+            None => 0.0,
+        };
+        self.own_motion_mm.push(moved);
+        self.last_stamp_mm = Some(now);
+    }
+
     /// Shape in document space at weight `alpha` between the previous and current state.
     fn shape_at(&self, sample: &Sample, out: &mut Vec<DVec3>) {
         out.clear();
@@ -460,9 +487,12 @@ impl BristleState {
         );
     }
 
-    fn record(&mut self, stamps: &[Sample], probes: &[Sample]) {
+    fn record(&mut self, stamps: &[Sample], probes: &[Sample], motion: bool) {
         let mut shape = Vec::with_capacity(self.current_mm.len());
         for stamp in stamps {
+            if motion {
+                self.note_motion(stamp.alpha);
+            }
             if !self.can_reach(&stamp.pose) {
                 self.counters.contact_tests_skipped += 1;
                 self.in_run = false;

@@ -55,6 +55,8 @@ pub struct DriverSettings {
     pub vertices_per_bristle: usize,
     /// Arc length between tip probes, mm; 0 records none.
     pub tip_probe_spacing_mm: f64,
+    /// Record every bristle's own motion between stamps (diagnostics for tests and bench).
+    pub record_motion: bool,
     /// Longest time between physics steps while the pen moves slowly or stands still, s.
     pub max_physics_interval_s: f64,
     /// Range h is clamped to, s.
@@ -77,6 +79,7 @@ impl Default for DriverSettings {
             stamp_spacing: 0.5,
             vertices_per_bristle: 6,
             tip_probe_spacing_mm: 0.0,
+            record_motion: false,
             max_physics_interval_s: 1.0 / 120.0,
             min_step_s: 1e-4,
             max_step_s: 1.0 / 60.0,
@@ -100,6 +103,10 @@ pub struct TipProbe {
 pub struct StrokeSimulation {
     pub contacts: StrokeContacts,
     pub tip_probes: Vec<TipProbe>,
+    /// With `record_motion`: per bristle, per stamp, the largest distance any vertex moved in
+    /// the brush frame since the previous stamp, mm (the bristle's own motion, without the
+    /// brush's); empty otherwise.
+    pub own_motion_mm: Vec<Vec<f64>>,
 }
 
 /// The poses file: `{"strokes": [...]}`.

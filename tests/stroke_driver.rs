@@ -1,0 +1,388 @@
+//! The stroke driver's "must hold" behaviours (issue 4) on synthetic strokes: footprint
+//! against pressure and stiffness, trailing, tilt, twist, hover skips, determinism on any
+//! thread count, seeds, pose continuity.
+
+use bristle::brush::{preset, Brush, BrushParams};
+use bristle::input::{Sample, Stroke, Tilt};
+use bristle::path::BrushPath;
+use bristle::stats::Stats;
+use bristle::stroke::{simulate_stroke, ContactPose, DriverSettings, StrokeSimulation};
+
+fn brush(name: &str, edit: impl FnOnce(&mut BrushParams)) -> Brush {
+    let mut p = preset(name).unwrap();
+    p.bristles = 48;
+    edit(&mut p);
+    Brush::build(&p).unwrap()
+}
+
+fn sample(t: f64, x: f64, y: f64, pressure: f64) -> Sample {
+    Sample { t_s: t, x_mm: x, y_mm: y, pressure, tilt: Tilt::VERTICAL, twist_rad: 0.0 }
+}
+
+/// The pen held still at (50, 50) for `duration_s` with constant pressure.
+fn press(pressure: f64, tilt: Tilt, twist: f64, duration_s: f64) -> Stroke {
+    let samples = (0..=10)
+        .map(|i| Sample {
+            tilt,
+            twist_rad: twist,
+            ..sample(duration_s * i as f64 / 10.0, 50.0, 50.0, pressure)
+        })
+        .collect();
+    Stroke { samples }
+}
+
+/// A straight drag along +x from (10, 50) at `speed` mm/s.
+fn drag(pressure: f64, length_mm: f64, speed: f64) -> Stroke {
+    let n = (length_mm / 1.0).ceil() as usize;
+    let samples = (0..=n)
+        .map(|i| {
+            let x = length_mm * i as f64 / n as f64;
+            sample(x / speed, 10.0 + x, 50.0, pressure)
+        })
+        .collect();
+    Stroke { samples }
+}
+
+fn run(brush: &Brush, stroke: &Stroke) -> (StrokeSimulation, Stats) {
+    let mut stats = Stats::default();
+    let sim =
+        simulate_stroke(brush, &BrushPath::new(stroke), &DriverSettings::default(), &mut stats);
+    (sim, stats)
+}
+
+/// Contacts of every bristle at one stamp.
+fn at_stamp(sim: &StrokeSimulation, stamp: u32) -> Vec<ContactPose> {
+    sim.contacts
+        .bristles
+        .iter()
+        .flat_map(|b| b.runs.iter().flatten())
+        .filter(|p| p.stamp == stamp)
+        .copied()
+        .collect()
+}
+
+fn last_stamp(sim: &StrokeSimulation) -> u32 {
+    sim.contacts.stamp_count - 1
+}
+
+fn inside(p: &ContactPose, x: f64, y: f64) -> bool {
+    let (s, c) = p.angle_rad.sin_cos();
+    let (dx, dy) = (x - p.center_mm[0], y - p.center_mm[1]);
+    let u = (dx * c + dy * s) / p.radii_mm[0];
+    let v = (-dx * s + dy * c) / p.radii_mm[1];
+    u * u + v * v <= 1.0
+}
+
+/// Grid cells (0.05 mm) covered by the union of the ellipses: area (mm^2), centroid and the
+/// principal axis angle (rad, mod pi) of the covered region, and its extent along x and y.
+struct Footprint {
+    area: f64,
+    centroid: [f64; 2],
+    axis_angle: f64,
+    extent: [f64; 2],
+}
+
+fn footprint(poses: &[ContactPose]) -> Footprint {
+    let cell = 0.05;
+    let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+    for p in poses {
+        for k in 0..2 {
+            lo[k] = lo[k].min(p.center_mm[k] - p.radii_mm[0]);
+            hi[k] = hi[k].max(p.center_mm[k] + p.radii_mm[0]);
+        }
+    }
+    let (mut n, mut sx, mut sy, mut sxx, mut syy, mut sxy) = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
+    let (mut ex_lo, mut ex_hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+    let mut y = lo[1];
+    while y <= hi[1] {
+        let mut x = lo[0];
+        while x <= hi[0] {
+            if poses.iter().any(|p| inside(p, x, y)) {
+                n += 1.0;
+                sx += x;
+                sy += y;
+                sxx += x * x;
+                syy += y * y;
+                sxy += x * y;
+                ex_lo = [ex_lo[0].min(x), ex_lo[1].min(y)];
+                ex_hi = [ex_hi[0].max(x), ex_hi[1].max(y)];
+            }
+            x += cell;
+        }
+        y += cell;
+    }
+    assert!(n > 0.0, "no footprint");
+    let (mx, my) = (sx / n, sy / n);
+    let (cxx, cyy, cxy) = (sxx / n - mx * mx, syy / n - my * my, sxy / n - mx * my);
+    Footprint {
+        area: n * cell * cell,
+        centroid: [mx, my],
+        axis_angle: 0.5 * (2.0 * cxy).atan2(cxx - cyy),
+        extent: [ex_hi[0] - ex_lo[0], ex_hi[1] - ex_lo[1]],
+    }
+}
+
+#[test]
+fn footprint_grows_with_pressure_and_shrinks_with_stiffness() {
+    let soft = brush("round-blunt", |p| p.stiffness = 0.0);
+    let mut last = 0.0;
+    for pressure in [0.15, 0.3, 0.5, 0.75, 1.0] {
+        let (sim, _) = run(&soft, &press(pressure, Tilt::VERTICAL, 0.0, 0.15));
+        let area = footprint(&at_stamp(&sim, last_stamp(&sim))).area;
+        println!("soft, pressure {pressure}: footprint {area:.2} mm^2");
+        assert!(area > last * 1.05, "pressure {pressure}: {area} after {last}");
+        last = area;
+    }
+    let stiff = brush("round-blunt", |p| p.stiffness = 1.0);
+    let (soft_sim, _) = run(&soft, &press(0.7, Tilt::VERTICAL, 0.0, 0.15));
+    let (stiff_sim, _) = run(&stiff, &press(0.7, Tilt::VERTICAL, 0.0, 0.15));
+    let soft_area = footprint(&at_stamp(&soft_sim, last_stamp(&soft_sim))).area;
+    let stiff_area = footprint(&at_stamp(&stiff_sim, last_stamp(&stiff_sim))).area;
+    println!("pressure 0.7: soft {soft_area:.2} mm^2, stiff {stiff_area:.2} mm^2");
+    assert!(stiff_area < 0.8 * soft_area);
+}
+
+#[test]
+fn dragged_bristles_trail_and_a_soft_footprint_is_long_along_the_motion() {
+    let soft = brush("round-blunt", |p| p.stiffness = 0.0);
+    let stroke = drag(0.9, 40.0, 100.0);
+    let path = BrushPath::new(&stroke);
+    let (sim, _) = run(&soft, &stroke);
+    // The first stamp 30 mm into the stroke: the brush is in steady motion.
+    let mid = sim
+        .contacts
+        .bristles
+        .iter()
+        .flat_map(|b| b.runs.iter().flatten())
+        .filter(|p| (path.pose_at_time(p.t_s).s_mm - 30.0).abs() < 0.2)
+        .map(|p| p.stamp)
+        .min()
+        .unwrap();
+    let mut behind = 0;
+    let mut count = 0;
+    let mut poses = Vec::new();
+    for b in &sim.contacts.bristles {
+        for p in b.runs.iter().flatten().filter(|p| p.stamp == mid) {
+            // The root's projection (vertical pen): stylus + root offset.
+            let root_x =
+                path.pose_at_time(p.t_s).position_mm[0] + soft.bristles[b.id as usize].root_mm[0];
+            behind += usize::from(p.center_mm[0] < root_x);
+            count += 1;
+            poses.push(*p);
+        }
+    }
+    let stylus_x = path.pose_at_time(poses[0].t_s).position_mm[0];
+    let f = footprint(&poses);
+    println!(
+        "drag: {behind}/{count} contacts behind their root; centroid {:.2} mm behind the \
+         ferrule; extent {:.2} mm along x {:.2} mm across",
+        stylus_x - f.centroid[0],
+        f.extent[0],
+        f.extent[1]
+    );
+    assert!(count >= 40 && behind as f64 >= 0.95 * count as f64);
+    assert!(stylus_x - f.centroid[0] > 2.0);
+    assert!(f.extent[0] > 1.2 * f.extent[1]);
+}
+
+/// Where the footprint's centroid lies relative to the ferrule's projection on the canvas.
+fn offset_from_ferrule(b: &Brush, tilt: Tilt) -> [f64; 2] {
+    let stroke = press(0.6, tilt, 0.0, 0.15);
+    let (sim, _) = run(b, &stroke);
+    let f = footprint(&at_stamp(&sim, last_stamp(&sim)));
+    let ferrule = b.ferrule_pose(&BrushPath::new(&stroke).pose_at_time(0.15)).position_mm;
+    [f.centroid[0] - ferrule.x, f.centroid[1] - ferrule.y]
+}
+
+#[test]
+fn tilt_moves_the_footprint_toward_the_tilt_direction() {
+    // Tilt direction: where the tilted brush's bristles point, away from the pen's azimuth
+    // (the handle leans toward the azimuth, so the ferrule is up there and the tip below).
+    let b = brush("round-blunt", |_| {});
+    let upright = offset_from_ferrule(&b, Tilt::VERTICAL);
+    assert!(upright[0].hypot(upright[1]) < 0.3, "{upright:?}");
+    for azimuth in [0.0, 2.0] {
+        let altitude = 55f64.to_radians();
+        let o = offset_from_ferrule(&b, Tilt { altitude_rad: altitude, azimuth_rad: azimuth });
+        let bristle_direction = [-azimuth.cos(), -azimuth.sin()];
+        let along = o[0] * bristle_direction[0] + o[1] * bristle_direction[1];
+        let across = -o[0] * bristle_direction[1] + o[1] * bristle_direction[0];
+        // The ferrule sits (reach - depth) up the pen axis.
+        let lever = (b.reach_along_axis_mm() - b.press_depth_mm(0.6)) * altitude.cos();
+        println!(
+            "tilt, azimuth {azimuth}: footprint {along:.2} mm along the bristles ({lever:.2} \
+                  expected from the pose), {across:.2} across"
+        );
+        assert!(along > 0.8 * lever && along < 1.3 * lever && across.abs() < 0.1 * along);
+    }
+}
+
+#[test]
+fn twist_rotates_a_flat_footprint() {
+    let flat = brush("flat-blunt", |_| {});
+    let mut angles = Vec::new();
+    for twist in [0.0, std::f64::consts::FRAC_PI_2, std::f64::consts::FRAC_PI_4] {
+        let (sim, _) = run(&flat, &press(0.5, Tilt::VERTICAL, twist, 0.15));
+        let f = footprint(&at_stamp(&sim, last_stamp(&sim)));
+        println!("twist {twist:.3}: footprint axis {:.3} rad, {:.2} mm^2", f.axis_angle, f.area);
+        let diff = (f.axis_angle - twist + std::f64::consts::FRAC_PI_2)
+            .rem_euclid(std::f64::consts::PI)
+            - std::f64::consts::FRAC_PI_2;
+        assert!(diff.abs() < 0.1, "twist {twist}: axis {}", f.axis_angle);
+        angles.push(f.axis_angle);
+    }
+}
+
+/// Moves for 0.2 s on the canvas, then hovers (pressure 0) for `hover_s` while still moving.
+fn touch_then_hover(hover_s: f64) -> Stroke {
+    let mut samples: Vec<Sample> =
+        (0..=20).map(|i| sample(i as f64 * 0.01, 10.0 + i as f64, 50.0, 0.5)).collect();
+    let n = (hover_s / 0.01).round() as usize;
+    samples
+        .extend((1..=n).map(|i| sample(0.2 + i as f64 * 0.01, 30.0 + 0.5 * i as f64, 50.0, 0.0)));
+    Stroke { samples }
+}
+
+#[test]
+fn hover_makes_no_contacts_and_no_bristle_steps_once_the_brush_rests() {
+    let b = brush("round-point", |_| {});
+    let (short_sim, short) = run(&b, &touch_then_hover(1.0));
+    let (long_sim, long) = run(&b, &touch_then_hover(3.0));
+    println!("hover 1 s: {short:?}\nhover 3 s: {long:?}");
+    assert!(short.contacts > 0);
+    assert_eq!(short.bristle_steps, long.bristle_steps);
+    assert_eq!(short.physics_steps, long.physics_steps);
+    assert_eq!(short.contacts, long.contacts);
+    assert!(long.resting_brush_steps_skipped > short.resting_brush_steps_skipped);
+    assert!(long.stamps > short.stamps);
+    let last_contact = long_sim
+        .contacts
+        .bristles
+        .iter()
+        .flat_map(|b| b.runs.iter().flatten())
+        .map(|p| p.t_s)
+        .fold(0.0, f64::max);
+    assert!(last_contact <= 0.21, "contact at {last_contact} s while hovering");
+    assert_eq!(short_sim.contacts.bristles.len(), 48);
+
+    // Zero pressure throughout: nothing touches, and the brush in the air is not simulated
+    // at all once asleep.
+    let air = |secs: f64| {
+        let n = (secs / 0.01) as usize;
+        Stroke { samples: (0..=n).map(|i| sample(i as f64 * 0.01, i as f64, 5.0, 0.0)).collect() }
+    };
+    let (sim, one) = run(&b, &air(1.0));
+    let (_, three) = run(&b, &air(3.0));
+    assert_eq!(one.contacts, 0);
+    assert!(sim.contacts.bristles.iter().all(|b| b.runs.is_empty()));
+    assert_eq!(one.bristle_steps, three.bristle_steps);
+    assert_eq!(one.contact_tests_skipped, one.stamps * 48);
+}
+
+#[test]
+fn identical_on_one_and_many_threads_and_seeds_matter() {
+    let b = brush("flat-angle", |p| p.bristles = 80);
+    let stroke = drag(0.7, 15.0, 80.0);
+    let pool = |n| rayon::ThreadPoolBuilder::new().num_threads(n).build().unwrap();
+    let (one, s1) = pool(1).install(|| run(&b, &stroke));
+    let (many, s4) = pool(4).install(|| run(&b, &stroke));
+    assert_eq!(one, many);
+    assert_eq!(s1.bristle_steps, s4.bristle_steps);
+    assert!(s1.contacts > 1000, "{}", s1.contacts);
+    let again = run(&b, &stroke).0;
+    assert_eq!(one, again);
+
+    let other = brush("flat-angle", |p| {
+        p.bristles = 80;
+        p.seed = 2;
+    });
+    assert_ne!(b.bristles[5].root_mm, other.bristles[5].root_mm);
+    assert_ne!(run(&other, &stroke).0, one);
+}
+
+#[test]
+fn poses_are_continuous_within_runs() {
+    let b = brush("round-curve", |p| p.stiffness = 0.3);
+    let settings = DriverSettings { record_motion: true, ..Default::default() };
+    let stroke = Stroke {
+        samples: (0..=60)
+            .map(|i| {
+                let a = i as f64 / 60.0 * 3.0;
+                let pressure = 0.3 + 0.4 * (a * 2.0).sin().abs();
+                sample(i as f64 * 0.008, 20.0 + 12.0 * a.cos(), 40.0 + 12.0 * a.sin(), pressure)
+            })
+            .collect(),
+    };
+    let path = BrushPath::new(&stroke);
+    let mut stats = Stats::default();
+    let sim = simulate_stroke(&b, &path, &settings, &mut stats);
+    let seg = b.params.length_mm / (settings.vertices_per_bristle - 2) as f64;
+    let stamp_ds = settings.stamp_spacing * b.max_bristle_diameter_mm();
+    let (mut worst_excess, mut worst_axis, mut worst_move) = (f64::NEG_INFINITY, 0.0f64, 0.0f64);
+    for bristle in &sim.contacts.bristles {
+        let own = &sim.own_motion_mm[bristle.id as usize];
+        for run in &bristle.runs {
+            for w in run.windows(2) {
+                assert_eq!(w[1].stamp, w[0].stamp + 1, "runs hold consecutive stamps");
+                let moved = (w[1].center_mm[0] - w[0].center_mm[0])
+                    .hypot(w[1].center_mm[1] - w[0].center_mm[1]);
+                let (p0, p1) = (path.pose_at_time(w[0].t_s), path.pose_at_time(w[1].t_s));
+                let brush_moved = (p1.position_mm[0] - p0.position_mm[0])
+                    .hypot(p1.position_mm[1] - p0.position_mm[1]);
+                // The centre is the mid-point of the contact's ends: they move with the brush
+                // and the bristle, and an end sliding along a crossing segment (the contact
+                // growing or shrinking smoothly) moves the centre by half the change of 2a.
+                let growth = (w[1].radii_mm[0] - w[0].radii_mm[0]).abs();
+                let excess = moved - brush_moved.max(stamp_ds) - own[w[1].stamp as usize] - growth;
+                worst_excess = worst_excess.max(excess);
+                worst_move = worst_move.max(moved);
+                worst_axis = worst_axis.max((w[1].radii_mm[0] - w[0].radii_mm[0]).abs() * 2.0);
+            }
+            for p in run {
+                assert!(p.radii_mm[0] >= p.radii_mm[1] && p.radii_mm[1] > 0.0);
+                assert!((p.radii_mm[1] * 2.0 - bristle.diameter_mm).abs() < 1e-12);
+            }
+        }
+    }
+    println!(
+        "{} contacts; worst centre step {worst_move:.3} mm, beyond stamp spacing + own motion \
+         + growth {worst_excess:.4} mm; worst major-axis change {worst_axis:.3} mm (segment {seg:.2})",
+        stats.contacts
+    );
+    assert!(stats.contacts > 1000);
+    assert!(worst_excess < 1e-6);
+    assert!(worst_axis < 0.5 * seg);
+}
+
+#[test]
+fn stats_count_the_work() {
+    let b = brush("round-blunt", |_| {});
+    let (sim, stats) = run(&b, &drag(0.5, 10.0, 50.0));
+    let contacts: usize = sim.contacts.bristles.iter().flat_map(|b| &b.runs).map(|r| r.len()).sum();
+    assert_eq!(stats.contacts, contacts as u64);
+    assert_eq!(stats.stamps, u64::from(sim.contacts.stamp_count));
+    // 10 mm in 0.25 mm steps (plus the pre-roll), every stamp at most half a diameter apart.
+    assert!(stats.physics_steps >= 40 && stats.physics_steps < 80, "{}", stats.physics_steps);
+    let spacing = 0.5 * b.max_bristle_diameter_mm();
+    assert!(stats.stamps as f64 >= 10.0 / spacing);
+    assert!(stats.bristle_steps <= stats.physics_steps * 48);
+}
+
+#[test]
+fn tip_probes_sit_at_fixed_arc_lengths() {
+    let b = brush("round-point", |p| p.bristles = 10);
+    let settings = DriverSettings { tip_probe_spacing_mm: 2.0, ..Default::default() };
+    let mut stats = Stats::default();
+    let path = BrushPath::new(&drag(0.4, 10.0, 50.0));
+    let sim = simulate_stroke(&b, &path, &settings, &mut stats);
+    let s: Vec<f64> = sim.tip_probes.iter().map(|p| p.s_mm).collect();
+    assert_eq!(s, vec![0.0, 2.0, 4.0, 6.0, 8.0, 10.0]);
+    for probe in &sim.tip_probes {
+        assert_eq!(probe.tips_mm.len(), 10);
+        let x = path.pose_at_length(probe.s_mm).position_mm[0];
+        // Tips stay within a bristle length of the stylus and never below the canvas.
+        for tip in &probe.tips_mm {
+            assert!((tip[0] - x).abs() < b.params.length_mm && tip[2] > -1e-6);
+        }
+    }
+}
