@@ -10,7 +10,9 @@
 
 use kurbo::{BezPath, PathEl, Point};
 
-use super::{default_sample, RawRecording, RawStroke, DEFAULT_DPI, MM_PER_IN};
+use super::{
+    check_xml_depth, default_sample, xml_error, RawRecording, RawStroke, DEFAULT_DPI, MM_PER_IN,
+};
 use crate::error::{BristleError, Result};
 
 /// Largest distance between the flattened polyline and the curve, mm.
@@ -23,8 +25,14 @@ struct Found {
 }
 
 pub(crate) fn read(bytes: &[u8]) -> Result<RawRecording> {
-    let tree = usvg::Tree::from_data(bytes, &usvg::Options::default())
-        .map_err(|e| BristleError::input(format!("cannot read SVG: {e}")))?;
+    check_xml_depth(&String::from_utf8_lossy(bytes))?;
+    let tree = usvg::Tree::from_data(bytes, &usvg::Options::default()).map_err(|e| match e {
+        usvg::Error::ParsingFailed(xml) => {
+            let text = String::from_utf8_lossy(bytes);
+            xml_error(&text, &xml)
+        }
+        other => BristleError::input(format!("cannot read SVG: {other}")).at("root <svg>"),
+    })?;
     let mm_per_px = MM_PER_IN / DEFAULT_DPI;
     let mut found = Vec::new();
     collect(tree.root(), mm_per_px, &mut found);
@@ -38,47 +46,38 @@ pub(crate) fn read(bytes: &[u8]) -> Result<RawRecording> {
             Some(w) if widest > 0.0 => Some((w / widest).clamp(0.0, 1.0)),
             _ => None,
         };
-        let mut subpath = 0;
-        let mut current: Option<RawStroke> = None;
-        let finish = |s: Option<RawStroke>, out: &mut RawRecording| {
-            if let Some(s) = s {
-                out.strokes.push(s);
-            }
-        };
-        kurbo::flatten(f.path.iter(), FLATTEN_TOLERANCE_MM, |el| {
-            let (p, start) = match el {
-                PathEl::MoveTo(p) => (p, true),
-                PathEl::LineTo(p) => (p, false),
-                PathEl::ClosePath => {
-                    // Close back to the subpath's first point.
-                    let first = current.as_ref().and_then(|s| s.samples.first()).copied();
-                    if let (Some(s), Some(first)) = (current.as_mut(), first) {
-                        s.samples.push(first);
-                    }
-                    return;
-                }
-                _ => return,
-            };
-            if start || current.is_none() {
-                finish(current.take(), &mut out);
-                subpath += 1;
-                let mut s = RawStroke::new(format!("{}, subpath {subpath}", f.place));
-                s.has_pressure = pressure.is_some();
-                current = Some(s);
-            }
-            if let Some(s) = current.as_mut() {
-                let mut sample = default_sample(p.x, p.y);
-                if let Some(pr) = pressure {
-                    sample.pressure = pr;
-                }
-                if s.samples.last().map(|l| (l.x_mm, l.y_mm)) != Some((p.x, p.y)) {
-                    s.samples.push(sample);
-                }
-            }
-        });
-        finish(current.take(), &mut out);
+        out.strokes.extend(flatten(&f, pressure));
     }
     Ok(out)
+}
+
+/// One stroke per subpath of the flattened path; repeated points are merged.
+fn flatten(f: &Found, pressure: Option<f64>) -> Vec<RawStroke> {
+    let mut strokes: Vec<RawStroke> = Vec::new();
+    kurbo::flatten(f.path.iter(), FLATTEN_TOLERANCE_MM, |el| {
+        let p = match el {
+            PathEl::MoveTo(p) => {
+                let mut s = RawStroke::new(format!("{}, subpath {}", f.place, strokes.len() + 1));
+                s.has_pressure = pressure.is_some();
+                strokes.push(s);
+                p
+            }
+            PathEl::LineTo(p) => p,
+            // Back to the subpath's first point.
+            PathEl::ClosePath => match strokes.last().and_then(|s| s.samples.first()) {
+                Some(first) => Point::new(first.x_mm, first.y_mm),
+                None => return,
+            },
+            _ => return,
+        };
+        let Some(stroke) = strokes.last_mut() else { return };
+        if stroke.samples.last().map(|l| (l.x_mm, l.y_mm)) != Some((p.x, p.y)) {
+            let mut sample = default_sample(p.x, p.y);
+            sample.pressure = pressure.unwrap_or(sample.pressure);
+            stroke.samples.push(sample);
+        }
+    });
+    strokes
 }
 
 fn collect(group: &usvg::Group, mm_per_px: f64, out: &mut Vec<Found>) {
