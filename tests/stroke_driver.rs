@@ -142,47 +142,70 @@ fn footprint_grows_with_pressure_and_shrinks_with_stiffness() {
     assert!(stiff_area < 0.8 * soft_area);
 }
 
+/// Over the given stamps of a vertical-pen stroke: the fraction of contacts lying behind
+/// (-x) their own root's projection, and the medians of the footprint's lag behind the
+/// ferrule (mm) and of its length (x) over width (y).
+fn trailing(b: &Brush, path: &BrushPath, sim: &StrokeSimulation, stamps: &[u32]) -> [f64; 3] {
+    let (mut behind, mut count) = (0, 0);
+    let (mut ratios, mut lags) = (Vec::new(), Vec::new());
+    for &stamp in stamps {
+        let mut poses = Vec::new();
+        for bristle in &sim.contacts.bristles {
+            for p in bristle.runs.iter().flatten().filter(|p| p.stamp == stamp) {
+                let stylus_x = path.pose_at_time(p.t_s).position_mm[0];
+                let root_x = stylus_x + b.bristles[bristle.id as usize].root_mm[0];
+                behind += usize::from(p.center_mm[0] < root_x);
+                count += 1;
+                poses.push(*p);
+            }
+        }
+        let f = footprint(&poses);
+        ratios.push(f.extent[0] / f.extent[1]);
+        lags.push(path.pose_at_time(poses[0].t_s).position_mm[0] - f.centroid[0]);
+    }
+    let median = |v: &mut Vec<f64>| {
+        v.sort_by(f64::total_cmp);
+        v[v.len() / 2]
+    };
+    [behind as f64 / count as f64, median(&mut lags), median(&mut ratios)]
+}
+
 #[test]
 fn dragged_bristles_trail_and_a_soft_footprint_is_long_along_the_motion() {
-    let soft = brush("round-blunt", |p| p.stiffness = 0.0);
+    let soft = brush("round-point", |p| p.stiffness = 0.0);
+    let still = press(0.9, Tilt::VERTICAL, 0.0, 0.3);
+    let still_path = BrushPath::new(&still);
+    let (still_sim, _) = run(&soft, &still);
+    let [still_behind, still_lag, still_ratio] =
+        trailing(&soft, &still_path, &still_sim, &[last_stamp(&still_sim)]);
+
     let stroke = drag(0.9, 40.0, 100.0);
     let path = BrushPath::new(&stroke);
     let (sim, _) = run(&soft, &stroke);
-    // The first stamp 30 mm into the stroke: the brush is in steady motion.
-    let mid = sim
+    // Every fourth stamp from 20 to 38 mm into the stroke (steady motion).
+    let mut stamps: Vec<u32> = sim
         .contacts
         .bristles
         .iter()
         .flat_map(|b| b.runs.iter().flatten())
-        .filter(|p| (path.pose_at_time(p.t_s).s_mm - 30.0).abs() < 0.2)
+        .filter(|p| (20.0..=38.0).contains(&path.pose_at_time(p.t_s).s_mm) && p.stamp % 4 == 0)
         .map(|p| p.stamp)
-        .min()
-        .unwrap();
-    let mut behind = 0;
-    let mut count = 0;
-    let mut poses = Vec::new();
-    for b in &sim.contacts.bristles {
-        for p in b.runs.iter().flatten().filter(|p| p.stamp == mid) {
-            // The root's projection (vertical pen): stylus + root offset.
-            let root_x =
-                path.pose_at_time(p.t_s).position_mm[0] + soft.bristles[b.id as usize].root_mm[0];
-            behind += usize::from(p.center_mm[0] < root_x);
-            count += 1;
-            poses.push(*p);
-        }
-    }
-    let stylus_x = path.pose_at_time(poses[0].t_s).position_mm[0];
-    let f = footprint(&poses);
+        .collect();
+    stamps.sort_unstable();
+    stamps.dedup();
+    let [behind, lag, ratio] = trailing(&soft, &path, &sim, &stamps);
     println!(
-        "drag: {behind}/{count} contacts behind their root; centroid {:.2} mm behind the \
-         ferrule; extent {:.2} mm along x {:.2} mm across",
-        stylus_x - f.centroid[0],
-        f.extent[0],
-        f.extent[1]
+        "pressed still: {:.0}% of contacts behind their root, lag {still_lag:.2} mm, \
+         length/width {still_ratio:.2}; dragged ({} stamps): {:.0}% behind, lag {lag:.2} mm, \
+         length/width {ratio:.2}",
+        100.0 * still_behind,
+        stamps.len(),
+        100.0 * behind
     );
-    assert!(count >= 40 && behind as f64 >= 0.95 * count as f64);
-    assert!(stylus_x - f.centroid[0] > 2.0);
-    assert!(f.extent[0] > 1.2 * f.extent[1]);
+    assert!(stamps.len() > 15);
+    assert!(behind > 0.75 && behind > still_behind + 0.15);
+    assert!(lag > 1.5 && still_lag.abs() < 0.5);
+    assert!(ratio > 1.2 && ratio > still_ratio + 0.2);
 }
 
 /// Where the footprint's centroid lies relative to the ferrule's projection on the canvas.

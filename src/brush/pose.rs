@@ -10,10 +10,11 @@
 //! Height: the ferrule sits on the pen axis through the stylus point, so that the longest
 //! bristle's rest tip would be pushed `depth` past the stylus point along the axis:
 //!
-//! `depth(p) = D(stiffness) * L * c(p) - d`, with `D(s) = 0.6 - 0.45 s`,
+//! `depth(p) = D(stiffness) * L * c(p) - 1.05 r`, with `D(s) = 0.6 - 0.45 s`,
 //!
 //! `L` the brush's reach along its axis, `c` the user pressure curve (identity by default)
-//! and `d` the bristle diameter (so the lightest touch just clears the canvas). A soft brush
+//! and `r` the bristle radius (the contact band's height: the lightest touch just clears it,
+//! so contact grows from nothing as pressure rises). A soft brush
 //! (stiffness 0) is pushed down 60 % of its length at full pressure, nylon (0.5) 37.5 %, a
 //! stiff one (1) 15 %: stiff bristles deform less for the same pressure. Pressure 0 is a
 //! hover: the ferrule is lifted until no bristle can reach the canvas.
@@ -22,6 +23,9 @@ use glam::{DQuat, DVec3};
 
 use super::{profile_value, Brush, BrushParams};
 use crate::path::PathPose;
+
+/// Height of the lightest touch above the canvas, in bristle radii.
+const LIFT_RADII: f64 = 1.05;
 
 /// Pressure to press depth (see the module docs).
 #[derive(Debug, Clone, PartialEq)]
@@ -105,7 +109,7 @@ impl Brush {
     pub fn press_depth_mm(&self, stylus_pressure: f64) -> f64 {
         let c = self.pressure.effective(stylus_pressure);
         self.pressure.max_depth_fraction * self.reach_along_axis_mm() * c
-            - self.max_bristle_diameter_mm()
+            - LIFT_RADII * self.max_bristle_diameter_mm() / 2.0
     }
 
     /// The ferrule pose for a pose of the brush path.
@@ -177,7 +181,7 @@ mod tests {
         let soft = Brush::build(&soft).unwrap();
         let stiff = Brush::build(&stiff).unwrap();
         let reach = soft.reach_along_axis_mm();
-        let d = soft.max_bristle_diameter_mm();
+        let d = 1.05 * soft.max_bristle_diameter_mm() / 2.0;
         assert!((soft.press_depth_mm(1.0) - (0.6 * reach - d)).abs() < 1e-12);
         assert!((stiff.press_depth_mm(1.0) - (0.15 * reach - d)).abs() < 1e-12);
         let mut last = f64::NEG_INFINITY;
