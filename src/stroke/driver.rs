@@ -31,6 +31,10 @@ use crate::physics::{CanvasPlane, Environment, Material, Rod};
 use crate::stats::Stats;
 
 const MM: f64 = 1e-3;
+/// A bristle out of the canvas's reach whose vertices all moved less than this in a step is
+/// at rest, mm (1 nm: far below anything visible; the physics' own sleep test may take
+/// longer to trigger for a bristle bent by gravity).
+const REST_MM: f64 = 1e-6;
 
 /// One stamp (or tip probe) inside a physics interval.
 struct Sample {
@@ -44,7 +48,8 @@ struct Sample {
 /// Environment of one physics step, shared by all bristles.
 struct StepInput {
     h_s: f64,
-    ferrule: FerrulePose,
+    from: FerrulePose,
+    to: FerrulePose,
     env_with_canvas: Environment,
     env_in_air: Environment,
     gravity_brush: DVec3,
@@ -58,9 +63,14 @@ struct BristleState {
     current_mm: Vec<DVec3>,
     /// Gravity (brush frame) of the last integrated step.
     gravity_brush: DVec3,
+    /// Out of reach and (practically) motionless in its last step: not stepped again until
+    /// the canvas comes within reach or gravity turns.
+    at_rest: bool,
     runs: Vec<Vec<ContactPose>>,
     in_run: bool,
     probe_tips: Vec<[f64; 3]>,
+    last_stamp_mm: Option<Vec<DVec3>>,
+    own_motion_mm: Vec<f64>,
     counters: Counters,
 }
 
@@ -86,11 +96,14 @@ pub fn simulate_stroke(
     let instants = schedule(path, &settings);
     let poses: Vec<FerrulePose> = instants.iter().map(|p| brush.ferrule_pose(p)).collect();
     let parallel = bristles.len() >= settings.parallel_min_bristles;
+    let record_motion = settings.record_motion;
 
     // Pre-roll: lower the brush from just above the canvas to the first pose, so bristles
     // meet the canvas gradually instead of starting inside it.
+    let mut previous: Option<FerrulePose> = None;
     for (pose, h_s) in pre_roll(brush, &poses[0], &settings) {
-        let input = step_input(&pose, &pose, h_s, &settings);
+        let input = step_input(&previous.unwrap_or(pose), &pose, h_s, &settings);
+        previous = Some(pose);
         if brush_rests(&bristles, &input) {
             stats.resting_brush_steps_skipped += bristles.len() as u64;
             continue;
@@ -113,7 +126,7 @@ pub fn simulate_stroke(
         probe_s.push(0.0);
     }
     for_each_bristle(&mut bristles, parallel, |b| {
-        b.record(std::slice::from_ref(&first), first_probe.as_slice())
+        b.record(std::slice::from_ref(&first), first_probe.as_slice(), record_motion)
     });
     stamp_count += 1;
 
@@ -133,7 +146,7 @@ pub fn simulate_stroke(
             if !rests {
                 bristle.step(&input);
             }
-            bristle.record(&stamps, &probes);
+            bristle.record(&stamps, &probes, record_motion);
             bristle.previous_mm.clone_from(&bristle.current_mm);
         });
     }
@@ -142,7 +155,11 @@ pub fn simulate_stroke(
     let mut tip_probes: Vec<TipProbe> =
         probe_s.iter().map(|&s_mm| TipProbe { s_mm, tips_mm: Vec::new() }).collect();
     let mut out = Vec::with_capacity(bristles.len());
+    let mut own_motion_mm = Vec::new();
     for b in bristles {
+        if record_motion {
+            own_motion_mm.push(b.own_motion_mm);
+        }
         stats.bristle_steps += b.counters.bristle_steps;
         stats.sleeping_bristle_steps_skipped += b.counters.sleeping_skipped;
         stats.contact_tests_skipped += b.counters.contact_tests_skipped;
@@ -152,7 +169,11 @@ pub fn simulate_stroke(
         }
         out.push(BristleContacts { id: b.spec.id, diameter_mm: b.spec.diameter_mm, runs: b.runs });
     }
-    StrokeSimulation { contacts: StrokeContacts { bristles: out, stamp_count }, tip_probes }
+    StrokeSimulation {
+        contacts: StrokeContacts { bristles: out, stamp_count },
+        tip_probes,
+        own_motion_mm,
+    }
 }
 
 fn first_copy(s: &Sample) -> Sample {
@@ -186,6 +207,7 @@ fn sanitized(s: &DriverSettings) -> DriverSettings {
         stamp_spacing: pick(s.stamp_spacing, d.stamp_spacing, 1e-3, 100.0),
         vertices_per_bristle: s.vertices_per_bristle.clamp(3, 64),
         tip_probe_spacing_mm: pick(s.tip_probe_spacing_mm, 0.0, 0.0, 1e6),
+        record_motion: s.record_motion,
         max_physics_interval_s: pick(s.max_physics_interval_s, d.max_physics_interval_s, 1e-4, 1.0),
         min_step_s: pick(s.min_step_s, d.min_step_s, 1e-6, 1.0),
         max_step_s: pick(s.max_step_s, d.max_step_s, 1e-6, 1.0).max(pick(
@@ -323,14 +345,18 @@ fn pre_roll(
 
 fn step_input(from: &FerrulePose, to: &FerrulePose, h_s: f64, s: &DriverSettings) -> StepInput {
     let gravity_brush = to.direction_to_brush(DVec3::new(0.0, 0.0, -s.gravity_m_s2));
-    // The canvas is fixed in document space; in the brush frame it moves opposite to the
-    // ferrule (the frame's own rotation is ignored, as its accelerations are: paper 3.4).
-    let ferrule_velocity_m_s = (to.position_mm - from.position_mm) * MM / h_s;
+    // The canvas is fixed in document space and the brush moves: in the brush frame the
+    // canvas plane starts the step where it is at `from` and moves with the velocity of the
+    // canvas point under the ferrule, normal motion (pressure, tilt) included. So the rod's
+    // continuous collision sees the canvas arrive instead of finding vertices already below it.
+    let foot = DVec3::new(from.position_mm.x, from.position_mm.y, 0.0);
+    let foot_start = from.point_to_brush(foot);
+    let foot_end = to.point_to_brush(foot);
     let canvas = CanvasPlane {
-        point_m: to.point_to_brush(DVec3::ZERO) * MM,
-        normal: to.direction_to_brush(DVec3::Z),
+        point_m: foot_start * MM,
+        normal: from.direction_to_brush(DVec3::Z),
         friction: s.friction,
-        velocity_m_s: to.direction_to_brush(-ferrule_velocity_m_s),
+        velocity_m_s: (foot_end - foot_start) * MM / h_s,
     };
     let base = Environment {
         gravity_m_s2: gravity_brush,
@@ -339,8 +365,9 @@ fn step_input(from: &FerrulePose, to: &FerrulePose, h_s: f64, s: &DriverSettings
     };
     StepInput {
         h_s,
-        ferrule: *to,
-        env_with_canvas: Environment { canvas: Some(canvas), ..base.clone() },
+        from: *from,
+        to: *to,
+        env_with_canvas: Environment { canvas: Some(canvas), ..base },
         env_in_air: base,
         gravity_brush,
     }
@@ -350,7 +377,7 @@ fn step_input(from: &FerrulePose, to: &FerrulePose, h_s: f64, s: &DriverSettings
 /// sleep, and gravity has not turned since they were last stepped.
 fn brush_rests(bristles: &[BristleState], input: &StepInput) -> bool {
     bristles.iter().all(|b| {
-        b.rod.asleep() && !b.can_reach(&input.ferrule) && !b.gravity_turned(input.gravity_brush)
+        b.resting() && !b.can_reach_during(input) && !b.gravity_turned(input.gravity_brush)
     })
 }
 
@@ -379,9 +406,12 @@ impl BristleState {
             previous_mm: current_mm.clone(),
             current_mm,
             gravity_brush: DVec3::new(0.0, 0.0, 0.0),
+            at_rest: false,
             runs: Vec::new(),
             in_run: false,
             probe_tips: Vec::new(),
+            last_stamp_mm: None,
+            own_motion_mm: Vec::new(),
             counters: Counters::default(),
         }
     }
@@ -392,15 +422,25 @@ impl BristleState {
         root_z - self.spec.rest_length_mm <= 2.0 * self.radius_mm
     }
 
+    fn can_reach_during(&self, input: &StepInput) -> bool {
+        self.can_reach(&input.from) || self.can_reach(&input.to)
+    }
+
+    /// Asleep in the physics, or found at rest by the driver (see `REST_MM`).
+    fn resting(&self) -> bool {
+        self.at_rest || self.rod.asleep()
+    }
+
     fn gravity_turned(&self, g: DVec3) -> bool {
         (g - self.gravity_brush).length() > 1e-9 * g.length().max(1.0)
     }
 
     fn step(&mut self, input: &StepInput) {
-        let reach = self.can_reach(&input.ferrule);
-        if self.rod.asleep() {
+        let reach = self.can_reach_during(input);
+        if self.resting() {
             if reach || self.gravity_turned(input.gravity_brush) {
                 self.rod.wake();
+                self.at_rest = false;
             } else {
                 self.counters.sleeping_skipped += 1;
                 return;
@@ -414,8 +454,26 @@ impl BristleState {
         }
         self.counters.bristle_steps += 1;
         self.gravity_brush = input.gravity_brush;
-        self.current_mm.clear();
-        self.current_mm.extend(self.rod.positions().iter().map(|p| *p / MM));
+        let mut moved: f64 = 0.0;
+        for (old, new) in self.current_mm.iter_mut().zip(self.rod.positions()) {
+            let new = *new / MM;
+            moved = moved.max((new - *old).length());
+            *old = new;
+        }
+        self.at_rest = !reach && moved < REST_MM;
+    }
+
+    fn note_motion(&mut self, alpha: f64) {
+        let now: Vec<DVec3> =
+            self.previous_mm.iter().zip(&self.current_mm).map(|(p, q)| p.lerp(*q, alpha)).collect();
+        let moved = match &self.last_stamp_mm {
+            Some(last) => {
+                last.iter().zip(&now).map(|(a, b)| (*a - *b).length()).fold(0.0, f64::max)
+            }
+            None => 0.0,
+        };
+        self.own_motion_mm.push(moved);
+        self.last_stamp_mm = Some(now);
     }
 
     /// Shape in document space at weight `alpha` between the previous and current state.
@@ -429,9 +487,12 @@ impl BristleState {
         );
     }
 
-    fn record(&mut self, stamps: &[Sample], probes: &[Sample]) {
+    fn record(&mut self, stamps: &[Sample], probes: &[Sample], motion: bool) {
         let mut shape = Vec::with_capacity(self.current_mm.len());
         for stamp in stamps {
+            if motion {
+                self.note_motion(stamp.alpha);
+            }
             if !self.can_reach(&stamp.pose) {
                 self.counters.contact_tests_skipped += 1;
                 self.in_run = false;

@@ -4,9 +4,11 @@
 //! Output: [`StrokeContacts`], consumed by both the vector sweeps and the raster stamps.
 
 pub mod contact;
-// `mod driver;` (simulate_stroke) is declared once branch `physics` lands.
+mod driver;
 
 use serde::{Deserialize, Serialize};
+
+pub use driver::simulate_stroke;
 
 /// One bristle's contact with the canvas at one stamp: an ellipse in document space.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -53,6 +55,8 @@ pub struct DriverSettings {
     pub vertices_per_bristle: usize,
     /// Arc length between tip probes, mm; 0 records none.
     pub tip_probe_spacing_mm: f64,
+    /// Record every bristle's own motion between stamps (diagnostics for tests and bench).
+    pub record_motion: bool,
     /// Longest time between physics steps while the pen moves slowly or stands still, s.
     pub max_physics_interval_s: f64,
     /// Range h is clamped to, s.
@@ -75,6 +79,7 @@ impl Default for DriverSettings {
             stamp_spacing: 0.5,
             vertices_per_bristle: 6,
             tip_probe_spacing_mm: 0.0,
+            record_motion: false,
             max_physics_interval_s: 1.0 / 120.0,
             min_step_s: 1e-4,
             max_step_s: 1.0 / 60.0,
@@ -98,10 +103,33 @@ pub struct TipProbe {
 pub struct StrokeSimulation {
     pub contacts: StrokeContacts,
     pub tip_probes: Vec<TipProbe>,
+    /// With `record_motion`: per bristle, per stamp, the largest distance any vertex moved in
+    /// the brush frame since the previous stamp, mm (the bristle's own motion, without the
+    /// brush's); empty otherwise.
+    pub own_motion_mm: Vec<Vec<f64>>,
 }
 
 /// The poses file: `{"strokes": [...]}`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
 pub struct PosesFile {
     pub strokes: Vec<StrokeContacts>,
+}
+
+/// Contact poses of every stroke of a recording, in stroke order (each stroke simulated from
+/// a brush at rest).
+pub fn poses_for_recording(
+    recording: &crate::input::Recording,
+    brush: &crate::brush::Brush,
+    settings: &DriverSettings,
+    stats: &mut crate::stats::Stats,
+) -> PosesFile {
+    let strokes = recording
+        .strokes
+        .iter()
+        .map(|stroke| {
+            let path = crate::path::BrushPath::new(stroke);
+            simulate_stroke(brush, &path, settings, stats).contacts
+        })
+        .collect();
+    PosesFile { strokes }
 }
