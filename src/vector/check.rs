@@ -1,16 +1,17 @@
 //! Exactness metrics for filled paths (nonzero rule), used by the tests and by `bench`.
 //!
-//! Paths are flattened finely into edges. Winding numbers come from horizontal scanlines over
-//! an edge index bucketed by y, so every row is exact along x: the symmetric-difference area is
-//! the integral over rows of the length where exactly one region is filled, and the minimum
-//! winding is taken over every interval of every row. Region boundaries are found by sampling
-//! each edge and testing the winding just to its left and right (filled on exactly one side);
-//! each sample weighs 1/|winding jump| so coincident edges count once in the perimeter. The
-//! Hausdorff distance is between the two boundary sample sets, via a hash grid.
+//! Paths are flattened finely into edges. Winding numbers come from scanlines over an edge
+//! index bucketed by rows, so every line is exact along its length: the symmetric-difference
+//! area is the integral over rows of the length where exactly one region is filled, and the
+//! minimum winding is taken over every interval of every line. Region boundary points are where
+//! a line passes between winding 0 and non-zero; four families of lines 45 degrees apart give
+//! boundary points about a line spacing apart (for the Hausdorff distance, via a hash grid) and
+//! the perimeter by the Cauchy-Crofton formula. Interior edges (overlapping hulls, loops) are
+//! never boundary points, so these measure the filled regions, not the path data.
 
 use std::collections::HashMap;
 
-use kurbo::{BezPath, PathEl, Point, Rect, Vec2};
+use kurbo::{BezPath, PathEl, Point, Rect};
 
 /// A flattened path: its closed polygon edges, indexed by rows of y.
 pub struct Flat {
@@ -52,12 +53,17 @@ impl Flat {
         if open && last != start {
             edges.push((last, start));
         }
+        Flat::from_edges(edges)
+    }
+
+    /// Indexes closed polygon edges.
+    fn from_edges(edges: Vec<(Point, Point)>) -> Flat {
         let bbox = edges
             .iter()
             .map(|&(a, b)| Rect::from_points(a, b))
             .reduce(|a, b| a.union(b))
             .unwrap_or(Rect::ZERO);
-        let n_rows = ((edges.len() as f64).sqrt().ceil() as usize).clamp(1, 4096);
+        let n_rows = edges.len().clamp(1, 4096);
         let row_height = (bbox.height() / n_rows as f64).max(1e-12);
         let mut rows = vec![Vec::new(); n_rows];
         for (i, &(a, b)) in edges.iter().enumerate() {
@@ -68,6 +74,13 @@ impl Flat {
             }
         }
         Flat { edges, bbox, row_height, rows }
+    }
+
+    /// The same edges turned by `-angle` about the origin (so lines at `angle` become rows).
+    fn rotated(&self, angle: f64) -> Flat {
+        let (s, c) = angle.sin_cos();
+        let rot = |p: Point| Point::new(c * p.x + s * p.y, -s * p.x + c * p.y);
+        Flat::from_edges(self.edges.iter().map(|&(a, b)| (rot(a), rot(b))).collect())
     }
 
     pub fn bounds(&self) -> Rect {
@@ -118,32 +131,6 @@ impl Flat {
                 }
             })
             .sum()
-    }
-
-    /// Boundary samples of the filled region, spaced about `spacing_mm`, each with the length of
-    /// boundary it stands for.
-    fn boundary_samples(&self, spacing_mm: f64) -> Vec<(Point, f64)> {
-        let mut out = Vec::new();
-        for &(a, b) in &self.edges {
-            let d = b - a;
-            let len = d.hypot();
-            if len == 0.0 {
-                continue;
-            }
-            let k = (len / spacing_mm).ceil().max(1.0) as usize;
-            let n = Vec2::new(-d.y, d.x) / len;
-            let eps = 1e-7 * (1.0 + a.to_vec2().hypot());
-            for j in 0..k {
-                let p = a.lerp(b, (j as f64 + 0.5) / k as f64);
-                let w_left = self.winding_at(p + n * eps);
-                let w_right = self.winding_at(p - n * eps);
-                if (w_left != 0) != (w_right != 0) {
-                    let jump = (w_left - w_right).unsigned_abs().max(1) as f64;
-                    out.push((p, len / k as f64 / jump));
-                }
-            }
-        }
-        out
     }
 }
 
@@ -219,77 +206,114 @@ impl Comparison {
     }
 }
 
-/// Resolution of a comparison: flattening accuracy, scanline spacing and boundary sample
-/// spacing, all mm.
+/// Resolution of a comparison: flattening accuracy and scanline spacing, mm. Boundary points
+/// lie about `row_mm` apart, so distances are resolved to about half of it.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Resolution {
     pub flatten_mm: f64,
     pub row_mm: f64,
-    pub sample_mm: f64,
 }
 
 impl Resolution {
-    /// Fine enough to resolve errors of `tolerance_mm`: a twentieth of it or finer.
+    /// Fine enough to resolve errors of `tolerance_mm`: a tenth of it, flattening a fiftieth.
     pub fn for_tolerance(tolerance_mm: f64) -> Resolution {
-        Resolution {
-            flatten_mm: tolerance_mm / 50.0,
-            row_mm: tolerance_mm / 20.0,
-            sample_mm: tolerance_mm / 20.0,
-        }
+        Resolution { flatten_mm: tolerance_mm / 50.0, row_mm: tolerance_mm / 10.0 }
     }
 }
 
-/// Filled length along one scanline of `a` xor `b`, and the smallest winding of `a` there.
-fn row_xor(a: &[(f64, i32)], b: &[(f64, i32)]) -> (f64, i32) {
+/// What one scanline shows of two fills `a` and `b`: length filled by exactly one, smallest
+/// winding of `a`, and the x of every boundary point of each (filled on one side only).
+struct RowScan {
+    xor_len: f64,
+    min_winding_a: i32,
+    boundary_a: Vec<f64>,
+    boundary_b: Vec<f64>,
+}
+
+fn scan_row(a: &[(f64, i32)], b: &[(f64, i32)]) -> RowScan {
     let (mut i, mut j) = (0, 0);
     let (mut wa, mut wb) = (0i32, 0i32);
-    let mut min_wa = 0;
+    let mut scan =
+        RowScan { xor_len: 0.0, min_winding_a: 0, boundary_a: Vec::new(), boundary_b: Vec::new() };
     let mut x_prev = f64::NEG_INFINITY;
-    let mut len = 0.0;
     while i < a.len() || j < b.len() {
-        let take_a = j >= b.len() || (i < a.len() && a[i].0 <= b[j].0);
-        let x = if take_a { a[i].0 } else { b[j].0 };
+        let x = match (a.get(i), b.get(j)) {
+            (Some(p), Some(q)) => p.0.min(q.0),
+            (Some(p), None) => p.0,
+            (None, Some(q)) => q.0,
+            (None, None) => break,
+        };
         if (wa != 0) != (wb != 0) && x_prev.is_finite() {
-            len += x - x_prev;
+            scan.xor_len += x - x_prev;
         }
-        if take_a {
+        // All crossings at this x at once: coincident edges must not leave a false interval.
+        let (before_a, before_b) = (wa != 0, wb != 0);
+        while i < a.len() && a[i].0 == x {
             wa += a[i].1;
             i += 1;
-            min_wa = min_wa.min(wa);
-        } else {
+        }
+        while j < b.len() && b[j].0 == x {
             wb += b[j].1;
             j += 1;
         }
+        scan.min_winding_a = scan.min_winding_a.min(wa);
+        if before_a != (wa != 0) {
+            scan.boundary_a.push(x);
+        }
+        if before_b != (wb != 0) {
+            scan.boundary_b.push(x);
+        }
         x_prev = x;
     }
-    (len, min_wa)
+    scan
 }
+
+/// Scanline directions: boundary points from four families of lines 45 degrees apart, which
+/// also give the perimeter by Cauchy-Crofton (exact for circles, within 4% for any segment).
+const DIRECTIONS: usize = 4;
 
 /// Compares the nonzero fill of `path` with that of `reference`.
 pub fn compare(path: &BezPath, reference: &BezPath, res: Resolution) -> Comparison {
     let fa = Flat::new(path, res.flatten_mm);
     let fb = Flat::new(reference, res.flatten_mm);
-    let bounds = fa.bounds().union(fb.bounds());
-    let n_rows = ((bounds.height() / res.row_mm).ceil() as usize).max(1);
-    let h = bounds.height() / n_rows as f64;
+    let h = res.row_mm;
     let mut area = 0.0;
     let mut min_winding = 0;
-    for k in 0..n_rows {
-        let y = bounds.y0 + (k as f64 + 0.5) * h;
-        let (len, min_w) = row_xor(&fa.crossings(y), &fb.crossings(y));
-        area += len * h;
-        min_winding = min_winding.min(min_w);
+    let mut crossings_b = 0usize;
+    let (mut pts_a, mut pts_b) = (Vec::new(), Vec::new());
+    for k in 0..DIRECTIONS {
+        let angle = std::f64::consts::PI * k as f64 / DIRECTIONS as f64;
+        let (ra, rb) =
+            if k == 0 { (None, None) } else { (Some(fa.rotated(angle)), Some(fb.rotated(angle))) };
+        let (ga, gb) = (ra.as_ref().unwrap_or(&fa), rb.as_ref().unwrap_or(&fb));
+        let bounds = ga.bounds().union(gb.bounds());
+        let n_rows = ((bounds.height() / h).ceil() as usize).max(1);
+        let row_h = bounds.height() / n_rows as f64;
+        let (s, c) = angle.sin_cos();
+        let unrotate = |x: f64, y: f64| Point::new(c * x - s * y, s * x + c * y);
+        for r in 0..n_rows {
+            let y = bounds.y0 + (r as f64 + 0.5) * row_h;
+            let scan = scan_row(&ga.crossings(y), &gb.crossings(y));
+            if k == 0 {
+                area += scan.xor_len * row_h;
+            }
+            min_winding = min_winding.min(scan.min_winding_a);
+            crossings_b += scan.boundary_b.len();
+            pts_a.extend(scan.boundary_a.iter().map(|&x| unrotate(x, y)));
+            pts_b.extend(scan.boundary_b.iter().map(|&x| unrotate(x, y)));
+        }
     }
-    let sa = fa.boundary_samples(res.sample_mm);
-    let sb = fb.boundary_samples(res.sample_mm);
-    let perimeter: f64 = sb.iter().map(|s| s.1).sum();
-    let cell = (res.sample_mm * 4.0).max(bounds.width().max(bounds.height()) / 4096.0);
-    let grid_a = PointGrid::new(sa.iter().map(|s| s.0).collect(), cell);
-    let grid_b = PointGrid::new(sb.iter().map(|s| s.0).collect(), cell);
-    let ab = sa.iter().map(|s| grid_b.nearest_distance(s.0)).fold(0.0f64, f64::max);
-    let ba = sb.iter().map(|s| grid_a.nearest_distance(s.0)).fold(0.0f64, f64::max);
+    // Crofton: L = 1/2 * integral over directions of (crossings x line spacing).
+    let perimeter = 0.5 * std::f64::consts::PI / DIRECTIONS as f64 * h * crossings_b as f64;
+    let bounds = fa.bounds().union(fb.bounds());
+    let cell = (h * 4.0).max(bounds.width().max(bounds.height()) / 4096.0);
+    let grid_a = PointGrid::new(pts_a.clone(), cell);
+    let grid_b = PointGrid::new(pts_b.clone(), cell);
+    let ab = pts_a.iter().map(|&p| grid_b.nearest_distance(p)).fold(0.0f64, f64::max);
+    let ba = pts_b.iter().map(|&p| grid_a.nearest_distance(p)).fold(0.0f64, f64::max);
+    let hausdorff = if pts_a.is_empty() && pts_b.is_empty() { 0.0 } else { ab.max(ba) };
     Comparison {
-        hausdorff_mm: ab.max(ba),
+        hausdorff_mm: hausdorff,
         symmetric_difference_mm2: area,
         reference_perimeter_mm: perimeter,
         min_winding,
@@ -315,8 +339,7 @@ pub fn min_winding_on_grid(path: &BezPath, step_mm: f64, flatten_mm: f64) -> i32
 
 /// Area of the nonzero fill of `path`, mm^2 (scanlines `row_mm` apart).
 pub fn filled_area(path: &BezPath, flatten_mm: f64, row_mm: f64) -> f64 {
-    compare(path, &BezPath::new(), Resolution { flatten_mm, row_mm, sample_mm: f64::INFINITY })
-        .symmetric_difference_mm2
+    compare(path, &BezPath::new(), Resolution { flatten_mm, row_mm }).symmetric_difference_mm2
 }
 
 #[cfg(test)]

@@ -58,7 +58,7 @@ pub fn run_chains(ellipses: &[Ellipse]) -> Vec<Chain> {
             }
             other => {
                 if !stretch.is_empty() {
-                    chains.push(outline(&ellipses[stretch_start..], &stretch));
+                    outline(&ellipses[stretch_start..], &stretch, &mut chains);
                     stretch.clear();
                 }
                 chains.push(Chain { segs: hull_chain(a, b, &other), hull_fallback: true });
@@ -66,7 +66,7 @@ pub fn run_chains(ellipses: &[Ellipse]) -> Vec<Chain> {
         }
     }
     if !stretch.is_empty() {
-        chains.push(outline(&ellipses[stretch_start..], &stretch));
+        outline(&ellipses[stretch_start..], &stretch, &mut chains);
     }
     chains
 }
@@ -75,8 +75,7 @@ pub fn run_chains(ellipses: &[Ellipse]) -> Vec<Chain> {
 /// (right, left) each), in signed normal angle, with one positive turn taken out of the sum of
 /// the hulls' front and back arcs.
 fn joining_sweeps(prev: (f64, f64), next: (f64, f64)) -> (f64, f64) {
-    let front = (prev.1 - prev.0).rem_euclid(TAU);
-    let back = (next.0 - next.1).rem_euclid(TAU);
+    let (front, back) = front_back(prev, next);
     let mut right = wrap_pi(next.0 - prev.0);
     let mut left = wrap_pi(prev.1 - next.1);
     let turns = ((front + back - TAU - right - left) / TAU).round() as i64;
@@ -97,36 +96,104 @@ fn joining_sweeps(prev: (f64, f64), next: (f64, f64)) -> (f64, f64) {
     (right, left)
 }
 
-/// The outline of poses `e[0..=steps.len()]` with tangent angles `steps`.
-fn outline(e: &[Ellipse], steps: &[(f64, f64)]) -> Chain {
+/// H_{j-1}'s front arc and H_j's back arc on E_j, rad of normal angle in [0, 2 pi).
+fn front_back(prev: (f64, f64), next: (f64, f64)) -> (f64, f64) {
+    ((prev.1 - prev.0).rem_euclid(TAU), (next.0 - next.1).rem_euclid(TAU))
+}
+
+/// How the chain passes an inner pose j. It arrives on E_j at the ends of the right tangent
+/// R_{j-1} and of the left tangent L_j, and leaves along R_j and L_{j-1}; both ways of pairing
+/// them satisfy the one-turn identity (module notes).
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Join {
+    /// R_{j-1} -> R_j by `right`, L_j -> L_{j-1} by `left`: one outline passes through.
+    Through { right: f64, left: f64 },
+    /// R_{j-1} -> L_{j-1} by `front` (H_{j-1}'s front arc), L_j -> R_j by `back`, one of the
+    /// two a full turn short: the outline splits in two. Chosen where the through arcs would
+    /// run over each other in opposite directions (a contact poking out of its predecessor),
+    /// because curve fits of two opposite copies of one arc leave hairline holes.
+    Split { front: f64, back: f64 },
+}
+
+fn join(prev: (f64, f64), next: (f64, f64)) -> Join {
+    let (right, left) = joining_sweeps(prev, next);
+    let (front, back) = front_back(prev, next);
+    let (front_short, back_short) = (front - TAU, back - TAU);
+    let through = right.abs() + left.abs();
+    let split_a = front + back_short.abs();
+    let split_b = front_short.abs() + back;
+    if through <= split_a.min(split_b) {
+        Join::Through { right, left }
+    } else if split_a <= split_b {
+        Join::Split { front, back: back_short }
+    } else {
+        Join::Split { front: front_short, back }
+    }
+}
+
+/// The closed chains of poses `e[0..=steps.len()]` with tangent angles `steps`.
+fn outline(e: &[Ellipse], steps: &[(f64, f64)], chains: &mut Vec<Chain>) {
     let m = steps.len();
-    let mut joins = Vec::with_capacity(m.saturating_sub(1));
-    for j in 1..m {
-        joins.push(joining_sweeps(steps[j - 1], steps[j]));
-    }
+    let joins: Vec<Join> = (1..m).map(|j| join(steps[j - 1], steps[j])).collect();
     let support = |k: usize, theta: f64| e[k].support_point(super::ellipse::normal(theta));
-    let mut segs = Vec::with_capacity(4 * m + 2);
-    // Start cap: H_0's back arc on E_0, left tangent to right tangent.
-    let (r0, l0) = steps[0];
-    segs.push(Seg::arc_by_normals(e[0], l0, (r0 - l0).rem_euclid(TAU)));
-    for i in 0..m {
-        let r = steps[i].0;
-        segs.push(Seg::Line(support(i, r), support(i + 1, r)));
-        if i + 1 < m {
-            segs.push(Seg::arc_by_normals(e[i + 1], r, joins[i].0));
+    // Tangent lines: R_i = 2 i (E_i to E_{i+1}), L_i = 2 i + 1 (E_{i+1} to E_i). For each, the
+    // arc after it and the line that follows.
+    let line = |id: usize| {
+        let i = id / 2;
+        if id % 2 == 0 {
+            Seg::Line(support(i, steps[i].0), support(i + 1, steps[i].0))
+        } else {
+            Seg::Line(support(i + 1, steps[i].1), support(i, steps[i].1))
         }
-    }
-    let (rm, lm) = steps[m - 1];
-    segs.push(Seg::arc_by_normals(e[m], rm, (lm - rm).rem_euclid(TAU)));
-    for i in (0..m).rev() {
-        let l = steps[i].1;
-        segs.push(Seg::Line(support(i + 1, l), support(i, l)));
-        if i > 0 {
-            segs.push(Seg::arc_by_normals(e[i], l, joins[i - 1].1));
+    };
+    let after = |id: usize| -> (Seg, usize) {
+        let i = id / 2;
+        if id % 2 == 0 {
+            let j = i + 1;
+            let theta = steps[i].0;
+            if j == m {
+                // End cap: H_{m-1}'s front arc.
+                let sweep = (steps[i].1 - theta).rem_euclid(TAU);
+                return (Seg::arc_by_normals(e[j], theta, sweep), 2 * i + 1);
+            }
+            match joins[j - 1] {
+                Join::Through { right, .. } => (Seg::arc_by_normals(e[j], theta, right), 2 * j),
+                Join::Split { front, .. } => (Seg::arc_by_normals(e[j], theta, front), 2 * i + 1),
+            }
+        } else {
+            let j = i;
+            let theta = steps[i].1;
+            if j == 0 {
+                // Start cap: H_0's back arc.
+                let sweep = (steps[0].0 - theta).rem_euclid(TAU);
+                return (Seg::arc_by_normals(e[0], theta, sweep), 0);
+            }
+            match joins[j - 1] {
+                Join::Through { left, .. } => {
+                    (Seg::arc_by_normals(e[j], theta, left), 2 * (j - 1) + 1)
+                }
+                Join::Split { back, .. } => (Seg::arc_by_normals(e[j], theta, back), 2 * j),
+            }
         }
+    };
+    let mut visited = vec![false; 2 * m];
+    // Start from L_0 so an unsplit outline begins with the start cap's tangent.
+    for first in std::iter::once(1).chain(0..2 * m) {
+        if visited[first] {
+            continue;
+        }
+        let mut segs = Vec::new();
+        let mut id = first;
+        while !visited[id] {
+            visited[id] = true;
+            segs.push(line(id));
+            let (arc, next) = after(id);
+            segs.push(arc);
+            id = next;
+        }
+        trim_fishtails(&mut segs);
+        chains.push(Chain { segs, hull_fallback: false });
     }
-    trim_fishtails(&mut segs);
-    Chain { segs, hull_fallback: false }
 }
 
 /// Where segment p0-p1 crosses segment q0-q1, as the parameter along p0-p1.

@@ -44,17 +44,16 @@ fn gap_slope(a: &Ellipse, b: &Ellipse, theta: f64) -> f64 {
     (b.support_point(n) - a.support_point(n)).dot(dn)
 }
 
-/// The root of `gap` in [lo, hi] (sign change bracketed), by safeguarded Newton.
-fn refine_root(a: &Ellipse, b: &Ellipse, mut lo: f64, mut hi: f64) -> f64 {
-    let f_lo = gap(a, b, lo);
-    let rising = f_lo < 0.0;
+/// The root of `gap` in [lo, hi] where it turns positive (`rising`) or non-positive, by
+/// safeguarded Newton.
+fn refine_root(a: &Ellipse, b: &Ellipse, mut lo: f64, mut hi: f64, rising: bool) -> f64 {
     let mut x = 0.5 * (lo + hi);
     for _ in 0..60 {
         let f = gap(a, b, x);
         if f == 0.0 {
             return x;
         }
-        if (f < 0.0) == rising {
+        if (f <= 0.0) == rising {
             lo = x;
         } else {
             hi = x;
@@ -92,7 +91,7 @@ pub fn pair_hull(a: &Ellipse, b: &Ellipse) -> PairHull {
         if positive[k] != positive[k1] {
             let lo = TAU * k as f64 / ROOT_SAMPLES as f64;
             let hi = lo + TAU / ROOT_SAMPLES as f64;
-            roots.push((refine_root(a, b, lo, hi), positive[k1]));
+            roots.push((refine_root(a, b, lo, hi, positive[k1]), positive[k1]));
         }
     }
     match roots.len() {

@@ -1,0 +1,84 @@
+//! Exactness of the fitted sweeps against the union of hulls of consecutive poses, on the hard
+//! synthetic cases and on random walks; and the size the fitting saves.
+
+mod vector_support;
+
+use bristle::vector::{hull_union_path_with, segment_count, sweep_bristle};
+use proptest::prelude::*;
+use vector_support::*;
+
+#[test]
+fn hard_cases_are_exact_within_tolerance() {
+    for (name, contacts) in all_cases() {
+        check_exact(name, &contacts, TOL);
+    }
+}
+
+#[test]
+fn coarser_tolerance_is_still_honoured() {
+    for (name, contacts) in [("curve", curve()), ("loop", loop_stroke())] {
+        let (sweep_coarse, _) = check_exact(name, &contacts, 0.05);
+        let (sweep_fine, _) = check_exact(name, &contacts, TOL);
+        assert!(sweep_coarse.curve_segments <= sweep_fine.curve_segments);
+    }
+}
+
+#[test]
+fn smooth_strokes_fit_in_a_fifth_of_the_hull_segments() {
+    for (name, contacts) in [("straight drag", straight_drag()), ("curve", curve())] {
+        let sweep = sweep_bristle(&contacts, TOL).unwrap();
+        let hull_segments = segment_count(&hull_union_path_with(&contacts, TOL));
+        let ratio = sweep.curve_segments as f64 / hull_segments as f64;
+        println!(
+            "{name}: {} fitted segments vs {hull_segments} hull segments ({} hulls): ratio {ratio:.4}",
+            sweep.curve_segments, sweep.hull_pieces
+        );
+        assert_eq!(sweep.hull_pieces, 199);
+        assert!(!sweep.fell_back, "{name} fell back");
+        assert!(ratio <= 0.2, "{name}: ratio {ratio}");
+    }
+}
+
+#[test]
+fn untouched_bristle_has_no_sweep() {
+    assert!(sweep_bristle(&bristle(vec![]), TOL).is_none());
+    assert!(sweep_bristle(&bristle(vec![vec![]]), TOL).is_none());
+}
+
+#[test]
+fn sweeps_are_deterministic() {
+    for (_, contacts) in all_cases() {
+        let a = sweep_bristle(&contacts, TOL).unwrap();
+        let b = sweep_bristle(&contacts, TOL).unwrap();
+        assert_eq!(a.path.to_svg(), b.path.to_svg());
+    }
+}
+
+fn random_walk() -> impl Strategy<Value = bristle::stroke::BristleContacts> {
+    let step = (-0.3f64..0.3, -0.3f64..0.3, 0.5f64..1.5, -0.4f64..0.4, prop::bool::weighted(0.15));
+    (0.05f64..0.8, 0.2f64..1.0, prop::collection::vec(step, 1..60)).prop_map(|(a0, flat, steps)| {
+        let (mut x, mut y, mut a, mut ang) = (0.0, 0.0, a0, 0.0);
+        let run = steps
+            .iter()
+            .enumerate()
+            .map(|(i, &(dx, dy, grow, turn, pause))| {
+                if !pause {
+                    x += dx;
+                    y += dy;
+                }
+                a = (a * grow.sqrt()).clamp(0.05, 1.0);
+                ang += turn;
+                pose(i, x, y, a, (a * flat).max(0.02), ang)
+            })
+            .collect();
+        bristle(vec![run])
+    })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 40, ..ProptestConfig::default() })]
+    #[test]
+    fn random_walks_are_exact(contacts in random_walk()) {
+        check_exact("random walk", &contacts, TOL);
+    }
+}

@@ -1,0 +1,160 @@
+//! Synthetic contact sequences for the vector tests, and the exactness check they all pass.
+#![allow(dead_code)]
+
+use std::f64::consts::{PI, TAU};
+
+use bristle::stroke::{BristleContacts, ContactPose};
+use bristle::vector::check::{compare, min_winding_on_grid, Comparison, Resolution};
+use bristle::vector::{hull_union_path, sweep_bristle, Sweep};
+
+pub const TOL: f64 = 0.01;
+
+pub fn pose(i: usize, x: f64, y: f64, a: f64, b: f64, angle: f64) -> ContactPose {
+    ContactPose {
+        t_s: i as f64 * 0.005,
+        stamp: i as u32,
+        center_mm: [x, y],
+        radii_mm: [a.max(b), b.min(a)],
+        angle_rad: angle,
+    }
+}
+
+pub fn bristle(runs: Vec<Vec<ContactPose>>) -> BristleContacts {
+    BristleContacts { id: 7, diameter_mm: 0.1, runs }
+}
+
+/// 200 poses over 20 mm, a flattened contact breathing slowly.
+pub fn straight_drag() -> BristleContacts {
+    let run = (0..200)
+        .map(|i| {
+            let s = i as f64;
+            pose(i, 0.1 * s, 0.0, 0.5 + 0.1 * (s / 20.0).sin(), 0.08, 0.05 * (s / 30.0).sin())
+        })
+        .collect();
+    bristle(vec![run])
+}
+
+/// 200 poses along 120 degrees of an 8 mm circle, major axis along the motion.
+pub fn curve() -> BristleContacts {
+    let run = (0..200)
+        .map(|i| {
+            let t = i as f64 / 199.0 * TAU / 3.0;
+            pose(i, 8.0 * t.cos(), 8.0 * t.sin(), 0.6, 0.1, t + PI / 2.0)
+        })
+        .collect();
+    bristle(vec![run])
+}
+
+/// Back and forth along x with exact 180-degree turns.
+pub fn zigzag() -> BristleContacts {
+    let mut run = Vec::new();
+    for leg in 0..4 {
+        for k in 0..30 {
+            let f = k as f64 / 30.0;
+            let x = if leg % 2 == 0 { 3.0 * f } else { 3.0 * (1.0 - f) };
+            run.push(pose(run.len(), x, 0.0, 0.3, 0.1, 0.3));
+        }
+    }
+    bristle(vec![run])
+}
+
+/// One and a half turns of a 1 mm circle with a wide contact across the motion.
+pub fn loop_stroke() -> BristleContacts {
+    let run = (0..150)
+        .map(|i| {
+            let t = i as f64 / 100.0 * TAU;
+            pose(i, t.cos(), t.sin(), 0.6, 0.15, t)
+        })
+        .collect();
+    bristle(vec![run])
+}
+
+/// Moves, stops and grows in place (pressure rising), then moves on.
+pub fn grow_in_place() -> BristleContacts {
+    let mut run = Vec::new();
+    for k in 0..40 {
+        run.push(pose(run.len(), 0.05 * k as f64, 0.0, 0.2, 0.08, 0.0));
+    }
+    for k in 0..30 {
+        let r = 0.2 + 0.4 * k as f64 / 29.0;
+        run.push(pose(run.len(), 2.0, 0.0, r, 0.08 + 0.1 * k as f64 / 29.0, 0.0));
+    }
+    for k in 1..40 {
+        run.push(pose(run.len(), 2.0 + 0.05 * k as f64, 0.03 * k as f64, 0.6, 0.18, 0.0));
+    }
+    bristle(vec![run])
+}
+
+/// Touch-down and lift-off mid-stroke: three runs, one of a single pose.
+pub fn several_runs() -> BristleContacts {
+    let run = |i0: usize, n: usize, y: f64| -> Vec<ContactPose> {
+        (i0..i0 + n)
+            .map(|i| pose(i, 0.07 * i as f64, y + 0.2 * (i as f64 * 0.1).sin(), 0.25, 0.1, 0.2))
+            .collect()
+    };
+    bristle(vec![run(0, 40, 0.0), run(55, 1, 0.0), run(70, 50, 0.1)])
+}
+
+/// A flat brush spinning fast while it creeps.
+pub fn spinning_flat() -> BristleContacts {
+    let run = (0..120).map(|i| pose(i, 0.01 * i as f64, 0.0, 1.5, 0.05, 0.15 * i as f64)).collect();
+    bristle(vec![run])
+}
+
+pub fn single_pose() -> BristleContacts {
+    bristle(vec![vec![pose(0, 1.0, 2.0, 0.4, 0.1, 0.7)]])
+}
+
+/// A 90-degree corner with a contact much wider than the step: swallowtails inside.
+pub fn sharp_corner() -> BristleContacts {
+    let mut run = Vec::new();
+    for k in 0..30 {
+        run.push(pose(run.len(), 0.05 * k as f64, 0.0, 0.8, 0.3, 0.4));
+    }
+    for k in 0..30 {
+        run.push(pose(run.len(), 1.5, 0.05 * k as f64, 0.8, 0.3, 0.4));
+    }
+    bristle(vec![run])
+}
+
+pub fn all_cases() -> Vec<(&'static str, BristleContacts)> {
+    vec![
+        ("straight drag", straight_drag()),
+        ("curve", curve()),
+        ("zig-zag", zigzag()),
+        ("loop", loop_stroke()),
+        ("grow in place", grow_in_place()),
+        ("several runs", several_runs()),
+        ("spinning flat", spinning_flat()),
+        ("single pose", single_pose()),
+        ("sharp corner", sharp_corner()),
+    ]
+}
+
+/// Sweeps `contacts` and checks it against the union of hulls; panics with the numbers if any
+/// bound fails.
+pub fn check_exact(name: &str, contacts: &BristleContacts, tol: f64) -> (Sweep, Comparison) {
+    let sweep = sweep_bristle(contacts, tol).expect("bristle touched");
+    let reference = hull_union_path(contacts);
+    let c = compare(&sweep.path, &reference, Resolution::for_tolerance(tol));
+    let grid_min = min_winding_on_grid(&sweep.path, tol * 5.0, tol / 50.0);
+    println!(
+        "{name}: hausdorff {:.5} mm, symdiff/perimeter {:.6} mm (area {:.6} mm2, perimeter \
+         {:.3} mm), min winding {} (grid {}), hull pieces {}, curve segments {}, fell back {}",
+        c.hausdorff_mm,
+        c.area_error_mm(),
+        c.symmetric_difference_mm2,
+        c.reference_perimeter_mm,
+        c.min_winding,
+        grid_min,
+        sweep.hull_pieces,
+        sweep.curve_segments,
+        sweep.fell_back
+    );
+    assert!(c.hausdorff_mm <= 2.0 * tol, "{name}: hausdorff {}", c.hausdorff_mm);
+    assert!(c.area_error_mm() <= tol, "{name}: area error {}", c.area_error_mm());
+    assert!(c.min_winding >= 0, "{name}: winding {}", c.min_winding);
+    assert!(grid_min >= 0, "{name}: grid winding {grid_min}");
+    assert!(c.reference_perimeter_mm > 0.0);
+    (sweep, c)
+}
