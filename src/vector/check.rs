@@ -197,6 +197,8 @@ pub struct Comparison {
     pub reference_perimeter_mm: f64,
     /// Smallest winding number of the path anywhere on the scanlines.
     pub min_winding: i32,
+    /// A boundary point where the Hausdorff distance is attained.
+    pub worst_at: Point,
 }
 
 impl Comparison {
@@ -309,14 +311,21 @@ pub fn compare(path: &BezPath, reference: &BezPath, res: Resolution) -> Comparis
     let cell = (h * 4.0).max(bounds.width().max(bounds.height()) / 4096.0);
     let grid_a = PointGrid::new(pts_a.clone(), cell);
     let grid_b = PointGrid::new(pts_b.clone(), cell);
-    let ab = pts_a.iter().map(|&p| grid_b.nearest_distance(p)).fold(0.0f64, f64::max);
-    let ba = pts_b.iter().map(|&p| grid_a.nearest_distance(p)).fold(0.0f64, f64::max);
-    let hausdorff = if pts_a.is_empty() && pts_b.is_empty() { 0.0 } else { ab.max(ba) };
+    let farthest =
+        |pts: &[Point], grid: &PointGrid| {
+            pts.iter()
+                .map(|&p| (grid.nearest_distance(p), p))
+                .fold((0.0f64, Point::ZERO), |m, v| if v.0 > m.0 { v } else { m })
+        };
+    let (ab, at_a) = farthest(&pts_a, &grid_b);
+    let (ba, at_b) = farthest(&pts_b, &grid_a);
+    let (hausdorff, worst_at) = if ab >= ba { (ab, at_a) } else { (ba, at_b) };
     Comparison {
         hausdorff_mm: hausdorff,
         symmetric_difference_mm2: area,
         reference_perimeter_mm: perimeter,
         min_winding,
+        worst_at,
     }
 }
 

@@ -158,7 +158,7 @@ fn fit_range(
         }
     }
     if depth >= MAX_DEPTH {
-        run.append_exact(t0, t1, path, tol * 0.25);
+        run.append_exact(t0, t1, path, tol * EXACT_ARC_FRACTION);
         report.exact_ranges += 1;
         return;
     }
@@ -177,7 +177,21 @@ fn joint_turn(a: &Seg, b: &Seg) -> f64 {
     da.cross(db).atan2(da.dot(db)).abs()
 }
 
+/// Fit accuracy as a fraction of the tolerance. Where two boundary curves cross at an angle
+/// `a`, moving one by `d` moves the crossing (a corner of the filled region) by `d / sin a`;
+/// half the tolerance keeps corners of crossings down to 30 degrees within it.
+const FIT_FRACTION: f64 = 0.5;
+/// Joints turning more than this (rad) are cusps: the boundary doubles back on itself.
+const CUSP_RAD: f64 = 2.5;
+/// Accuracy of exact arcs as a fraction of the tolerance: cubic arcs are nearly free at any
+/// accuracy (the count grows with its sixth root), and near cusps every bit counts.
+const EXACT_ARC_FRACTION: f64 = 0.01;
+
 /// Appends the closed `chain`, curve-fitted within `tol` mm, to `path` as one subpath.
+///
+/// Near a cusp the two sides of the boundary meet at a tangent wedge, where a fit error of
+/// `d` would move the wedge tip by about `sqrt(2 R d)` (R the curvature radius): pieces within
+/// that distance of a cusp are written exactly.
 pub fn fit_chain(chain: &[Seg], tol: f64, path: &mut BezPath) -> FitReport {
     let mut report = FitReport::default();
     let segs: Vec<Seg> = chain.iter().copied().filter(|s| s.length() > 1e-12).collect();
@@ -185,15 +199,19 @@ pub fn fit_chain(chain: &[Seg], tol: f64, path: &mut BezPath) -> FitReport {
         return report;
     }
     let n = segs.len();
+    let exact_acc = tol * EXACT_ARC_FRACTION;
     // A cut before piece i when the joint is a corner, or around a backward arc.
+    let turn_before = |i: usize| joint_turn(&segs[(i + n - 1) % n], &segs[i]);
     let cut_before = |i: usize| {
         let prev = &segs[(i + n - 1) % n];
         let cur = &segs[i];
-        prev.is_reversed_arc() || cur.is_reversed_arc() || joint_turn(prev, cur) > CORNER_RAD
+        prev.is_reversed_arc() || cur.is_reversed_arc() || turn_before(i) > CORNER_RAD
     };
     let cuts: Vec<usize> = (0..n).filter(|&i| cut_before(i)).collect();
     let first = cuts.first().copied().unwrap_or(0);
     let rotated: Vec<Seg> = segs[first..].iter().chain(&segs[..first]).copied().collect();
+    let turns: Vec<f64> = (0..n).map(|i| turn_before((i + first) % n)).collect();
+    let exact = exact_near_cusps(&rotated, &turns, tol);
     let mut bounds: Vec<usize> = cuts.iter().map(|&c| (c + n - first) % n).collect();
     if bounds.is_empty() {
         bounds.push(0);
@@ -201,16 +219,65 @@ pub fn fit_chain(chain: &[Seg], tol: f64, path: &mut BezPath) -> FitReport {
     bounds.push(n);
     path.move_to(rotated[0].start());
     for w in bounds.windows(2) {
-        let piece = &rotated[w[0]..w[1]];
-        if piece.len() == 1 && piece[0].is_reversed_arc() {
-            piece[0].append_to(path, tol * 0.25);
-            continue;
+        let mut i = w[0];
+        while i < w[1] {
+            // Maximal runs of pieces to write exactly, or to fit.
+            let mut j = i + 1;
+            while j < w[1] && exact[j] == exact[i] {
+                j += 1;
+            }
+            if exact[i] {
+                for seg in &rotated[i..j] {
+                    seg.append_to(path, exact_acc);
+                }
+            } else {
+                let run = SmoothRun::new(&rotated[i..j]);
+                fit_range(&run, 0.0, 1.0, tol * FIT_FRACTION, 0, path, &mut report);
+            }
+            i = j;
         }
-        let run = SmoothRun::new(piece);
-        fit_range(&run, 0.0, 1.0, tol, 0, path, &mut report);
     }
     path.close_path();
     report
+}
+
+/// Which pieces to write exactly: backward arcs, and pieces within `sqrt(2 R tol)` of a cusp
+/// (`turns[i]` is the turn at the joint before piece i; R the largest arc radius in the chain).
+fn exact_near_cusps(segs: &[Seg], turns: &[f64], tol: f64) -> Vec<bool> {
+    let n = segs.len();
+    let radius = segs
+        .iter()
+        .map(|s| match s {
+            Seg::Arc { e, .. } => e.a,
+            Seg::Line(..) => 0.0,
+        })
+        .fold(0.0f64, f64::max);
+    let reach = (2.0 * radius * tol).sqrt();
+    let mut exact: Vec<bool> = segs.iter().map(|s| s.is_reversed_arc()).collect();
+    for i in 0..n {
+        if turns[i] <= CUSP_RAD {
+            continue;
+        }
+        // Forward from the joint (pieces i, i+1, ...) and backward (i-1, i-2, ...).
+        let mut covered = 0.0;
+        let mut k = i;
+        while covered < reach && !(covered > 0.0 && k == i) {
+            exact[k] = true;
+            covered += segs[k].length();
+            k = (k + 1) % n;
+        }
+        let mut covered = 0.0;
+        let mut k = (i + n - 1) % n;
+        while covered < reach {
+            exact[k] = true;
+            covered += segs[k].length();
+            k = (k + n - 1) % n;
+            if k == (i + n - 1) % n {
+                break;
+            }
+        }
+    }
+    exact
 }
 
 #[cfg(test)]

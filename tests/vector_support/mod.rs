@@ -151,6 +151,11 @@ pub fn check_exact(name: &str, contacts: &BristleContacts, tol: f64) -> (Sweep, 
         sweep.curve_segments,
         sweep.fell_back
     );
+    let failed = c.hausdorff_mm > 2.0 * tol || c.area_error_mm() > tol || c.min_winding < 0;
+    if let (true, Ok(dir)) = (failed, std::env::var("VECTOR_DUMP_DIR")) {
+        let json = serde_json::to_string(contacts).unwrap_or_default();
+        let _ = std::fs::write(format!("{dir}/failed-{}.json", name.replace(' ', "_")), json);
+    }
     assert!(c.hausdorff_mm <= 2.0 * tol, "{name}: hausdorff {}", c.hausdorff_mm);
     assert!(c.area_error_mm() <= tol, "{name}: area error {}", c.area_error_mm());
     assert!(c.min_winding >= 0, "{name}: winding {}", c.min_winding);
