@@ -54,20 +54,25 @@ fn sweeps_are_deterministic() {
     }
 }
 
+/// A brush-like random walk: heading turning up to 0.6 rad per step, steps of 0.02-0.3 mm,
+/// contact size and angle drifting a little per step, and pauses where the contact grows.
 fn random_walk() -> impl Strategy<Value = bristle::stroke::BristleContacts> {
-    let step = (-0.3f64..0.3, -0.3f64..0.3, 0.5f64..1.5, -0.4f64..0.4, prop::bool::weighted(0.15));
+    let step = (0.02f64..0.3, -0.6f64..0.6, 0.9f64..1.1, -0.2f64..0.2, prop::bool::weighted(0.1));
     (0.05f64..0.8, 0.2f64..1.0, prop::collection::vec(step, 1..60)).prop_map(|(a0, flat, steps)| {
-        let (mut x, mut y, mut a, mut ang) = (0.0, 0.0, a0, 0.0);
+        let (mut x, mut y, mut heading, mut a, mut ang) = (0.0, 0.0, 0.0f64, a0, 0.0);
         let run = steps
             .iter()
             .enumerate()
-            .map(|(i, &(dx, dy, grow, turn, pause))| {
-                if !pause {
-                    x += dx;
-                    y += dy;
+            .map(|(i, &(len, turn, grow, spin, pause))| {
+                if pause {
+                    a = (a * 1.05).min(1.0);
+                } else {
+                    heading += turn;
+                    x += len * heading.cos();
+                    y += len * heading.sin();
+                    a = (a * grow).clamp(0.05, 1.0);
+                    ang += spin;
                 }
-                a = (a * grow.sqrt()).clamp(0.05, 1.0);
-                ang += turn;
                 pose(i, x, y, a, (a * flat).max(0.02), ang)
             })
             .collect();
@@ -76,7 +81,7 @@ fn random_walk() -> impl Strategy<Value = bristle::stroke::BristleContacts> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 40, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: 64, ..ProptestConfig::default() })]
     #[test]
     fn random_walks_are_exact(contacts in random_walk()) {
         check_exact("random walk", &contacts, TOL);

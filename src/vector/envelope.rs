@@ -140,7 +140,7 @@ fn outline(e: &[Ellipse], steps: &[(f64, f64)], chains: &mut Vec<Chain>) {
     // arc after it and the line that follows.
     let line = |id: usize| {
         let i = id / 2;
-        if id % 2 == 0 {
+        if id.is_multiple_of(2) {
             Seg::Line(support(i, steps[i].0), support(i + 1, steps[i].0))
         } else {
             Seg::Line(support(i + 1, steps[i].1), support(i, steps[i].1))
@@ -148,7 +148,7 @@ fn outline(e: &[Ellipse], steps: &[(f64, f64)], chains: &mut Vec<Chain>) {
     };
     let after = |id: usize| -> (Seg, usize) {
         let i = id / 2;
-        if id % 2 == 0 {
+        if id.is_multiple_of(2) {
             let j = i + 1;
             let theta = steps[i].0;
             if j == m {

@@ -13,7 +13,8 @@ use kurbo::{
     Point, Vec2,
 };
 
-use super::ellipse::Seg;
+use super::ellipse::{append_chain, Seg};
+use super::segment_count;
 
 /// Tangent turn (rad) at a joint beyond which the chain is cut instead of fitted across.
 pub const CORNER_RAD: f64 = 0.3;
@@ -151,6 +152,14 @@ fn fit_range(
     path: &mut BezPath,
     report: &mut FitReport,
 ) {
+    let (i0, _) = run.locate(t0, 1.0);
+    let (i1, _) = run.locate(t1, -1.0);
+    if i0 == i1 {
+        if let Seg::Line(..) = run.segs[i0] {
+            path.line_to(run.point(t1));
+            return;
+        }
+    }
     if let Some((c, _)) = fit_to_cubic(run, t0..t1, tol) {
         if run.cubic_within(&c, t0, t1, tol) {
             path.curve_to(c.p1, c.p2, c.p3);
@@ -162,9 +171,17 @@ fn fit_range(
         report.exact_ranges += 1;
         return;
     }
+    // Split at the piece boundary nearest the middle when there is one: lines then come out
+    // whole and sharp arcs (a flat contact's tips) get their own cubics.
     let mid = 0.5 * (t0 + t1);
-    fit_range(run, t0, mid, tol, depth + 1, path, report);
-    fit_range(run, mid, t1, tol, depth + 1, path, report);
+    let split = run.knots[i0 + 1..=i1]
+        .iter()
+        .copied()
+        .filter(|&k| k > t0 && k < t1)
+        .min_by(|a, b| (a - mid).abs().total_cmp(&(b - mid).abs()))
+        .unwrap_or(mid);
+    fit_range(run, t0, split, tol, depth + 1, path, report);
+    fit_range(run, split, t1, tol, depth + 1, path, report);
 }
 
 /// Tangent turn between the end of `a` and the start of `b`, rad (pi for a reversal).
@@ -217,7 +234,8 @@ pub fn fit_chain(chain: &[Seg], tol: f64, path: &mut BezPath) -> FitReport {
         bounds.push(0);
     }
     bounds.push(n);
-    path.move_to(rotated[0].start());
+    let mut fitted = BezPath::new();
+    fitted.move_to(rotated[0].start());
     for w in bounds.windows(2) {
         let mut i = w[0];
         while i < w[1] {
@@ -228,16 +246,21 @@ pub fn fit_chain(chain: &[Seg], tol: f64, path: &mut BezPath) -> FitReport {
             }
             if exact[i] {
                 for seg in &rotated[i..j] {
-                    seg.append_to(path, exact_acc);
+                    seg.append_to(&mut fitted, exact_acc);
                 }
             } else {
                 let run = SmoothRun::new(&rotated[i..j]);
-                fit_range(&run, 0.0, 1.0, tol * FIT_FRACTION, 0, path, &mut report);
+                fit_range(&run, 0.0, 1.0, tol * FIT_FRACTION, 0, &mut fitted, &mut report);
             }
             i = j;
         }
     }
-    path.close_path();
+    fitted.close_path();
+    // The exact chain itself when it is smaller (hulls of flat contacts: lines and sharp tips).
+    let mut raw = BezPath::new();
+    append_chain(&rotated, &mut raw, exact_acc);
+    let chosen = if segment_count(&raw) < segment_count(&fitted) { raw } else { fitted };
+    path.extend(chosen);
     report
 }
 
@@ -254,10 +277,8 @@ fn exact_near_cusps(segs: &[Seg], turns: &[f64], tol: f64) -> Vec<bool> {
         .fold(0.0f64, f64::max);
     let reach = (2.0 * radius * tol).sqrt();
     let mut exact: Vec<bool> = segs.iter().map(|s| s.is_reversed_arc()).collect();
-    for i in 0..n {
-        if turns[i] <= CUSP_RAD {
-            continue;
-        }
+    let cusps = (0..n).filter(|&i| turns[i] > CUSP_RAD);
+    for i in cusps {
         // Forward from the joint (pieces i, i+1, ...) and backward (i-1, i-2, ...).
         let mut covered = 0.0;
         let mut k = i;
