@@ -178,6 +178,18 @@ impl Seg {
         }
     }
 
+    /// Absolute tangent turning along the piece, rad.
+    pub fn turning(&self) -> f64 {
+        match *self {
+            Seg::Line(..) => 0.0,
+            Seg::Arc { e, phi0, dphi } => {
+                // Normal angle in the ellipse frame; it stays within pi/2 of phi.
+                let theta = |phi: f64| (phi.sin() / e.b).atan2(phi.cos() / e.a);
+                (dphi + wrap_pi(theta(phi0 + dphi) - theta(phi0) - dphi)).abs()
+            }
+        }
+    }
+
     /// Arcs traversed against the positive orientation (fishtails and turn-back loops).
     pub fn is_reversed_arc(&self) -> bool {
         matches!(*self, Seg::Arc { dphi, .. } if dphi < 0.0)

@@ -18,6 +18,10 @@ use super::segment_count;
 
 /// Tangent turn (rad) at a joint beyond which the chain is cut instead of fitted across.
 pub const CORNER_RAD: f64 = 0.3;
+/// Chains whose exact form has at most this many segments are written exactly.
+const SMALL_CHAIN_SEGMENTS: u64 = 8;
+/// Ranges turning more than this (rad) are split without trying a cubic.
+const MAX_CUBIC_TURN_RAD: f64 = 3.3;
 /// Halvings before a range is written exactly.
 const MAX_DEPTH: u32 = 12;
 /// Samples per cubic in the verification, each way.
@@ -35,6 +39,8 @@ struct SmoothRun<'a> {
     segs: &'a [Seg],
     /// Parameter at the start of each piece, plus 1.0 at the end.
     knots: Vec<f64>,
+    /// Tangent turning from the start to each knot, rad (absolute, summed).
+    turning: Vec<f64>,
 }
 
 impl<'a> SmoothRun<'a> {
@@ -48,7 +54,26 @@ impl<'a> SmoothRun<'a> {
             acc += l;
         }
         knots.push(1.0);
-        SmoothRun { segs, knots }
+        let mut turning = Vec::with_capacity(segs.len() + 1);
+        let mut acc = 0.0;
+        for (i, seg) in segs.iter().enumerate() {
+            if i > 0 {
+                acc += joint_turn(&segs[i - 1], seg);
+            }
+            turning.push(acc);
+            acc += seg.turning();
+        }
+        turning.push(acc);
+        SmoothRun { segs, knots, turning }
+    }
+
+    /// Tangent turning between parameters t0 < t1, interpolated within pieces, rad.
+    fn turning_between(&self, t0: f64, t1: f64) -> f64 {
+        let at = |t: f64| {
+            let (i, u) = self.locate(t, 1.0);
+            self.turning[i] + u * (self.turning[i + 1] - self.turning[i])
+        };
+        at(t1) - at(t0)
     }
 
     /// Piece index and local parameter at `t`; at a knot, `sign < 0` picks the piece before.
@@ -84,44 +109,49 @@ impl<'a> SmoothRun<'a> {
         }
     }
 
-    /// Distance from `q` to the run between parameters t0 and t1, by sampling then a local
-    /// golden-section search.
-    fn distance_to(&self, q: Point, t0: f64, t1: f64) -> f64 {
-        const N: usize = 4 * CHECK_SAMPLES;
-        let step = (t1 - t0) / N as f64;
-        let dist = |t: f64| (self.point(t) - q).hypot();
-        let (mut best_t, mut best) = (t0, dist(t0));
-        for k in 1..=N {
-            let t = t0 + step * k as f64;
-            let d = dist(t);
+    /// Distance from `q` to the run between parameters t0 and t1. A fitted cubic follows its
+    /// source in step, so the nearest source point is sought around `guess`: coarse samples
+    /// over a window, then Gauss-Newton. A local minimum can only overstate the distance,
+    /// which makes the check stricter, never looser.
+    fn distance_to(&self, q: Point, guess: f64, t0: f64, t1: f64) -> f64 {
+        let half = WINDOW * (t1 - t0);
+        let (lo, hi) = ((guess - half).max(t0), (guess + half).min(t1));
+        let dist2 = |t: f64| (self.point(t) - q).hypot2();
+        let (mut best_t, mut best) = (lo, dist2(lo));
+        for k in 1..=COARSE {
+            let t = lo + (hi - lo) * k as f64 / COARSE as f64;
+            let d = dist2(t);
             if d < best {
-                best = d;
-                best_t = t;
+                (best_t, best) = (t, d);
             }
         }
-        let (mut lo, mut hi) = ((best_t - step).max(t0), (best_t + step).min(t1));
-        const G: f64 = 0.618_033_988_749_894_9;
-        for _ in 0..40 {
-            let m1 = hi - G * (hi - lo);
-            let m2 = lo + G * (hi - lo);
-            if dist(m1) < dist(m2) {
-                hi = m2;
-            } else {
-                lo = m1;
+        let mut t = best_t;
+        for _ in 0..4 {
+            let (p, d) = self.sample_pt_deriv(t);
+            let dd = d.hypot2();
+            if dd == 0.0 {
+                break;
             }
+            t = (t - (p - q).dot(d) / dd).clamp(lo, hi);
+            best = best.min(dist2(t));
         }
-        best.min(dist(0.5 * (lo + hi)))
+        best.sqrt()
     }
 
     fn cubic_within(&self, c: &CubicBez, t0: f64, t1: f64, tol: f64) -> bool {
         (1..CHECK_SAMPLES).all(|k| {
             let f = k as f64 / CHECK_SAMPLES as f64;
             let p = self.point(t0 + (t1 - t0) * f);
-            c.nearest(p, 1e-9).distance_sq <= tol * tol
-                && self.distance_to(c.eval(f), t0, t1) <= tol
+            c.nearest(p, 1e-7).distance_sq <= tol * tol
+                && self.distance_to(c.eval(f), t0 + (t1 - t0) * f, t0, t1) <= tol
         })
     }
 }
+
+/// Half-width of the search window for the nearest source point, as a fraction of the range.
+const WINDOW: f64 = 0.25;
+/// Coarse samples in that window.
+const COARSE: usize = 8;
 
 impl ParamCurveFit for SmoothRun<'_> {
     fn sample_pt_tangent(&self, t: f64, sign: f64) -> CurveFitSample {
@@ -160,7 +190,9 @@ fn fit_range(
             return;
         }
     }
-    if let Some((c, _)) = fit_to_cubic(run, t0..t1, tol) {
+    // A cubic cannot follow more than about a half turn; skip hopeless (and slow) attempts.
+    let hopeless = run.turning_between(t0, t1) > MAX_CUBIC_TURN_RAD;
+    if let Some((c, _)) = (!hopeless).then(|| fit_to_cubic(run, t0..t1, tol)).flatten() {
         if run.cubic_within(&c, t0, t1, tol) {
             path.curve_to(c.p1, c.p2, c.p3);
             return;
@@ -217,6 +249,14 @@ pub fn fit_chain(chain: &[Seg], tol: f64, path: &mut BezPath) -> FitReport {
     }
     let n = segs.len();
     let exact_acc = tol * EXACT_ARC_FRACTION;
+    if let [arc @ Seg::Arc { .. }] = segs[..] {
+        // A lone ellipse (a single pose, growth in place): kurbo's arc subdivision already
+        // meets an accuracy bound; nothing to fit.
+        path.move_to(arc.start());
+        arc.append_to(path, tol * FIT_FRACTION);
+        path.close_path();
+        return report;
+    }
     // A cut before piece i when the joint is a corner, or around a backward arc.
     let turn_before = |i: usize| joint_turn(&segs[(i + n - 1) % n], &segs[i]);
     let cut_before = |i: usize| {
@@ -234,6 +274,15 @@ pub fn fit_chain(chain: &[Seg], tol: f64, path: &mut BezPath) -> FitReport {
         bounds.push(0);
     }
     bounds.push(n);
+    // The exact chain itself when it is already small (hulls of flat contacts: four lines and
+    // four sharp tips); otherwise whichever of exact and fitted has fewer segments.
+    let mut raw = BezPath::new();
+    append_chain(&rotated, &mut raw, exact_acc);
+    let raw_count = segment_count(&raw);
+    if n > 1 && raw_count <= SMALL_CHAIN_SEGMENTS {
+        path.extend(raw);
+        return report;
+    }
     let mut fitted = BezPath::new();
     fitted.move_to(rotated[0].start());
     for w in bounds.windows(2) {
@@ -256,10 +305,7 @@ pub fn fit_chain(chain: &[Seg], tol: f64, path: &mut BezPath) -> FitReport {
         }
     }
     fitted.close_path();
-    // The exact chain itself when it is smaller (hulls of flat contacts: lines and sharp tips).
-    let mut raw = BezPath::new();
-    append_chain(&rotated, &mut raw, exact_acc);
-    let chosen = if segment_count(&raw) < segment_count(&fitted) { raw } else { fitted };
+    let chosen = if raw_count < segment_count(&fitted) { raw } else { fitted };
     path.extend(chosen);
     report
 }
