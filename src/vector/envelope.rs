@@ -44,24 +44,27 @@ pub fn run_chains(ellipses: &[Ellipse]) -> Vec<Chain> {
         });
         return chains;
     }
+    let steps: Vec<PairHull> = ellipses.windows(2).map(|w| pair_hull(&w[0], &w[1])).collect();
     // Tangent angles (right, left) of the regular steps in the current stretch.
     let mut stretch: Vec<(f64, f64)> = Vec::new();
     let mut stretch_start = 0;
-    for i in 0..ellipses.len().saturating_sub(1) {
+    for (i, step) in steps.iter().enumerate() {
         let (a, b) = (&ellipses[i], &ellipses[i + 1]);
-        match pair_hull(a, b) {
+        match step {
             PairHull::Regular { right, left } => {
                 if stretch.is_empty() {
                     stretch_start = i;
                 }
-                stretch.push((right, left));
+                stretch.push((*right, *left));
             }
             other => {
                 if !stretch.is_empty() {
                     outline(&ellipses[stretch_start..], &stretch, &mut chains);
                     stretch.clear();
                 }
-                chains.push(Chain { segs: hull_chain(a, b, &other), hull_fallback: true });
+                if !contained_elsewhere(&steps, i) {
+                    chains.push(Chain { segs: hull_chain(a, b, other), hull_fallback: true });
+                }
             }
         }
     }
@@ -69,6 +72,34 @@ pub fn run_chains(ellipses: &[Ellipse]) -> Vec<Chain> {
         outline(&ellipses[stretch_start..], &stretch, &mut chains);
     }
     chains
+}
+
+/// Whether containment step `i` (its hull is one of its two ellipses, E_o) can be left out
+/// because another written piece covers E_o: a neighbouring step through pose o that is
+/// regular or general (its hull, or its stretch's outline, contains E_o), a neighbouring
+/// containment step whose outer ellipse is the other one (which then contains E_o), or an
+/// earlier step with the same outer ellipse. Growth in place (pressure rising at touch-down)
+/// then costs one ellipse, not one per stamp. Coverage only ever defers to a larger ellipse
+/// further along the growth, or to the first copy, so some piece is always written.
+fn contained_elsewhere(steps: &[PairHull], i: usize) -> bool {
+    let PairHull::Contained { b_outer } = steps[i] else {
+        return false;
+    };
+    let outer = if b_outer { i + 1 } else { i };
+    // Steps through pose `outer` are outer - 1 (poses outer-1, outer) and outer (outer, outer+1).
+    let neighbours = [outer.checked_sub(1), Some(outer)];
+    neighbours.into_iter().flatten().any(|s| {
+        if s == i || s >= steps.len() {
+            return false;
+        }
+        match steps[s] {
+            PairHull::Regular { .. } | PairHull::General(_) => true,
+            PairHull::Contained { b_outer } => {
+                let other_outer = if b_outer { s + 1 } else { s };
+                other_outer != outer || s < i
+            }
+        }
+    })
 }
 
 /// Joining arcs (right, left) at an inner pose between steps `prev` and `next` (tangent angles
