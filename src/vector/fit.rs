@@ -13,10 +13,15 @@ use kurbo::{
     Point, Vec2,
 };
 
-use super::ellipse::Seg;
+use super::ellipse::{append_chain, Seg};
+use super::segment_count;
 
 /// Tangent turn (rad) at a joint beyond which the chain is cut instead of fitted across.
 pub const CORNER_RAD: f64 = 0.3;
+/// Chains whose exact form has at most this many segments are written exactly.
+const SMALL_CHAIN_SEGMENTS: u64 = 8;
+/// Ranges turning more than this (rad) are split without trying a cubic.
+const MAX_CUBIC_TURN_RAD: f64 = 3.3;
 /// Halvings before a range is written exactly.
 const MAX_DEPTH: u32 = 12;
 /// Samples per cubic in the verification, each way.
@@ -34,6 +39,8 @@ struct SmoothRun<'a> {
     segs: &'a [Seg],
     /// Parameter at the start of each piece, plus 1.0 at the end.
     knots: Vec<f64>,
+    /// Tangent turning from the start to each knot, rad (absolute, summed).
+    turning: Vec<f64>,
 }
 
 impl<'a> SmoothRun<'a> {
@@ -47,7 +54,26 @@ impl<'a> SmoothRun<'a> {
             acc += l;
         }
         knots.push(1.0);
-        SmoothRun { segs, knots }
+        let mut turning = Vec::with_capacity(segs.len() + 1);
+        let mut acc = 0.0;
+        for (i, seg) in segs.iter().enumerate() {
+            if i > 0 {
+                acc += joint_turn(&segs[i - 1], seg);
+            }
+            turning.push(acc);
+            acc += seg.turning();
+        }
+        turning.push(acc);
+        SmoothRun { segs, knots, turning }
+    }
+
+    /// Tangent turning between parameters t0 < t1, interpolated within pieces, rad.
+    fn turning_between(&self, t0: f64, t1: f64) -> f64 {
+        let at = |t: f64| {
+            let (i, u) = self.locate(t, 1.0);
+            self.turning[i] + u * (self.turning[i + 1] - self.turning[i])
+        };
+        at(t1) - at(t0)
     }
 
     /// Piece index and local parameter at `t`; at a knot, `sign < 0` picks the piece before.
@@ -83,44 +109,49 @@ impl<'a> SmoothRun<'a> {
         }
     }
 
-    /// Distance from `q` to the run between parameters t0 and t1, by sampling then a local
-    /// golden-section search.
-    fn distance_to(&self, q: Point, t0: f64, t1: f64) -> f64 {
-        const N: usize = 4 * CHECK_SAMPLES;
-        let step = (t1 - t0) / N as f64;
-        let dist = |t: f64| (self.point(t) - q).hypot();
-        let (mut best_t, mut best) = (t0, dist(t0));
-        for k in 1..=N {
-            let t = t0 + step * k as f64;
-            let d = dist(t);
+    /// Distance from `q` to the run between parameters t0 and t1. A fitted cubic follows its
+    /// source in step, so the nearest source point is sought around `guess`: coarse samples
+    /// over a window, then Gauss-Newton. A local minimum can only overstate the distance,
+    /// which makes the check stricter, never looser.
+    fn distance_to(&self, q: Point, guess: f64, t0: f64, t1: f64) -> f64 {
+        let half = WINDOW * (t1 - t0);
+        let (lo, hi) = ((guess - half).max(t0), (guess + half).min(t1));
+        let dist2 = |t: f64| (self.point(t) - q).hypot2();
+        let (mut best_t, mut best) = (lo, dist2(lo));
+        for k in 1..=COARSE {
+            let t = lo + (hi - lo) * k as f64 / COARSE as f64;
+            let d = dist2(t);
             if d < best {
-                best = d;
-                best_t = t;
+                (best_t, best) = (t, d);
             }
         }
-        let (mut lo, mut hi) = ((best_t - step).max(t0), (best_t + step).min(t1));
-        const G: f64 = 0.618_033_988_749_894_9;
-        for _ in 0..40 {
-            let m1 = hi - G * (hi - lo);
-            let m2 = lo + G * (hi - lo);
-            if dist(m1) < dist(m2) {
-                hi = m2;
-            } else {
-                lo = m1;
+        let mut t = best_t;
+        for _ in 0..4 {
+            let (p, d) = self.sample_pt_deriv(t);
+            let dd = d.hypot2();
+            if dd == 0.0 {
+                break;
             }
+            t = (t - (p - q).dot(d) / dd).clamp(lo, hi);
+            best = best.min(dist2(t));
         }
-        best.min(dist(0.5 * (lo + hi)))
+        best.sqrt()
     }
 
     fn cubic_within(&self, c: &CubicBez, t0: f64, t1: f64, tol: f64) -> bool {
         (1..CHECK_SAMPLES).all(|k| {
             let f = k as f64 / CHECK_SAMPLES as f64;
             let p = self.point(t0 + (t1 - t0) * f);
-            c.nearest(p, 1e-9).distance_sq <= tol * tol
-                && self.distance_to(c.eval(f), t0, t1) <= tol
+            c.nearest(p, 1e-7).distance_sq <= tol * tol
+                && self.distance_to(c.eval(f), t0 + (t1 - t0) * f, t0, t1) <= tol
         })
     }
 }
+
+/// Half-width of the search window for the nearest source point, as a fraction of the range.
+const WINDOW: f64 = 0.25;
+/// Coarse samples in that window.
+const COARSE: usize = 8;
 
 impl ParamCurveFit for SmoothRun<'_> {
     fn sample_pt_tangent(&self, t: f64, sign: f64) -> CurveFitSample {
@@ -151,20 +182,38 @@ fn fit_range(
     path: &mut BezPath,
     report: &mut FitReport,
 ) {
-    if let Some((c, _)) = fit_to_cubic(run, t0..t1, tol) {
+    let (i0, _) = run.locate(t0, 1.0);
+    let (i1, _) = run.locate(t1, -1.0);
+    if i0 == i1 {
+        if let Seg::Line(..) = run.segs[i0] {
+            path.line_to(run.point(t1));
+            return;
+        }
+    }
+    // A cubic cannot follow more than about a half turn; skip hopeless (and slow) attempts.
+    let hopeless = run.turning_between(t0, t1) > MAX_CUBIC_TURN_RAD;
+    if let Some((c, _)) = (!hopeless).then(|| fit_to_cubic(run, t0..t1, tol)).flatten() {
         if run.cubic_within(&c, t0, t1, tol) {
             path.curve_to(c.p1, c.p2, c.p3);
             return;
         }
     }
     if depth >= MAX_DEPTH {
-        run.append_exact(t0, t1, path, tol * 0.25);
+        run.append_exact(t0, t1, path, tol * EXACT_ARC_FRACTION);
         report.exact_ranges += 1;
         return;
     }
+    // Split at the piece boundary nearest the middle when there is one: lines then come out
+    // whole and sharp arcs (a flat contact's tips) get their own cubics.
     let mid = 0.5 * (t0 + t1);
-    fit_range(run, t0, mid, tol, depth + 1, path, report);
-    fit_range(run, mid, t1, tol, depth + 1, path, report);
+    let split = run.knots[i0 + 1..=i1]
+        .iter()
+        .copied()
+        .filter(|&k| k > t0 && k < t1)
+        .min_by(|a, b| (a - mid).abs().total_cmp(&(b - mid).abs()))
+        .unwrap_or(mid);
+    fit_range(run, t0, split, tol, depth + 1, path, report);
+    fit_range(run, split, t1, tol, depth + 1, path, report);
 }
 
 /// Tangent turn between the end of `a` and the start of `b`, rad (pi for a reversal).
@@ -177,7 +226,21 @@ fn joint_turn(a: &Seg, b: &Seg) -> f64 {
     da.cross(db).atan2(da.dot(db)).abs()
 }
 
+/// Fit accuracy as a fraction of the tolerance. Where two boundary curves cross at an angle
+/// `a`, moving one by `d` moves the crossing (a corner of the filled region) by `d / sin a`;
+/// half the tolerance keeps corners of crossings down to 30 degrees within it.
+const FIT_FRACTION: f64 = 0.5;
+/// Joints turning more than this (rad) are cusps: the boundary doubles back on itself.
+const CUSP_RAD: f64 = 2.5;
+/// Accuracy of exact arcs as a fraction of the tolerance: cubic arcs are nearly free at any
+/// accuracy (the count grows with its sixth root), and near cusps every bit counts.
+const EXACT_ARC_FRACTION: f64 = 0.01;
+
 /// Appends the closed `chain`, curve-fitted within `tol` mm, to `path` as one subpath.
+///
+/// Near a cusp the two sides of the boundary meet at a tangent wedge, where a fit error of
+/// `d` would move the wedge tip by about `sqrt(2 R d)` (R the curvature radius): pieces within
+/// that distance of a cusp are written exactly.
 pub fn fit_chain(chain: &[Seg], tol: f64, path: &mut BezPath) -> FitReport {
     let mut report = FitReport::default();
     let segs: Vec<Seg> = chain.iter().copied().filter(|s| s.length() > 1e-12).collect();
@@ -185,32 +248,103 @@ pub fn fit_chain(chain: &[Seg], tol: f64, path: &mut BezPath) -> FitReport {
         return report;
     }
     let n = segs.len();
+    let exact_acc = tol * EXACT_ARC_FRACTION;
+    if let [arc @ Seg::Arc { .. }] = segs[..] {
+        // A lone ellipse (a single pose, growth in place): kurbo's arc subdivision already
+        // meets an accuracy bound; nothing to fit.
+        path.move_to(arc.start());
+        arc.append_to(path, tol * FIT_FRACTION);
+        path.close_path();
+        return report;
+    }
     // A cut before piece i when the joint is a corner, or around a backward arc.
+    let turn_before = |i: usize| joint_turn(&segs[(i + n - 1) % n], &segs[i]);
     let cut_before = |i: usize| {
         let prev = &segs[(i + n - 1) % n];
         let cur = &segs[i];
-        prev.is_reversed_arc() || cur.is_reversed_arc() || joint_turn(prev, cur) > CORNER_RAD
+        prev.is_reversed_arc() || cur.is_reversed_arc() || turn_before(i) > CORNER_RAD
     };
     let cuts: Vec<usize> = (0..n).filter(|&i| cut_before(i)).collect();
     let first = cuts.first().copied().unwrap_or(0);
     let rotated: Vec<Seg> = segs[first..].iter().chain(&segs[..first]).copied().collect();
+    let turns: Vec<f64> = (0..n).map(|i| turn_before((i + first) % n)).collect();
+    let exact = exact_near_cusps(&rotated, &turns, tol);
     let mut bounds: Vec<usize> = cuts.iter().map(|&c| (c + n - first) % n).collect();
     if bounds.is_empty() {
         bounds.push(0);
     }
     bounds.push(n);
-    path.move_to(rotated[0].start());
-    for w in bounds.windows(2) {
-        let piece = &rotated[w[0]..w[1]];
-        if piece.len() == 1 && piece[0].is_reversed_arc() {
-            piece[0].append_to(path, tol * 0.25);
-            continue;
-        }
-        let run = SmoothRun::new(piece);
-        fit_range(&run, 0.0, 1.0, tol, 0, path, &mut report);
+    // The exact chain itself when it is already small (hulls of flat contacts: four lines and
+    // four sharp tips); otherwise whichever of exact and fitted has fewer segments.
+    let mut raw = BezPath::new();
+    append_chain(&rotated, &mut raw, exact_acc);
+    let raw_count = segment_count(&raw);
+    if n > 1 && raw_count <= SMALL_CHAIN_SEGMENTS {
+        path.extend(raw);
+        return report;
     }
-    path.close_path();
+    let mut fitted = BezPath::new();
+    fitted.move_to(rotated[0].start());
+    for w in bounds.windows(2) {
+        let mut i = w[0];
+        while i < w[1] {
+            // Maximal runs of pieces to write exactly, or to fit.
+            let mut j = i + 1;
+            while j < w[1] && exact[j] == exact[i] {
+                j += 1;
+            }
+            if exact[i] {
+                for seg in &rotated[i..j] {
+                    seg.append_to(&mut fitted, exact_acc);
+                }
+            } else {
+                let run = SmoothRun::new(&rotated[i..j]);
+                fit_range(&run, 0.0, 1.0, tol * FIT_FRACTION, 0, &mut fitted, &mut report);
+            }
+            i = j;
+        }
+    }
+    fitted.close_path();
+    let chosen = if raw_count < segment_count(&fitted) { raw } else { fitted };
+    path.extend(chosen);
     report
+}
+
+/// Which pieces to write exactly: backward arcs, and pieces within `sqrt(2 R tol)` of a cusp
+/// (`turns[i]` is the turn at the joint before piece i; R the largest arc radius in the chain).
+fn exact_near_cusps(segs: &[Seg], turns: &[f64], tol: f64) -> Vec<bool> {
+    let n = segs.len();
+    let radius = segs
+        .iter()
+        .map(|s| match s {
+            Seg::Arc { e, .. } => e.a,
+            Seg::Line(..) => 0.0,
+        })
+        .fold(0.0f64, f64::max);
+    let reach = (2.0 * radius * tol).sqrt();
+    let mut exact: Vec<bool> = segs.iter().map(|s| s.is_reversed_arc()).collect();
+    let cusps = (0..n).filter(|&i| turns[i] > CUSP_RAD);
+    for i in cusps {
+        // Forward from the joint (pieces i, i+1, ...) and backward (i-1, i-2, ...).
+        let mut covered = 0.0;
+        let mut k = i;
+        while covered < reach && !(covered > 0.0 && k == i) {
+            exact[k] = true;
+            covered += segs[k].length();
+            k = (k + 1) % n;
+        }
+        let mut covered = 0.0;
+        let mut k = (i + n - 1) % n;
+        while covered < reach {
+            exact[k] = true;
+            covered += segs[k].length();
+            k = (k + n - 1) % n;
+            if k == (i + n - 1) % n {
+                break;
+            }
+        }
+    }
+    exact
 }
 
 #[cfg(test)]
