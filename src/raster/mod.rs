@@ -6,6 +6,7 @@
 //!   paint-amount channel), colour conversion of the paint colour, pixel access.
 //! - [`paint`]: reservoir and pickup buffers, deposition and pickup per stamp, strokes.
 //! - [`encode`]: PNG (8/16-bit) and TIFF (any model, float) output; PNG backgrounds.
+//! - [`synthetic`]: round-brush contact poses for benchmarks and tests.
 //!
 //! Nothing here reads or writes files. See docs/RASTER.md for the model and its constants.
 
@@ -13,9 +14,10 @@ pub mod canvas;
 pub mod encode;
 pub mod paint;
 pub mod stamp;
+pub mod synthetic;
 
 pub use canvas::{BitDepth, Canvas, CanvasSpec, ColorModel};
-pub use paint::{BrushBuffers, PaintSettings, StrokeReport};
+pub use paint::{BrushBuffers, PaintSettings, StrokePainter, StrokeReport};
 pub use stamp::{rasterize_stamp, stamps_from_contacts, EllipsePx, Stamp, StampMask};
 
 /// Soft intersection over union of two coverage masks (values 0..1, same length):

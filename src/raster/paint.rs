@@ -36,8 +36,8 @@ pub struct PaintSettings {
     /// Paint in the reservoir: 1 never runs dry, lower runs dry sooner, 0 carries none
     /// (a blender brush that only moves paint).
     pub load: f32,
-    /// Share of the canvas paint under the brush picked up per pixel of travel, scaled by
-    /// [`PICKUP_RATE_PER_PX`]; 0 picks up nothing.
+    /// Share of the canvas paint under the brush picked up per mm of travel, scaled by
+    /// [`PICKUP_RATE_PER_MM`]; 0 picks up nothing.
     pub wetness: f32,
     /// How strongly picked-up paint is mixed into what is deposited; 0 keeps it in the brush.
     pub mixing: f32,
@@ -95,12 +95,15 @@ impl PaintSettings {
 
 /// Dry length at load 0.5, mm (see [`PaintSettings::dry_length_mm`]).
 pub const DRY_LENGTH_MM: f64 = 20.0;
-/// Share of the canvas paint picked up per px of travel at wetness 1 and full coverage.
-pub const PICKUP_RATE_PER_PX: f32 = 0.5;
+/// Share of the canvas paint picked up per mm of travel at wetness 1 and full coverage.
+pub const PICKUP_RATE_PER_MM: f32 = 2.0;
+/// Share of a pixel's stroke paint replaced by picked-up paint per mm of travel, at mixing 1
+/// and a pickup pixel holding at least one coat.
+pub const SMEAR_RATE_PER_MM: f32 = 1.0;
 /// Most paint one pickup-buffer pixel holds, coats (a full coat of one pixel is 1).
 pub const PICKUP_CAPACITY_COATS: f32 = 16.0;
-/// Longest travel between stamps that still counts for pickup, px.
-const MAX_STEP_PX: f64 = 2.0;
+/// Longest travel between stamps that still counts for pickup and smearing, mm.
+const MAX_STEP_MM: f64 = 0.25;
 
 /// The brush's paint buffers, aligned with the canvas grid: buffer pixel (i, j) lies over
 /// canvas pixel `anchor + offset + (i, j)` at a stamp whose brush anchor is `anchor`.
@@ -245,19 +248,22 @@ impl StrokePainter {
     ) {
         self.stamps += 1;
         let pickup_on = self.paint.wetness > 0.0 && any_painted(canvas, mask);
+        let step_mm = (step_px / canvas.spec.px_per_mm()).clamp(0.0, MAX_STEP_MM) as f32;
         let k = Coeffs {
             opacity: self.paint.opacity,
             mixing: self.paint.mixing,
             wet_step: if pickup_on {
-                self.paint.wetness * PICKUP_RATE_PER_PX * step_px.clamp(0.0, MAX_STEP_PX) as f32
+                self.paint.wetness * PICKUP_RATE_PER_MM * step_mm
             } else {
                 0.0
             },
+            smear_step: SMEAR_RATE_PER_MM * step_mm,
             colour: self.colour,
         };
         let Canvas { spec, samples, amount, painted_tiles, tiles_x } = canvas;
         let mut target = Target {
             width: spec.size_px[0] as usize,
+            paper: spec.color_model.paper(),
             alpha: spec.alpha,
             amount: amount.as_deref_mut(),
             painted_tiles,
@@ -324,11 +330,14 @@ struct Coeffs {
     opacity: f32,
     mixing: f32,
     wet_step: f32,
+    smear_step: f32,
     colour: [f32; 4],
 }
 
 struct Target<'a> {
     width: usize,
+    /// Colour-channel value of blank paper.
+    paper: f32,
     alpha: bool,
     amount: Option<&'a mut [f32]>,
     painted_tiles: &'a [bool],
@@ -385,9 +394,11 @@ fn composite<S: Sample, const N: usize>(px: &mut [S], t: &mut Target, job: Job) 
                 let ci = y * t.width + xi;
                 if pickup_here {
                     let cpx = &px[ci * ch..ci * ch + ch];
+                    // Paint present: the amount channel, else alpha, else any ink off paper.
                     let avail = match &t.amount {
                         Some(am) => am[ci],
                         None if t.alpha => cpx[N].to_f32(),
+                        None if cpx.iter().all(|s| s.to_f32() == t.paper) => 0.0,
                         None => 1.0,
                     };
                     if avail > 0.0 {
@@ -409,36 +420,54 @@ fn composite<S: Sample, const N: usize>(px: &mut [S], t: &mut Target, job: Job) 
                 }
                 let li = ((y % TILE) * TILE + xi % TILE) * stride;
                 let cell = &mut tile[li..li + stride];
+                let pc = &mut brush.pickup_colour[bi * N..bi * N + N];
                 let m_old = cell[M];
-                if c <= m_old {
-                    continue;
-                }
-                cell[M] = c;
-                let denom = 1.0 - k.opacity * m_old;
-                let cover = if denom > 1e-6 { k.opacity * (c - m_old) / denom } else { 0.0 };
-                let wr = brush.reservoir[bi];
                 let q = brush.pickup[bi];
                 let wq = k.mixing * q.min(1.0);
-                let sum = wr + wq;
-                if cover <= 0.0 || sum <= 0.0 {
-                    continue;
+                if c > m_old {
+                    // New cover: reservoir and pickup paint mixed just before it is applied.
+                    cell[M] = c;
+                    let denom = 1.0 - k.opacity * m_old;
+                    let cover = if denom > 1e-6 { k.opacity * (c - m_old) / denom } else { 0.0 };
+                    let wr = brush.reservoir[bi];
+                    let sum = wr + wq;
+                    if cover > 0.0 && sum > 0.0 {
+                        let alpha = cover * sum.min(1.0);
+                        let inv = 1.0 / sum;
+                        let pick_scale = if q > 0.0 { wq / q } else { 0.0 };
+                        for j in 0..N {
+                            let d = (wr * k.colour[j] + pick_scale * pc[j]) * inv;
+                            cell[L + j] = alpha * d + (1.0 - alpha) * cell[L + j];
+                        }
+                        cell[A] = alpha + (1.0 - alpha) * cell[A];
+                        cell[FD] += alpha;
+                        if finite_reservoir {
+                            brush.reservoir[bi] = (wr - alpha * wr * inv / capacity).max(0.0);
+                        }
+                        let dq = alpha * wq * inv;
+                        if dq > 0.0 {
+                            let keep = (1.0 - dq / q).max(0.0);
+                            brush.pickup[bi] = q * keep;
+                            pc.iter_mut().for_each(|p| *p *= keep);
+                        }
+                    }
                 }
-                let alpha = cover * sum.min(1.0);
-                let inv = 1.0 / sum;
-                let pick_scale = if q > 0.0 { wq / q } else { 0.0 };
-                let pc = &mut brush.pickup_colour[bi * N..bi * N + N];
-                for j in 0..N {
-                    let d = (wr * k.colour[j] + pick_scale * pc[j]) * inv;
-                    cell[L + j] = alpha * d + (1.0 - alpha) * cell[L + j];
-                }
-                cell[A] = alpha + (1.0 - alpha) * cell[A];
-                cell[FD] += alpha;
-                if finite_reservoir {
-                    brush.reservoir[bi] = (wr - alpha * wr * inv / capacity).max(0.0);
-                }
-                let dq = alpha * wq * inv;
-                if dq > 0.0 {
-                    let keep = (1.0 - dq / q).max(0.0);
+                // Smear: picked-up paint keeps being laid over the stroke's paint under the
+                // brush as it travels (never beyond the stroke's cover there), so a pickup
+                // streak lasts as long as its paint.
+                let q = brush.pickup[bi];
+                let share = k.smear_step * c * k.mixing * q.min(1.0);
+                if share > 0.0 {
+                    let pick_scale = share / q;
+                    let a_new = share + (1.0 - share) * cell[A];
+                    let cap = k.opacity * cell[M];
+                    let fit = if a_new > cap { cap / a_new } else { 1.0 };
+                    for j in 0..N {
+                        cell[L + j] = fit * ((1.0 - share) * cell[L + j] + pick_scale * pc[j]);
+                    }
+                    cell[A] = fit * a_new;
+                    cell[FD] += share;
+                    let keep = (1.0 - share / q).max(0.0);
                     brush.pickup[bi] = q * keep;
                     pc.iter_mut().for_each(|p| *p *= keep);
                 }
