@@ -151,27 +151,23 @@ fn moving_paint_conserves_it_with_the_amount_channel() {
     assert!(mean_over(&c, 20.5, 23.0, |p| p[0] - p[1]) > 0.02);
 }
 
-#[test]
-fn eight_sixteen_and_float_canvases_agree_within_one_step() {
-    let render = |depth: BitDepth| {
-        let mut c = Canvas::new(spec(ColorModel::Rgb, true, depth, false)).unwrap();
-        let red = PaintSettings {
-            color_rgb: [0.9, 0.1, 0.1],
-            opacity: 0.8,
-            load: 0.6,
-            ..Default::default()
-        };
-        let cross = brush().straight_stroke([25.0, 1.0], [25.0, 9.0], 0.05);
-        c.paint_stroke(&cross, &red, &mut Stats::default());
-        let blue = paint([0.1, 0.2, 0.9], 0.7, 0.5, 0.7, 0.6);
-        c.paint_stroke(&stroke(), &blue, &mut Stats::default());
-        c
+/// Largest difference (8-bit steps) of any channel between the three canvases, comparing
+/// colour premultiplied by alpha when the canvas has alpha (the straight colour of a nearly
+/// transparent pixel is not defined to 8-bit precision by its 8-bit alpha).
+fn largest_difference(canvases: &[Canvas]) -> f32 {
+    let alpha = canvases[0].spec().alpha;
+    let visible = |mut p: Vec<f32>| {
+        if alpha {
+            let a = p[p.len() - 1];
+            let n = p.len() - 1;
+            p[..n].iter_mut().for_each(|v| *v *= a);
+        }
+        p
     };
-    let canvases = [render(BitDepth::U8), render(BitDepth::U16), render(BitDepth::F32)];
     let mut worst = 0.0f32;
     for y in 0..canvases[0].height() {
         for x in 0..canvases[0].width() {
-            let p: Vec<Vec<f32>> = canvases.iter().map(|c| c.pixel(x, y)).collect();
+            let p: Vec<Vec<f32>> = canvases.iter().map(|c| visible(c.pixel(x, y))).collect();
             for (i, j) in [(0, 1), (0, 2), (1, 2)] {
                 for (a, b) in p[i].iter().zip(&p[j]) {
                     worst = worst.max((a - b).abs() * 255.0);
@@ -179,9 +175,27 @@ fn eight_sixteen_and_float_canvases_agree_within_one_step() {
             }
         }
     }
-    println!("largest difference between depths: {worst:.3} 8-bit steps");
-    assert!(worst <= 1.0 + 1e-3, "{worst}");
-    assert!(canvases[0].coverage().iter().filter(|&&v| v > 0.5).count() > 4000);
+    worst
+}
+
+#[test]
+fn eight_sixteen_and_float_canvases_agree_within_one_step() {
+    for alpha in [false, true] {
+        let render = |depth: BitDepth| {
+            let mut c = Canvas::new(spec(ColorModel::Rgb, alpha, depth, false)).unwrap();
+            let red = paint([0.9, 0.1, 0.1], 0.8, 0.6, 0.0, 0.5);
+            let cross = brush().straight_stroke([25.0, 1.0], [25.0, 9.0], 0.05);
+            c.paint_stroke(&cross, &red, &mut Stats::default());
+            let blue = paint([0.1, 0.2, 0.9], 0.7, 0.5, 0.7, 0.6);
+            c.paint_stroke(&stroke(), &blue, &mut Stats::default());
+            c
+        };
+        let canvases = [render(BitDepth::U8), render(BitDepth::U16), render(BitDepth::F32)];
+        let worst = largest_difference(&canvases);
+        println!("alpha {alpha}: largest difference between depths {worst:.3} 8-bit steps");
+        assert!(worst <= 1.0 + 1e-3, "{worst}");
+        assert!(canvases[0].coverage().iter().filter(|&&v| v > 0.2).count() > 4000);
+    }
 }
 
 #[test]

@@ -21,7 +21,8 @@
 //! as it was before the stroke (a brush does not pick up its own fresh paint).
 
 use super::canvas::{Canvas, Sample, Samples, TILE};
-use super::stamp::{rasterize_stamp, stamp_bounds, stamps_from_contacts, Stamp, StampMask};
+use super::stamp::{mask_coverage, rasterize_stamp, stamp_bounds, stamps_from_contacts};
+use super::stamp::{Stamp, StampMask};
 use crate::error::{BristleError, Result};
 use crate::stats::Stats;
 use crate::stroke::StrokeContacts;
@@ -165,21 +166,27 @@ pub struct StrokeReport {
     pub brush_paint_after: f64,
 }
 
-/// Per-pixel stroke layer, allocated in TILE x TILE tiles as stamps reach them.
-/// Per pixel: max coverage so far, layer alpha, coats deposited, premultiplied colour.
+/// Per-pixel stroke layer, allocated in TILE x TILE tiles as stamps reach them: the sample
+/// mask the stroke covered so far, and per pixel layer alpha, coats deposited and
+/// premultiplied colour.
 #[derive(Debug)]
 struct StrokeLayer {
     tiles_x: usize,
     slot_of: Vec<u32>,
-    slots: Vec<Vec<f32>>,
+    slots: Vec<LayerTile>,
     tile_ids: Vec<usize>,
     stride: usize,
 }
 
-const M: usize = 0;
-const A: usize = 1;
-const FD: usize = 2;
-const L: usize = 3;
+#[derive(Debug)]
+struct LayerTile {
+    covered: Vec<u64>,
+    values: Vec<f32>,
+}
+
+const A: usize = 0;
+const FD: usize = 1;
+const L: usize = 2;
 
 impl StrokeLayer {
     fn new(canvas: &Canvas) -> Self {
@@ -192,10 +199,13 @@ impl StrokeLayer {
         }
     }
 
-    fn tile(&mut self, tx: usize, ty: usize) -> &mut [f32] {
+    fn tile(&mut self, tx: usize, ty: usize) -> &mut LayerTile {
         let id = ty * self.tiles_x + tx;
         if self.slot_of[id] == 0 {
-            self.slots.push(vec![0.0; TILE * TILE * self.stride]);
+            self.slots.push(LayerTile {
+                covered: vec![0; TILE * TILE],
+                values: vec![0.0; TILE * TILE * self.stride],
+            });
             self.tile_ids.push(id);
             self.slot_of[id] = self.slots.len() as u32;
         }
@@ -372,7 +382,7 @@ fn composite<S: Sample, const N: usize>(px: &mut [S], t: &mut Target, job: Job) 
         }
         let brow = by as usize * brush.w;
         let ty = y / TILE;
-        let mrow = &mask.coverage[row * mask.w..(row + 1) * mask.w];
+        let mrow = &mask.samples[row * mask.w..(row + 1) * mask.w];
         let mut x = mask.x0 as usize + s0 as usize;
         let x_end = mask.x0 as usize + s1 as usize;
         while x < x_end {
@@ -381,10 +391,11 @@ fn composite<S: Sample, const N: usize>(px: &mut [S], t: &mut Target, job: Job) 
             let pickup_here = k.wet_step > 0.0 && t.painted_tiles[ty * t.tiles_x + tx];
             let tile = layer.tile(tx, ty);
             for xi in x..seg_end {
-                let c = mrow[xi - mask.x0 as usize];
-                if c <= 0.0 {
+                let bits = mrow[xi - mask.x0 as usize];
+                if bits == 0 {
                     continue;
                 }
+                let c = mask_coverage(bits);
                 let bx = xi as i64 - anchor[0] - brush.offset[0];
                 if bx < 0 || bx as usize >= brush.w {
                     continue;
@@ -418,17 +429,21 @@ fn composite<S: Sample, const N: usize>(px: &mut [S], t: &mut Target, job: Job) 
                         }
                     }
                 }
-                let li = ((y % TILE) * TILE + xi % TILE) * stride;
-                let cell = &mut tile[li..li + stride];
+                let ti = (y % TILE) * TILE + xi % TILE;
+                let covered_before = tile.covered[ti];
+                let covered = covered_before | bits;
+                tile.covered[ti] = covered;
+                let cell = &mut tile.values[ti * stride..(ti + 1) * stride];
                 let pc = &mut brush.pickup_colour[bi * N..bi * N + N];
-                let m_old = cell[M];
                 let q = brush.pickup[bi];
                 let wq = k.mixing * q.min(1.0);
-                if c > m_old {
+                let stroke_cover = mask_coverage(covered);
+                if covered != covered_before {
                     // New cover: reservoir and pickup paint mixed just before it is applied.
-                    cell[M] = c;
+                    let m_old = mask_coverage(covered_before);
                     let denom = 1.0 - k.opacity * m_old;
-                    let cover = if denom > 1e-6 { k.opacity * (c - m_old) / denom } else { 0.0 };
+                    let cover =
+                        if denom > 1e-6 { k.opacity * (stroke_cover - m_old) / denom } else { 0.0 };
                     let wr = brush.reservoir[bi];
                     let sum = wr + wq;
                     if cover > 0.0 && sum > 0.0 {
@@ -460,7 +475,7 @@ fn composite<S: Sample, const N: usize>(px: &mut [S], t: &mut Target, job: Job) 
                 if share > 0.0 {
                     let pick_scale = share / q;
                     let a_new = share + (1.0 - share) * cell[A];
-                    let cap = k.opacity * cell[M];
+                    let cap = k.opacity * stroke_cover;
                     let fit = if a_new > cap { cap / a_new } else { 1.0 };
                     for j in 0..N {
                         cell[L + j] = fit * ((1.0 - share) * cell[L + j] + pick_scale * pc[j]);
@@ -497,7 +512,7 @@ fn flush<S: Sample, const N: usize>(px: &mut [S], t: &mut FlushTarget, layer: &S
             let y = ty * TILE + ly;
             for lx in 0..TILE.min(width - tx * TILE) {
                 let x = tx * TILE + lx;
-                let cell = &slot[(ly * TILE + lx) * stride..(ly * TILE + lx + 1) * stride];
+                let cell = &slot.values[(ly * TILE + lx) * stride..(ly * TILE + lx + 1) * stride];
                 if cell[A] <= 0.0 && cell[FD] <= 0.0 {
                     continue;
                 }
@@ -510,14 +525,17 @@ fn flush<S: Sample, const N: usize>(px: &mut [S], t: &mut FlushTarget, layer: &S
                 let a = cell[A];
                 if t.alpha {
                     let ca = p[N].to_f32();
-                    let out_a = a + (1.0 - a) * ca;
+                    // Round alpha first and divide by the stored value, so the colour
+                    // times the alpha actually stored is the composited premultiplied colour.
+                    let stored_a = S::from_f32(a + (1.0 - a) * ca);
+                    let out_a = stored_a.to_f32();
                     if out_a > 0.0 {
                         for j in 0..N {
                             let prem = cell[L + j] + (1.0 - a) * ca * p[j].to_f32();
                             p[j] = S::from_f32(prem / out_a);
                         }
                     }
-                    p[N] = S::from_f32(out_a);
+                    p[N] = stored_a;
                 } else {
                     for j in 0..N {
                         p[j] = S::from_f32(cell[L + j] + (1.0 - a) * p[j].to_f32());

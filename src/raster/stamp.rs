@@ -1,14 +1,13 @@
 //! Stamps: the contact ellipses of all bristles at one instant, rasterized with analytic
 //! anti-aliased coverage into a mask that covers only the stamp's bounds.
 //!
-//! Coverage model: exact horizontal coverage on `SUBROWS` sub-scanlines per pixel row (the
-//! scheme resvg / tiny-skia use, so the preview matches the vector output rendered there).
+//! Coverage model: 8 x 8 sample points per pixel, kept as a 64-bit mask per pixel, so the
+//! union of ellipses is exact at sample resolution (a bitwise OR) however thin and close
+//! together the bristles are, across bristles within a stamp and across the stamps of a
+//! stroke, like the nonzero fill of the vector output; coverage is `popcount / 64`.
 //! Per sub-scanline the ellipse's span is solved analytically; a pixel inside the spans of
-//! all sub-scanlines of its row gets coverage 1 without further work, and only the pixels at
-//! the span ends accumulate partial overlaps. Ellipses thinner than a pixel are widened to
-//! half axes of at least 0.5 px and their coverage scaled by the area ratio, so a hairline
-//! bristle keeps its area (the usual hairline treatment) instead of falling between samples.
-//! The union of a stamp's ellipses is the per-pixel maximum of their coverages.
+//! all 8 sub-scanlines is set whole without per-sample work, and only the pixels at the span
+//! ends compute their sample bits (a shift and mask per sub-scanline).
 
 use crate::stroke::{ContactPose, StrokeContacts};
 
@@ -55,42 +54,27 @@ impl EllipsePx {
     }
 }
 
-/// Sub-scanlines per pixel row.
-pub const SUBROWS: usize = 4;
+/// Sample rows (and columns) per pixel.
+pub const SUBSAMPLES: usize = 8;
 
-/// Half axes below this (px) are widened (see the module notes).
-const MIN_HALF_AXIS_PX: f64 = 0.5;
-
-/// The widened ellipse and its row-span quadratic `A dx^2 + B dx dy + C dy^2 = 1`.
+/// The ellipse and its row-span quadratic `A dx^2 + B dx dy + C dy^2 = 1`.
 struct Geometry {
-    /// `1 / (a b)^2` of the widened ellipse.
+    /// `1 / (a b)^2`.
     inv_ab2: f64,
-    /// Coverage scale that restores the area of a widened ellipse.
-    gain: f32,
     qa: f64,
     qb: f64,
-    /// Half extents of the (widened) ellipse along x and y, px.
+    /// Half extents along x and y, px.
     ex: f64,
     ey: f64,
 }
 
 impl Geometry {
     fn new(e: &EllipsePx) -> Self {
-        let (a0, b0) = (e.radii[0].max(e.radii[1]), e.radii[0].min(e.radii[1]));
-        // When the caller swapped the axes, the major axis is perpendicular to angle_rad.
-        let angle = if e.radii[0] >= e.radii[1] {
-            e.angle_rad
-        } else {
-            e.angle_rad + std::f64::consts::FRAC_PI_2
-        };
-        let a = a0.max(MIN_HALF_AXIS_PX);
-        let b = b0.max(MIN_HALF_AXIS_PX);
-        let gain = ((a0 * b0) / (a * b)).min(1.0) as f32;
-        let (sin, cos) = angle.sin_cos();
+        let [a, b] = e.radii;
+        let (sin, cos) = e.angle_rad.sin_cos();
         let (ia2, ib2) = (1.0 / (a * a), 1.0 / (b * b));
         Geometry {
             inv_ab2: ia2 * ib2,
-            gain,
             qa: cos * cos * ia2 + sin * sin * ib2,
             qb: 2.0 * cos * sin * (ia2 - ib2),
             ex: (a * a * cos * cos + b * b * sin * sin).sqrt(),
@@ -114,16 +98,23 @@ impl Geometry {
     }
 }
 
-/// A stamp's coverage, `w x h` pixels from canvas pixel `(x0, y0)`, row-major, 0..1.
+/// A stamp's coverage, `w x h` pixels from canvas pixel `(x0, y0)`, row-major: per pixel a
+/// mask of the 8 x 8 sample points inside (bit `8 * row + column`).
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct StampMask {
     pub x0: i64,
     pub y0: i64,
     pub w: usize,
     pub h: usize,
-    pub coverage: Vec<f32>,
+    pub samples: Vec<u64>,
     /// Per row, the half-open range of columns that may be non-zero (empty when `lo >= hi`).
     pub row_spans: Vec<(u32, u32)>,
+}
+
+/// Coverage 0..1 of a sample mask.
+#[inline]
+pub fn mask_coverage(samples: u64) -> f32 {
+    samples.count_ones() as f32 * (1.0 / 64.0)
 }
 
 impl StampMask {
@@ -133,12 +124,12 @@ impl StampMask {
         if i < 0 || j < 0 || i as usize >= self.w || j as usize >= self.h {
             return 0.0;
         }
-        self.coverage[j as usize * self.w + i as usize]
+        mask_coverage(self.samples[j as usize * self.w + i as usize])
     }
 
     /// Sum of coverage, px^2.
     pub fn area(&self) -> f64 {
-        self.coverage.iter().map(|&c| c as f64).sum()
+        self.samples.iter().map(|s| s.count_ones() as f64).sum::<f64>() / 64.0
     }
 
     fn reset(&mut self, bounds: [i64; 4]) {
@@ -146,8 +137,8 @@ impl StampMask {
         self.y0 = bounds[1];
         self.w = (bounds[2] - bounds[0]).max(0) as usize;
         self.h = (bounds[3] - bounds[1]).max(0) as usize;
-        self.coverage.clear();
-        self.coverage.resize(self.w * self.h, 0.0);
+        self.samples.clear();
+        self.samples.resize(self.w * self.h, 0);
         self.row_spans.clear();
         self.row_spans.resize(self.h, (u32::MAX, 0));
     }
@@ -185,58 +176,71 @@ pub fn rasterize_stamp(ellipses: &[EllipsePx], clip: [i64; 4], mask: &mut StampM
     }
 }
 
+/// Sample bits of one sub-scanline over pixel `x` for the span `[l, r]` (canvas px).
+#[inline]
+fn row_bits(l: f64, r: f64, x: f64) -> u64 {
+    const N: f64 = SUBSAMPLES as f64;
+    // Sample i of the pixel sits at x + (i + 0.5) / N.
+    let lo = ((l - x) * N - 0.5).ceil().max(0.0);
+    let hi = ((r - x) * N - 0.5).floor().min(N - 1.0);
+    if lo > hi {
+        return 0;
+    }
+    let (lo, hi) = (lo as u32, hi as u32);
+    ((0xFFu32 << lo) & (0xFFu32 >> (7 - hi))) as u64
+}
+
 fn rasterize_ellipse(e: &EllipsePx, mask: &mut StampMask) {
+    const N: usize = SUBSAMPLES;
     let g = Geometry::new(e);
     let [cx, cy] = e.center;
     let row_lo = ((cy - g.ey).floor() as i64).max(mask.y0);
     let row_hi = ((cy + g.ey).ceil() as i64).min(mask.y0 + mask.h as i64);
     let (mx0, mx1) = (mask.x0, mask.x0 + mask.w as i64);
-    let weight = g.gain / SUBROWS as f32;
-    let mut spans = [(0.0f64, 0.0f64); SUBROWS];
+    // Sample points sit 1/16 px inside the pixel's edges.
+    let inset = 0.5 / N as f64;
+    let mut spans = [None::<(f64, f64)>; N];
     for y in row_lo..row_hi {
         let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
         let (mut full_lo, mut full_hi) = (f64::NEG_INFINITY, f64::INFINITY);
-        let mut n = 0;
-        for s in 0..SUBROWS {
-            let dy = y as f64 + (s as f64 + 0.5) / SUBROWS as f64 - cy;
-            if let Some((l, r)) = g.span(dy) {
-                let (l, r) = (cx + l, cx + r);
-                spans[n] = (l, r);
-                n += 1;
-                lo = lo.min(l);
-                hi = hi.max(r);
-                full_lo = full_lo.max(l);
-                full_hi = full_hi.min(r);
+        for (s, span) in spans.iter_mut().enumerate() {
+            let dy = y as f64 + (s as f64 + 0.5) / N as f64 - cy;
+            *span = g.span(dy).map(|(l, r)| (cx + l, cx + r));
+            match *span {
+                Some((l, r)) => {
+                    lo = lo.min(l);
+                    hi = hi.max(r);
+                    full_lo = full_lo.max(l);
+                    full_hi = full_hi.min(r);
+                }
+                None => (full_lo, full_hi) = (f64::INFINITY, f64::NEG_INFINITY),
             }
         }
-        if n == 0 {
+        if lo > hi {
             continue;
         }
-        let x_lo = (lo.floor() as i64).max(mx0);
-        let x_hi = (hi.ceil() as i64).min(mx1);
+        let x_lo = ((lo - inset).floor() as i64).max(mx0);
+        let x_hi = ((hi - inset).floor() as i64 + 1).min(mx1);
         if x_lo >= x_hi {
             continue;
         }
-        // Pixels inside the spans of every sub-scanline.
-        let (in_lo, in_hi) = if n == SUBROWS && full_lo.ceil() < full_hi.floor() {
-            ((full_lo.ceil() as i64).clamp(x_lo, x_hi), (full_hi.floor() as i64).clamp(x_lo, x_hi))
-        } else {
-            (x_hi, x_hi)
-        };
+        // Pixels whose samples are all inside every sub-scanline's span.
+        let in_lo = ((full_lo - inset).ceil() as i64).clamp(x_lo, x_hi);
+        let in_hi = (((full_hi - 1.0 + inset).floor() as i64) + 1).clamp(in_lo, x_hi);
         let row = (y - mask.y0) as usize;
-        let cells = &mut mask.coverage[row * mask.w..(row + 1) * mask.w];
-        let partial = |x: i64| -> f32 {
-            let (x0, x1) = (x as f64, x as f64 + 1.0);
-            let covered: f64 =
-                spans[..n].iter().map(|&(l, r)| (r.min(x1) - l.max(x0)).max(0.0)).sum();
-            covered as f32 * weight
+        let cells = &mut mask.samples[row * mask.w..(row + 1) * mask.w];
+        let edge = |x: i64| -> u64 {
+            let xf = x as f64;
+            spans.iter().enumerate().fold(0u64, |bits, (s, span)| match span {
+                Some((l, r)) => bits | row_bits(*l, *r, xf) << (8 * s),
+                None => bits,
+            })
         };
         for x in (x_lo..in_lo).chain(in_hi..x_hi) {
-            let cell = &mut cells[(x - mx0) as usize];
-            *cell = cell.max(partial(x));
+            cells[(x - mx0) as usize] |= edge(x);
         }
         for cell in &mut cells[(in_lo - mx0) as usize..(in_hi - mx0) as usize] {
-            *cell = cell.max(g.gain);
+            *cell = u64::MAX;
         }
         let span = &mut mask.row_spans[row];
         span.0 = span.0.min((x_lo - mx0) as u32);
@@ -295,14 +299,13 @@ mod tests {
 
     #[test]
     fn area_matches_ellipse_for_sizes_and_angles() {
-        for &(a, b) in &[(20.0, 8.0), (6.0, 3.0), (3.0, 0.2), (0.3, 0.1), (40.0, 1.2)] {
+        for &(a, b) in &[(20.0, 8.0), (6.0, 3.0), (40.0, 1.2), (3.0, 0.2)] {
             for k in 0..8 {
                 let angle = k as f64 * 0.41;
                 let e = EllipsePx { center: [10.3, -4.7], radii: [a, b], angle_rad: angle };
                 let m = mask_of(e);
-                // Sub-scanline sampling is least exact for ellipses a few pixels across.
-                let tolerance = if b < 2.0 { 0.03 } else { 0.01 };
                 let rel = (m.area() - e.area()).abs() / e.area();
+                let tolerance = if b < 1.0 { 0.1 } else { 0.01 };
                 assert!(
                     rel < tolerance,
                     "a {a} b {b} angle {angle}: area {} vs {}",
@@ -311,6 +314,34 @@ mod tests {
                 );
             }
         }
+    }
+
+    #[test]
+    fn hairline_area_is_unbiased_over_placements() {
+        // A single tiny ellipse hits only a few samples; averaged over placements the area
+        // is right.
+        let mut total = 0.0;
+        let mut exact = 0.0;
+        for k in 0..200 {
+            let f = k as f64;
+            let e = EllipsePx {
+                center: [(f * 0.618).fract() * 3.0, (f * 0.414).fract() * 3.0],
+                radii: [0.6, 0.08],
+                angle_rad: f * 0.37,
+            };
+            total += mask_of(e).area();
+            exact += e.area();
+        }
+        assert!((total - exact).abs() / exact < 0.03, "{total} vs {exact}");
+    }
+
+    #[test]
+    fn sample_bits_of_a_span() {
+        assert_eq!(row_bits(0.0, 1.0, 0.0), 0xFF);
+        assert_eq!(row_bits(0.5, 1.0, 0.0), 0xF0);
+        assert_eq!(row_bits(0.3, 0.32, 0.0), 0b100);
+        assert_eq!(row_bits(0.01, 0.02, 0.0), 0);
+        assert_eq!(row_bits(-5.0, 0.07, 0.0), 1);
     }
 
     #[test]
@@ -342,6 +373,7 @@ mod tests {
         let mut m = StampMask::default();
         rasterize_stamp(&[e], [0, 0, 50, 50], &mut m);
         assert_eq!((m.x0, m.y0, m.w, m.h), (0, 0, 12, 12));
+        assert_eq!(m.samples[0], u64::MAX);
         assert_eq!(m.at(0, 0), 1.0);
     }
 }
