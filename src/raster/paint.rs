@@ -21,7 +21,8 @@
 //! as it was before the stroke (a brush does not pick up its own fresh paint).
 
 use super::canvas::{Canvas, Sample, Samples, TILE};
-use super::stamp::{rasterize_stamp, stamp_bounds, stamps_from_contacts, Stamp, StampMask};
+use super::stamp::{mask_coverage, rasterize_stamp, stamp_bounds, stamps_from_contacts};
+use super::stamp::{Stamp, StampMask};
 use crate::error::{BristleError, Result};
 use crate::stats::Stats;
 use crate::stroke::StrokeContacts;
@@ -36,8 +37,8 @@ pub struct PaintSettings {
     /// Paint in the reservoir: 1 never runs dry, lower runs dry sooner, 0 carries none
     /// (a blender brush that only moves paint).
     pub load: f32,
-    /// Share of the canvas paint under the brush picked up per pixel of travel, scaled by
-    /// [`PICKUP_RATE_PER_PX`]; 0 picks up nothing.
+    /// Share of the canvas paint under the brush picked up per mm of travel, scaled by
+    /// [`PICKUP_RATE_PER_MM`]; 0 picks up nothing.
     pub wetness: f32,
     /// How strongly picked-up paint is mixed into what is deposited; 0 keeps it in the brush.
     pub mixing: f32,
@@ -95,12 +96,15 @@ impl PaintSettings {
 
 /// Dry length at load 0.5, mm (see [`PaintSettings::dry_length_mm`]).
 pub const DRY_LENGTH_MM: f64 = 20.0;
-/// Share of the canvas paint picked up per px of travel at wetness 1 and full coverage.
-pub const PICKUP_RATE_PER_PX: f32 = 0.5;
+/// Share of the canvas paint picked up per mm of travel at wetness 1 and full coverage.
+pub const PICKUP_RATE_PER_MM: f32 = 2.0;
+/// Share of a pixel's stroke paint replaced by picked-up paint per mm of travel, at mixing 1
+/// and a pickup pixel holding at least one coat.
+pub const SMEAR_RATE_PER_MM: f32 = 1.0;
 /// Most paint one pickup-buffer pixel holds, coats (a full coat of one pixel is 1).
 pub const PICKUP_CAPACITY_COATS: f32 = 16.0;
-/// Longest travel between stamps that still counts for pickup, px.
-const MAX_STEP_PX: f64 = 2.0;
+/// Longest travel between stamps that still counts for pickup and smearing, mm.
+const MAX_STEP_MM: f64 = 0.25;
 
 /// The brush's paint buffers, aligned with the canvas grid: buffer pixel (i, j) lies over
 /// canvas pixel `anchor + offset + (i, j)` at a stamp whose brush anchor is `anchor`.
@@ -162,21 +166,27 @@ pub struct StrokeReport {
     pub brush_paint_after: f64,
 }
 
-/// Per-pixel stroke layer, allocated in TILE x TILE tiles as stamps reach them.
-/// Per pixel: max coverage so far, layer alpha, coats deposited, premultiplied colour.
+/// Per-pixel stroke layer, allocated in TILE x TILE tiles as stamps reach them: the sample
+/// mask the stroke covered so far, and per pixel layer alpha, coats deposited and
+/// premultiplied colour.
 #[derive(Debug)]
 struct StrokeLayer {
     tiles_x: usize,
     slot_of: Vec<u32>,
-    slots: Vec<Vec<f32>>,
+    slots: Vec<LayerTile>,
     tile_ids: Vec<usize>,
     stride: usize,
 }
 
-const M: usize = 0;
-const A: usize = 1;
-const FD: usize = 2;
-const L: usize = 3;
+#[derive(Debug)]
+struct LayerTile {
+    covered: Vec<u64>,
+    values: Vec<f32>,
+}
+
+const A: usize = 0;
+const FD: usize = 1;
+const L: usize = 2;
 
 impl StrokeLayer {
     fn new(canvas: &Canvas) -> Self {
@@ -189,10 +199,13 @@ impl StrokeLayer {
         }
     }
 
-    fn tile(&mut self, tx: usize, ty: usize) -> &mut [f32] {
+    fn tile(&mut self, tx: usize, ty: usize) -> &mut LayerTile {
         let id = ty * self.tiles_x + tx;
         if self.slot_of[id] == 0 {
-            self.slots.push(vec![0.0; TILE * TILE * self.stride]);
+            self.slots.push(LayerTile {
+                covered: vec![0; TILE * TILE],
+                values: vec![0.0; TILE * TILE * self.stride],
+            });
             self.tile_ids.push(id);
             self.slot_of[id] = self.slots.len() as u32;
         }
@@ -245,19 +258,22 @@ impl StrokePainter {
     ) {
         self.stamps += 1;
         let pickup_on = self.paint.wetness > 0.0 && any_painted(canvas, mask);
+        let step_mm = (step_px / canvas.spec.px_per_mm()).clamp(0.0, MAX_STEP_MM) as f32;
         let k = Coeffs {
             opacity: self.paint.opacity,
             mixing: self.paint.mixing,
             wet_step: if pickup_on {
-                self.paint.wetness * PICKUP_RATE_PER_PX * step_px.clamp(0.0, MAX_STEP_PX) as f32
+                self.paint.wetness * PICKUP_RATE_PER_MM * step_mm
             } else {
                 0.0
             },
+            smear_step: SMEAR_RATE_PER_MM * step_mm,
             colour: self.colour,
         };
         let Canvas { spec, samples, amount, painted_tiles, tiles_x } = canvas;
         let mut target = Target {
             width: spec.size_px[0] as usize,
+            paper: spec.color_model.paper(),
             alpha: spec.alpha,
             amount: amount.as_deref_mut(),
             painted_tiles,
@@ -324,11 +340,14 @@ struct Coeffs {
     opacity: f32,
     mixing: f32,
     wet_step: f32,
+    smear_step: f32,
     colour: [f32; 4],
 }
 
 struct Target<'a> {
     width: usize,
+    /// Colour-channel value of blank paper.
+    paper: f32,
     alpha: bool,
     amount: Option<&'a mut [f32]>,
     painted_tiles: &'a [bool],
@@ -363,7 +382,7 @@ fn composite<S: Sample, const N: usize>(px: &mut [S], t: &mut Target, job: Job) 
         }
         let brow = by as usize * brush.w;
         let ty = y / TILE;
-        let mrow = &mask.coverage[row * mask.w..(row + 1) * mask.w];
+        let mrow = &mask.samples[row * mask.w..(row + 1) * mask.w];
         let mut x = mask.x0 as usize + s0 as usize;
         let x_end = mask.x0 as usize + s1 as usize;
         while x < x_end {
@@ -372,10 +391,11 @@ fn composite<S: Sample, const N: usize>(px: &mut [S], t: &mut Target, job: Job) 
             let pickup_here = k.wet_step > 0.0 && t.painted_tiles[ty * t.tiles_x + tx];
             let tile = layer.tile(tx, ty);
             for xi in x..seg_end {
-                let c = mrow[xi - mask.x0 as usize];
-                if c <= 0.0 {
+                let bits = mrow[xi - mask.x0 as usize];
+                if bits == 0 {
                     continue;
                 }
+                let c = mask_coverage(bits);
                 let bx = xi as i64 - anchor[0] - brush.offset[0];
                 if bx < 0 || bx as usize >= brush.w {
                     continue;
@@ -385,9 +405,11 @@ fn composite<S: Sample, const N: usize>(px: &mut [S], t: &mut Target, job: Job) 
                 let ci = y * t.width + xi;
                 if pickup_here {
                     let cpx = &px[ci * ch..ci * ch + ch];
+                    // Paint present: the amount channel, else alpha, else any ink off paper.
                     let avail = match &t.amount {
                         Some(am) => am[ci],
                         None if t.alpha => cpx[N].to_f32(),
+                        None if cpx.iter().all(|s| s.to_f32() == t.paper) => 0.0,
                         None => 1.0,
                     };
                     if avail > 0.0 {
@@ -407,38 +429,60 @@ fn composite<S: Sample, const N: usize>(px: &mut [S], t: &mut Target, job: Job) 
                         }
                     }
                 }
-                let li = ((y % TILE) * TILE + xi % TILE) * stride;
-                let cell = &mut tile[li..li + stride];
-                let m_old = cell[M];
-                if c <= m_old {
-                    continue;
-                }
-                cell[M] = c;
-                let denom = 1.0 - k.opacity * m_old;
-                let cover = if denom > 1e-6 { k.opacity * (c - m_old) / denom } else { 0.0 };
-                let wr = brush.reservoir[bi];
+                let ti = (y % TILE) * TILE + xi % TILE;
+                let covered_before = tile.covered[ti];
+                let covered = covered_before | bits;
+                tile.covered[ti] = covered;
+                let cell = &mut tile.values[ti * stride..(ti + 1) * stride];
+                let pc = &mut brush.pickup_colour[bi * N..bi * N + N];
                 let q = brush.pickup[bi];
                 let wq = k.mixing * q.min(1.0);
-                let sum = wr + wq;
-                if cover <= 0.0 || sum <= 0.0 {
-                    continue;
+                let stroke_cover = mask_coverage(covered);
+                if covered != covered_before {
+                    // New cover: reservoir and pickup paint mixed just before it is applied.
+                    let m_old = mask_coverage(covered_before);
+                    let denom = 1.0 - k.opacity * m_old;
+                    let cover =
+                        if denom > 1e-6 { k.opacity * (stroke_cover - m_old) / denom } else { 0.0 };
+                    let wr = brush.reservoir[bi];
+                    let sum = wr + wq;
+                    if cover > 0.0 && sum > 0.0 {
+                        let alpha = cover * sum.min(1.0);
+                        let inv = 1.0 / sum;
+                        let pick_scale = if q > 0.0 { wq / q } else { 0.0 };
+                        for j in 0..N {
+                            let d = (wr * k.colour[j] + pick_scale * pc[j]) * inv;
+                            cell[L + j] = alpha * d + (1.0 - alpha) * cell[L + j];
+                        }
+                        cell[A] = alpha + (1.0 - alpha) * cell[A];
+                        cell[FD] += alpha;
+                        if finite_reservoir {
+                            brush.reservoir[bi] = (wr - alpha * wr * inv / capacity).max(0.0);
+                        }
+                        let dq = alpha * wq * inv;
+                        if dq > 0.0 {
+                            let keep = (1.0 - dq / q).max(0.0);
+                            brush.pickup[bi] = q * keep;
+                            pc.iter_mut().for_each(|p| *p *= keep);
+                        }
+                    }
                 }
-                let alpha = cover * sum.min(1.0);
-                let inv = 1.0 / sum;
-                let pick_scale = if q > 0.0 { wq / q } else { 0.0 };
-                let pc = &mut brush.pickup_colour[bi * N..bi * N + N];
-                for j in 0..N {
-                    let d = (wr * k.colour[j] + pick_scale * pc[j]) * inv;
-                    cell[L + j] = alpha * d + (1.0 - alpha) * cell[L + j];
-                }
-                cell[A] = alpha + (1.0 - alpha) * cell[A];
-                cell[FD] += alpha;
-                if finite_reservoir {
-                    brush.reservoir[bi] = (wr - alpha * wr * inv / capacity).max(0.0);
-                }
-                let dq = alpha * wq * inv;
-                if dq > 0.0 {
-                    let keep = (1.0 - dq / q).max(0.0);
+                // Smear: picked-up paint keeps being laid over the stroke's paint under the
+                // brush as it travels (never beyond the stroke's cover there), so a pickup
+                // streak lasts as long as its paint.
+                let q = brush.pickup[bi];
+                let share = k.smear_step * c * k.mixing * q.min(1.0);
+                if share > 0.0 {
+                    let pick_scale = share / q;
+                    let a_new = share + (1.0 - share) * cell[A];
+                    let cap = k.opacity * stroke_cover;
+                    let fit = if a_new > cap { cap / a_new } else { 1.0 };
+                    for j in 0..N {
+                        cell[L + j] = fit * ((1.0 - share) * cell[L + j] + pick_scale * pc[j]);
+                    }
+                    cell[A] = fit * a_new;
+                    cell[FD] += share;
+                    let keep = (1.0 - share / q).max(0.0);
                     brush.pickup[bi] = q * keep;
                     pc.iter_mut().for_each(|p| *p *= keep);
                 }
@@ -468,7 +512,7 @@ fn flush<S: Sample, const N: usize>(px: &mut [S], t: &mut FlushTarget, layer: &S
             let y = ty * TILE + ly;
             for lx in 0..TILE.min(width - tx * TILE) {
                 let x = tx * TILE + lx;
-                let cell = &slot[(ly * TILE + lx) * stride..(ly * TILE + lx + 1) * stride];
+                let cell = &slot.values[(ly * TILE + lx) * stride..(ly * TILE + lx + 1) * stride];
                 if cell[A] <= 0.0 && cell[FD] <= 0.0 {
                     continue;
                 }
@@ -481,14 +525,17 @@ fn flush<S: Sample, const N: usize>(px: &mut [S], t: &mut FlushTarget, layer: &S
                 let a = cell[A];
                 if t.alpha {
                     let ca = p[N].to_f32();
-                    let out_a = a + (1.0 - a) * ca;
+                    // Round alpha first and divide by the stored value, so the colour
+                    // times the alpha actually stored is the composited premultiplied colour.
+                    let stored_a = S::from_f32(a + (1.0 - a) * ca);
+                    let out_a = stored_a.to_f32();
                     if out_a > 0.0 {
                         for j in 0..N {
                             let prem = cell[L + j] + (1.0 - a) * ca * p[j].to_f32();
                             p[j] = S::from_f32(prem / out_a);
                         }
                     }
-                    p[N] = S::from_f32(out_a);
+                    p[N] = stored_a;
                 } else {
                     for j in 0..N {
                         p[j] = S::from_f32(cell[L + j] + (1.0 - a) * p[j].to_f32());
