@@ -26,7 +26,7 @@ use crate::vector::{hull_union_path, write_svg, StrokeSweeps};
 const TIP_PROBE_SPACING_MM: f64 = 0.5;
 /// Scanline and boundary-sample spacing of the error measurement, mm.
 const MEASURE_RESOLUTION: Resolution =
-    Resolution { flatten_mm: 0.0005, row_mm: 0.0025, sample_mm: 0.0025 };
+    Resolution { flatten_mm: 0.0005, row_mm: 0.0025 };
 
 /// A speed/accuracy knob.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
