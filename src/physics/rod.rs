@@ -476,7 +476,7 @@ impl Rod {
             && self.v[1] == DVec3::ZERO
             && env.canvas.is_none_or(|c| c.velocity_m_s == DVec3::ZERO)
             && env.plasticity.is_none();
-        let kinetic_start = self.kinetic_energy_j();
+        let kinetic_start = if closed { self.kinetic_energy_j() } else { 0.0 };
 
         // a) implicit half step.
         self.implicit_half_step(&env, hh, h);
@@ -544,18 +544,8 @@ impl Rod {
         }
         let normal = env.canvas.map_or(DVec3::ZERO, |c| c.normal);
         let chain = Chain { rest_len: &self.rest_len, inv_mass: &self.inv_mass };
-        self.scratch.copy_from_slice(&self.v);
-        if !self.projector.project_velocities(
-            &chain,
-            &self.x,
-            &mut self.scratch,
-            &self.contact,
-            normal,
-        ) || !self.scratch.iter().all(|v| v.is_finite())
-        {
-            self.scratch.copy_from_slice(&self.v);
-        }
-        self.v.copy_from_slice(&self.scratch);
+        // On failure the velocities are left as they are (the guard below catches non-finite).
+        self.projector.project_velocities(&chain, &self.x, &mut self.v, &self.contact, normal);
 
         if closed {
             let kinetic = self.kinetic_energy_j();
