@@ -117,6 +117,14 @@ proptest! {
             damping_per_s: c.damping,
             ..Default::default()
         };
+        // While driven, the kinetic energy stays within what the drive and the stored energy
+        // can give: speeds of the inputs (a jump counts as jump / dt), bending energy, gravity.
+        let mass: f64 = rod.masses().iter().sum();
+        let speed_in = c.initial_velocity.length()
+            + c.clamp_velocity.length()
+            + c.canvas_velocity.length()
+            + c.jump.length() / c.dt;
+        let mut bend_max = rod.bending_energy_j();
         for k in 0..MOVING_STEPS {
             clamp += c.clamp_velocity * c.dt;
             if k == c.jump_step {
@@ -127,6 +135,18 @@ proptest! {
             rod.set_roots(clamp - dir * seg, clamp);
             rod.step(&env, c.dt);
             check_state(&rod, &canvas, "moving")?;
+            bend_max = bend_max.max(rod.bending_energy_j());
+            let bound = 100.0
+                * (0.5 * mass * speed_in * speed_in
+                    + bend_max
+                    + mass * c.gravity.length() * LENGTH)
+                + 1e-15;
+            prop_assert!(
+                rod.kinetic_energy_j() <= bound,
+                "kinetic energy {} above {}",
+                rod.kinetic_energy_j(),
+                bound
+            );
         }
         // Clamp and canvas at rest: no energy source is left, so the energy must stay bounded
         // by what the rod had (contact events may move energy around, never blow it up).
@@ -136,7 +156,6 @@ proptest! {
         let start = rod.mechanical_energy_j(&env);
         // The natural energy scale: what the rod holds, plus the range of the potential of
         // gravity over its length (the origin of that potential is arbitrary).
-        let mass: f64 = rod.masses().iter().sum();
         let scale = start.abs()
             + rod.kinetic_energy_j()
             + rod.bending_energy_j()

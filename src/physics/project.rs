@@ -40,6 +40,8 @@ pub struct Projector {
     rhs: Vec<f64>,
     /// Tridiagonal solves so far (a work counter).
     pub solves: u64,
+    /// Copy of velocities while a filtered projection is checked.
+    scratch_v: Vec<DVec3>,
     /// Factorisation of the unfiltered matrix at positions `free_x` (reused while the
     /// positions do not change: the second kick, the end of step and the next first kick all
     /// see the same positions).
@@ -75,6 +77,7 @@ impl Projector {
             off: vec![0.0; c],
             rhs: vec![0.0; c],
             solves: 0,
+            scratch_v: Vec::with_capacity(edges + 1),
             free_x: vec![DVec3::ZERO; edges + 1],
             free_valid: false,
             free_ok: false,
@@ -117,7 +120,7 @@ impl Projector {
                 self.rhs[c] -= f * self.rhs[c - 1];
             }
             let pivot = self.diag[c];
-            if pivot.is_nan() || pivot <= 1e-14 * scale || pivot <= 0.0 {
+            if pivot.is_nan() || pivot <= 1e-10 * scale {
                 return false;
             }
             self.diag[c] = 1.0 / pivot;
@@ -221,20 +224,14 @@ impl Projector {
         }
     }
 
-    /// Removes from accelerations `a` what the edge constraints carry: afterwards the second
-    /// derivative of every |e_j|^2 vanishes given velocities `v` (so the centripetal part of the
-    /// tension is included). False if degenerate.
-    pub fn project_accelerations(
-        &mut self,
-        chain: &Chain,
-        x: &[DVec3],
-        a: &mut [DVec3],
-        v: &[DVec3],
-    ) -> bool {
+    /// Removes from accelerations `a` what the edge constraints carry (no edge length
+    /// accelerates). The centripetal part of the tension is left to the position projection:
+    /// taken explicitly here it feeds back on itself once a step turns an edge by a lot.
+    /// False if degenerate.
+    pub fn project_accelerations(&mut self, chain: &Chain, x: &[DVec3], a: &mut [DVec3]) -> bool {
         for (c, r) in self.rhs.iter_mut().enumerate() {
             let j = c + 1;
-            let dv = v[j + 1] - v[j];
-            *r = 2.0 * (x[j + 1] - x[j]).dot(a[j + 1] - a[j]) + 2.0 * dv.length_squared();
+            *r = 2.0 * (x[j + 1] - x[j]).dot(a[j + 1] - a[j]);
         }
         if !self.solve_free(chain, x) {
             return false;
@@ -257,7 +254,7 @@ impl Projector {
                     self.free_mult[c] = f;
                     pivot -= f * self.off[c - 1];
                 }
-                if pivot.is_nan() || pivot <= 1e-14 * scale {
+                if pivot.is_nan() || pivot <= 1e-10 * scale {
                     self.free_ok = false;
                     break;
                 }
@@ -331,7 +328,18 @@ impl Projector {
         if !self.solve() {
             return false;
         }
+        // A projection cannot speed anything up beyond the roots' drag; a nearly dependent
+        // filtered system (an edge almost normal to the canvas between two vertices that cannot
+        // leave it) could, so such a result is refused.
+        let before = v.iter().map(|u| u.length_squared()).fold(0.0, f64::max);
+        self.scratch_v.clear();
+        self.scratch_v.extend_from_slice(v);
         self.apply(chain, x, v, contact, normal);
+        let after = v.iter().map(|u| u.length_squared()).fold(0.0, f64::max);
+        if after.is_nan() || after > 4.0 * before + f64::MIN_POSITIVE {
+            v.copy_from_slice(&self.scratch_v);
+            return false;
+        }
         true
     }
 }

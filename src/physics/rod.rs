@@ -21,10 +21,21 @@ pub const SLEEP_ACCELERATION_M_S2: f64 = 1e-4;
 /// Jacobian blocks and residual of one bending term at the positions last evaluated.
 #[derive(Debug, Clone, Copy, Default)]
 struct BendTerm {
-    /// d kb / d x for vertices t, t+1, t+2.
-    jac: [DMat3; 3],
+    /// d kb / d e for the incoming and outgoing edge: d kb / d x is (-d_e0, d_e0 - d_e1, d_e1)
+    /// for vertices t, t+1, t+2.
+    d_e0: DMat3,
+    d_e1: DMat3,
     /// kb - kb_rest.
     residual: DVec3,
+}
+
+impl BendTerm {
+    /// (A0^T w, A1^T w), without forming transposes.
+    #[inline]
+    fn transpose_mul(&self, w: DVec3) -> (DVec3, DVec3) {
+        let t = |m: &DMat3| DVec3::new(m.x_axis.dot(w), m.y_axis.dot(w), m.z_axis.dot(w));
+        (t(&self.d_e0), t(&self.d_e1))
+    }
 }
 
 /// A torsion-free discrete elastic rod with two kinematic root particles.
@@ -41,6 +52,8 @@ pub struct Rod {
     /// Voronoi length D per bending term, m.
     voronoi: Vec<f64>,
     kb_rest: Vec<DVec3>,
+    /// Shortest free edge, m.
+    min_rest_len: f64,
     root_target: [DVec3; 2],
     asleep: bool,
     /// Steps whose Newton projection did not converge and used follow-the-leader.
@@ -177,6 +190,7 @@ impl Rod {
             stiffness,
             voronoi,
             kb_rest: vec![DVec3::ZERO; terms],
+            min_rest_len: seg,
             asleep: false,
             projection_fallbacks: 0,
             last_env: None,
@@ -310,16 +324,15 @@ impl Rod {
         for t in 0..self.terms.len() {
             let x = &self.x;
             let term = match curvature(x[t + 1] - x[t], x[t + 2] - x[t + 1]) {
-                Some(c) => BendTerm {
-                    jac: [-c.d_e0, c.d_e0 - c.d_e1, c.d_e1],
-                    residual: c.kb - self.kb_rest[t],
-                },
+                Some(c) => {
+                    BendTerm { d_e0: c.d_e0, d_e1: c.d_e1, residual: c.kb - self.kb_rest[t] }
+                }
                 None => BendTerm::default(),
             };
-            let k = self.stiffness[t];
-            for (p, j) in term.jac.iter().enumerate() {
-                self.elastic_force[t + p] -= j.transpose() * (term.residual * k);
-            }
+            let (g0, g1) = term.transpose_mul(term.residual * self.stiffness[t]);
+            self.elastic_force[t] += g0;
+            self.elastic_force[t + 1] -= g0 - g1;
+            self.elastic_force[t + 2] -= g1;
             self.terms[t] = term;
         }
         // Axial springs of the true stiffness EA/l: they keep the implicit velocity nearly
@@ -346,24 +359,31 @@ impl Rod {
             self.system.diag[a - 2] = DMat3::from_diagonal(DVec3::splat(self.mass[a] * mass_scale));
         }
         for (t, term) in self.terms.iter().enumerate() {
+            // k J^T J from three products of the edge Jacobians A0 = d_e0, A1 = d_e1, with
+            // J = (-A0, A0 - A1, A1) over vertices t, t+1, t+2.
             let k = self.stiffness[t] * hh * h;
-            for p in 0..3 {
-                let va = t + p;
-                if va < 2 {
+            let a0 = term.d_e0;
+            let a1 = term.d_e1;
+            let p = a0.transpose() * a0 * k;
+            let q = a1.transpose() * a0 * k; // A1^T A0
+            let r = a1.transpose() * a1 * k;
+            let blocks = [
+                (0, 0, p),
+                (1, 0, q - p),
+                (1, 1, p - q - q.transpose() + r),
+                (2, 0, -q),
+                (2, 1, q - r),
+                (2, 2, r),
+            ];
+            for (pa, pb, block) in blocks {
+                let (va, vb) = (t + pa, t + pb);
+                if vb < 2 {
                     continue;
                 }
-                let jp_t = term.jac[p].transpose() * k;
-                for q in 0..=p {
-                    let vb = t + q;
-                    if vb < 2 {
-                        continue;
-                    }
-                    let block = jp_t * term.jac[q];
-                    match p - q {
-                        0 => self.system.diag[va - 2] += block,
-                        1 => self.system.sub1[va - 2] += block,
-                        _ => self.system.sub2[va - 2] += block,
-                    }
+                match pa - pb {
+                    0 => self.system.diag[va - 2] += block,
+                    1 => self.system.sub1[va - 2] += block,
+                    _ => self.system.sub2[va - 2] += block,
                 }
             }
         }
@@ -402,12 +422,12 @@ impl Rod {
             *s = DVec3::ZERO;
         }
         for (t, term) in self.terms.iter().enumerate() {
-            let w =
-                term.jac[0] * self.v[t] + term.jac[1] * self.v[t + 1] + term.jac[2] * self.v[t + 2];
-            let kw = w * self.stiffness[t];
-            for p in 0..3 {
-                self.scratch[t + p] += term.jac[p].transpose() * kw;
-            }
+            let w = term.d_e0 * (self.v[t + 1] - self.v[t])
+                + term.d_e1 * (self.v[t + 2] - self.v[t + 1]);
+            let (g0, g1) = term.transpose_mul(w * self.stiffness[t]);
+            self.scratch[t] -= g0;
+            self.scratch[t + 1] += g0 - g1;
+            self.scratch[t + 2] += g1;
         }
         for j in 1..self.edge_dir.len() {
             let d = self.edge_dir[j];
@@ -429,7 +449,7 @@ impl Rod {
         }
         let chain = Chain { rest_len: &self.rest_len, inv_mass: &self.inv_mass };
         self.accel_scratch.copy_from_slice(&self.accel);
-        if self.projector.project_accelerations(&chain, &self.x, &mut self.accel_scratch, &self.v) {
+        if self.projector.project_accelerations(&chain, &self.x, &mut self.accel_scratch) {
             std::mem::swap(&mut self.accel, &mut self.accel_scratch);
         }
         let v_clamp = self.v[1];
@@ -440,8 +460,14 @@ impl Rod {
             self.rhs[a - 2] = r;
         }
         self.system.solve(&mut self.rhs);
+        // Trust region: one kick may not move a vertex by more than the shortest edge over the
+        // step. Only unresolvable steps hit it (kinks the linearisation cannot follow, where the
+        // Newton-like kick would otherwise overshoot and feed on itself).
+        let largest = self.rhs.iter().map(|dv| dv.length_squared()).fold(0.0, f64::max).sqrt();
+        let reach = self.min_rest_len / h;
+        let scale = if largest > reach { reach / largest } else { 1.0 };
         for a in 2..n {
-            let dv = self.rhs[a - 2];
+            let dv = self.rhs[a - 2] * scale;
             if dv.is_finite() {
                 self.v[a] += dv;
             }
