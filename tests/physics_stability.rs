@@ -1,8 +1,8 @@
 //! Stability properties of the rod step over random, often extreme, scenarios: fast and
 //! jumping clamps, tiny and huge steps, very soft and very stiff bristles, pressing far into a
 //! moving canvas. Never a NaN, edge strain below 1e-6 after every step, nothing below the
-//! canvas, and bounded energy once the clamp holds still over a still canvas (see
-//! `energy_checked` for the limits of that check).
+//! canvas, kinetic energy within what the drive can give while the clamp moves, and no energy
+//! growth once the clamp holds still over a still canvas.
 
 use bristle::physics::{CanvasPlane, Environment, Material, Rod};
 use glam::DVec3;
@@ -37,7 +37,7 @@ fn unit() -> impl Strategy<Value = DVec3> {
 fn case() -> impl Strategy<Value = Case> {
     (
         (2usize..=64, -3.0..3.0f64, -6.0..(0.05f64).log10()),
-        (unit(), 0.05..1.0f64, vec3(5.0 / 3f64.sqrt()), vec3(5.0 / 3f64.sqrt())),
+        (unit(), 0.0..1.0f64, vec3(5.0 / 3f64.sqrt()), vec3(5.0 / 3f64.sqrt())),
         (vec3(0.01), unit(), 0usize..2 * MOVING_STEPS),
         (0.0..1.0f64, vec3(5.0 / 3f64.sqrt()), 0.0..100.0f64, vec3(9.81)),
     )
@@ -61,15 +61,6 @@ fn case() -> impl Strategy<Value = Case> {
 }
 
 const LENGTH: f64 = 0.02;
-
-/// Where the energy bound is asserted, and how: the energy after the clamp stops may not exceed
-/// its value then by more than 20 times the rod's energy scale (no blow-up). KNOWN LIMITATION:
-/// hard contact can still add energy (several times the energy scale, with large steps and
-/// after clamp jumps much more; never a NaN, a strain or a penetration violation), so the
-/// bound is loose and cases with clamp jumps or h E above 2e-3 s x 3 GPa are left out of it.
-fn energy_checked(c: &Case) -> bool {
-    c.stiffness_factor.max(1.0) * c.dt < 2e-3 && c.jump_step >= MOVING_STEPS
-}
 
 const MOVING_STEPS: usize = 30;
 const STILL_STEPS: usize = 20;
@@ -131,7 +122,7 @@ proptest! {
                 clamp += c.jump;
                 dir = c.jump_direction;
             }
-            clamp.z = clamp.z.max(0.05 * LENGTH);
+            clamp.z = clamp.z.max(0.0);
             rod.set_roots(clamp - dir * seg, clamp);
             rod.step(&env, c.dt);
             check_state(&rod, &canvas, "moving")?;
@@ -148,8 +139,7 @@ proptest! {
                 bound
             );
         }
-        // Clamp and canvas at rest: no energy source is left, so the energy must stay bounded
-        // by what the rod had (contact events may move energy around, never blow it up).
+        // Clamp and canvas at rest: no energy source is left, so the energy may not grow.
         canvas.velocity_m_s = DVec3::ZERO;
         env.canvas = Some(canvas);
         rod.step(&env, c.dt);
@@ -165,9 +155,7 @@ proptest! {
             rod.step(&env, c.dt);
             check_state(&rod, &canvas, "still")?;
             let e = rod.mechanical_energy_j(&env);
-            if energy_checked(&c) {
-                prop_assert!(e <= start + 20.0 * scale, "energy grew from {} to {}", start, e);
-            }
+            prop_assert!(e <= start + 1e-6 * scale, "energy grew from {} to {}", start, e);
         }
     }
 }

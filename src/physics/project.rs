@@ -12,7 +12,9 @@ use glam::DVec3;
 /// Newton stops when every |C_j| / l_j^2 (about twice the edge strain) is below this.
 pub const PROJECTION_TOLERANCE: f64 = 1e-9;
 /// Newton iterations per active-set round before falling back.
-const MAX_ITERATIONS: usize = 25;
+const MAX_ITERATIONS: usize = 15;
+/// Active-set rounds (vertices newly put on the canvas, then Newton again) before falling back.
+const MAX_ROUNDS: usize = 6;
 
 /// The canvas as seen by the projection: a point and the unit normal.
 #[derive(Debug, Clone, Copy)]
@@ -162,7 +164,7 @@ impl Projector {
                 }
             }
         }
-        for _round in 0..n {
+        for _round in 0..MAX_ROUNDS.min(n) {
             let mut converged = false;
             for _ in 0..MAX_ITERATIONS {
                 let mut worst: f64 = 0.0;

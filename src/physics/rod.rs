@@ -74,6 +74,9 @@ pub struct Rod {
     rhs: Vec<DVec3>,
     projector: Projector,
     x_start: Vec<DVec3>,
+    v_start: Vec<DVec3>,
+    /// Factor on every implicit kick (below 1 only while a closed step is redone).
+    kick_scale: f64,
     x_drift: Vec<DVec3>,
     scratch: Vec<DVec3>,
     accel: Vec<DVec3>,
@@ -204,6 +207,8 @@ impl Rod {
             rhs: vec![DVec3::ZERO; free],
             projector: Projector::new(n - 1),
             x_start: x.clone(),
+            v_start: vec![DVec3::ZERO; n],
+            kick_scale: 1.0,
             x_drift: x.clone(),
             scratch: vec![DVec3::ZERO; n],
             accel: vec![DVec3::ZERO; n],
@@ -465,7 +470,7 @@ impl Rod {
         // Newton-like kick would otherwise overshoot and feed on itself).
         let largest = self.rhs.iter().map(|dv| dv.length_squared()).fold(0.0, f64::max).sqrt();
         let reach = self.min_rest_len / h;
-        let scale = if largest > reach { reach / largest } else { 1.0 };
+        let scale = self.kick_scale * if largest > reach { reach / largest } else { 1.0 };
         for a in 2..n {
             let dv = self.rhs[a - 2] * scale;
             if dv.is_finite() {
@@ -488,25 +493,85 @@ impl Rod {
             self.asleep = false;
         }
         self.last_env = Some(env);
-        let n = self.x.len();
         let h = h_s;
-        let hh = 0.5 * h;
         self.x_start.copy_from_slice(&self.x);
         for r in 0..2 {
             self.v[r] = (self.root_target[r] - self.x[r]) / h;
         }
 
-        // With the roots and the canvas still, nothing can add energy: remember it so the step
-        // can be kept from creating any (projection of very large violations could).
+        // With the roots and the canvas still nothing can add energy, so a step that would
+        // (a kick overshooting in a strongly nonlinear, badly resolved step) is redone with a
+        // shorter kick; kinetic energy is trimmed when that suffices; as a last resort the rod
+        // stays where it was, at rest.
         let closed = self.v[0] == DVec3::ZERO
             && self.v[1] == DVec3::ZERO
             && env.canvas.is_none_or(|c| c.velocity_m_s == DVec3::ZERO)
             && env.plasticity.is_none();
-        let kinetic_start = if closed { self.kinetic_energy_j() } else { 0.0 };
+        if !closed {
+            self.advance(&env, h);
+        } else {
+            self.v_start.copy_from_slice(&self.v);
+            let kinetic_start = self.kinetic_energy_j();
+            let bending_start = self.bending_energy_j();
+            let potential_start = self.potential_energy_j(&env);
+            let start = kinetic_start + bending_start + potential_start;
+            let mass: f64 = self.mass.iter().sum();
+            let length: f64 = self.rest_len[1..].iter().sum();
+            let tolerance = 1e-9
+                * (kinetic_start
+                    + bending_start
+                    + (mass * env.gravity_m_s2.length() + env.tip_force_n.length()) * length)
+                + 1e-300;
+            for attempt in 0..4 {
+                self.kick_scale = 0.25f64.powi(attempt);
+                self.advance(&env, h);
+                let kinetic = self.kinetic_energy_j();
+                let positional = self.stored_energy(&env);
+                if kinetic + positional <= start + tolerance {
+                    break;
+                }
+                if positional <= start + tolerance && kinetic > 0.0 {
+                    let scale = ((start - positional).max(0.0) / kinetic).sqrt();
+                    for v in &mut self.v[2..] {
+                        *v *= scale;
+                    }
+                    break;
+                }
+                self.x.copy_from_slice(&self.x_start);
+                self.v.copy_from_slice(&self.v_start);
+                self.factored_for = None;
+                if attempt == 3 {
+                    for v in &mut self.v[2..] {
+                        *v = DVec3::ZERO;
+                    }
+                }
+            }
+            self.kick_scale = 1.0;
+        }
+        if let Some(p) = env.plasticity {
+            self.yield_rest_shape(&p, h);
+        }
+        self.guard_finite();
 
+        let in_contact = self.contact[2..].iter().filter(|&&c| c).count() as u32;
+        if in_contact == 0 {
+            self.asleep = self.settled(&env);
+            if self.asleep {
+                for v in &mut self.v[2..] {
+                    *v = DVec3::ZERO;
+                }
+            }
+        }
+        StepReport { skipped_asleep: false, vertices_in_contact: in_contact }
+    }
+
+    /// Steps a) to h) and the end-of-step velocity filters (see `step`).
+    fn advance(&mut self, env: &Environment, h: f64) {
+        let env = *env;
+        let n = self.x.len();
+        let hh = 0.5 * h;
         // a) implicit half step.
         self.implicit_half_step(&env, hh, h);
-        let energy_start = if closed { kinetic_start + self.stored_energy(&env) } else { 0.0 };
 
         // b-e) collision impulses with continuous detection, explicit position update.
         let plane = env.canvas.map(|c| Plane { point: c.point_m, normal: c.normal });
@@ -572,32 +637,15 @@ impl Rod {
         let chain = Chain { rest_len: &self.rest_len, inv_mass: &self.inv_mass };
         // On failure the velocities are left as they are (the guard below catches non-finite).
         self.projector.project_velocities(&chain, &self.x, &mut self.v, &self.contact, normal);
+    }
 
-        if closed {
-            let kinetic = self.kinetic_energy_j();
-            let excess = kinetic + self.stored_energy(&env) - energy_start;
-            if excess > 0.0 && kinetic > 0.0 {
-                let scale = ((kinetic - excess).max(0.0) / kinetic).sqrt();
-                for v in &mut self.v[2..] {
-                    *v *= scale;
-                }
-            }
+    /// Potential energy of gravity and the tip force, J (origin of the rod frame as reference).
+    fn potential_energy_j(&self, env: &Environment) -> f64 {
+        let mut e = -env.tip_force_n.dot(self.x[self.x.len() - 1]);
+        for i in 2..self.x.len() {
+            e -= self.mass[i] * env.gravity_m_s2.dot(self.x[i]);
         }
-        if let Some(p) = env.plasticity {
-            self.yield_rest_shape(&p, h);
-        }
-        self.guard_finite();
-
-        let in_contact = self.contact[2..].iter().filter(|&&c| c).count() as u32;
-        if in_contact == 0 {
-            self.asleep = self.settled(&env);
-            if self.asleep {
-                for v in &mut self.v[2..] {
-                    *v = DVec3::ZERO;
-                }
-            }
-        }
-        StepReport { skipped_asleep: false, vertices_in_contact: in_contact }
+        e
     }
 
     /// Bending energy (from the last evaluated terms) plus the potential of gravity and the tip
