@@ -21,10 +21,21 @@ pub const SLEEP_ACCELERATION_M_S2: f64 = 1e-4;
 /// Jacobian blocks and residual of one bending term at the positions last evaluated.
 #[derive(Debug, Clone, Copy, Default)]
 struct BendTerm {
-    /// d kb / d x for vertices t, t+1, t+2.
-    jac: [DMat3; 3],
+    /// d kb / d e for the incoming and outgoing edge: d kb / d x is (-d_e0, d_e0 - d_e1, d_e1)
+    /// for vertices t, t+1, t+2.
+    d_e0: DMat3,
+    d_e1: DMat3,
     /// kb - kb_rest.
     residual: DVec3,
+}
+
+impl BendTerm {
+    /// (A0^T w, A1^T w), without forming transposes.
+    #[inline]
+    fn transpose_mul(&self, w: DVec3) -> (DVec3, DVec3) {
+        let t = |m: &DMat3| DVec3::new(m.x_axis.dot(w), m.y_axis.dot(w), m.z_axis.dot(w));
+        (t(&self.d_e0), t(&self.d_e1))
+    }
 }
 
 /// A torsion-free discrete elastic rod with two kinematic root particles.
@@ -41,6 +52,8 @@ pub struct Rod {
     /// Voronoi length D per bending term, m.
     voronoi: Vec<f64>,
     kb_rest: Vec<DVec3>,
+    /// Shortest free edge, m.
+    min_rest_len: f64,
     root_target: [DVec3; 2],
     asleep: bool,
     /// Steps whose Newton projection did not converge and used follow-the-leader.
@@ -61,6 +74,9 @@ pub struct Rod {
     rhs: Vec<DVec3>,
     projector: Projector,
     x_start: Vec<DVec3>,
+    v_start: Vec<DVec3>,
+    /// Factor on every implicit kick (below 1 only while a closed step is redone).
+    kick_scale: f64,
     x_drift: Vec<DVec3>,
     scratch: Vec<DVec3>,
     accel: Vec<DVec3>,
@@ -177,6 +193,7 @@ impl Rod {
             stiffness,
             voronoi,
             kb_rest: vec![DVec3::ZERO; terms],
+            min_rest_len: seg,
             asleep: false,
             projection_fallbacks: 0,
             last_env: None,
@@ -190,6 +207,8 @@ impl Rod {
             rhs: vec![DVec3::ZERO; free],
             projector: Projector::new(n - 1),
             x_start: x.clone(),
+            v_start: vec![DVec3::ZERO; n],
+            kick_scale: 1.0,
             x_drift: x.clone(),
             scratch: vec![DVec3::ZERO; n],
             accel: vec![DVec3::ZERO; n],
@@ -310,16 +329,15 @@ impl Rod {
         for t in 0..self.terms.len() {
             let x = &self.x;
             let term = match curvature(x[t + 1] - x[t], x[t + 2] - x[t + 1]) {
-                Some(c) => BendTerm {
-                    jac: [-c.d_e0, c.d_e0 - c.d_e1, c.d_e1],
-                    residual: c.kb - self.kb_rest[t],
-                },
+                Some(c) => {
+                    BendTerm { d_e0: c.d_e0, d_e1: c.d_e1, residual: c.kb - self.kb_rest[t] }
+                }
                 None => BendTerm::default(),
             };
-            let k = self.stiffness[t];
-            for (p, j) in term.jac.iter().enumerate() {
-                self.elastic_force[t + p] -= j.transpose() * (term.residual * k);
-            }
+            let (g0, g1) = term.transpose_mul(term.residual * self.stiffness[t]);
+            self.elastic_force[t] += g0;
+            self.elastic_force[t + 1] -= g0 - g1;
+            self.elastic_force[t + 2] -= g1;
             self.terms[t] = term;
         }
         // Axial springs of the true stiffness EA/l: they keep the implicit velocity nearly
@@ -346,24 +364,31 @@ impl Rod {
             self.system.diag[a - 2] = DMat3::from_diagonal(DVec3::splat(self.mass[a] * mass_scale));
         }
         for (t, term) in self.terms.iter().enumerate() {
+            // k J^T J from three products of the edge Jacobians A0 = d_e0, A1 = d_e1, with
+            // J = (-A0, A0 - A1, A1) over vertices t, t+1, t+2.
             let k = self.stiffness[t] * hh * h;
-            for p in 0..3 {
-                let va = t + p;
-                if va < 2 {
+            let a0 = term.d_e0;
+            let a1 = term.d_e1;
+            let p = a0.transpose() * a0 * k;
+            let q = a1.transpose() * a0 * k; // A1^T A0
+            let r = a1.transpose() * a1 * k;
+            let blocks = [
+                (0, 0, p),
+                (1, 0, q - p),
+                (1, 1, p - q - q.transpose() + r),
+                (2, 0, -q),
+                (2, 1, q - r),
+                (2, 2, r),
+            ];
+            for (pa, pb, block) in blocks {
+                let (va, vb) = (t + pa, t + pb);
+                if vb < 2 {
                     continue;
                 }
-                let jp_t = term.jac[p].transpose() * k;
-                for q in 0..=p {
-                    let vb = t + q;
-                    if vb < 2 {
-                        continue;
-                    }
-                    let block = jp_t * term.jac[q];
-                    match p - q {
-                        0 => self.system.diag[va - 2] += block,
-                        1 => self.system.sub1[va - 2] += block,
-                        _ => self.system.sub2[va - 2] += block,
-                    }
+                match pa - pb {
+                    0 => self.system.diag[va - 2] += block,
+                    1 => self.system.sub1[va - 2] += block,
+                    _ => self.system.sub2[va - 2] += block,
                 }
             }
         }
@@ -402,12 +427,12 @@ impl Rod {
             *s = DVec3::ZERO;
         }
         for (t, term) in self.terms.iter().enumerate() {
-            let w =
-                term.jac[0] * self.v[t] + term.jac[1] * self.v[t + 1] + term.jac[2] * self.v[t + 2];
-            let kw = w * self.stiffness[t];
-            for p in 0..3 {
-                self.scratch[t + p] += term.jac[p].transpose() * kw;
-            }
+            let w = term.d_e0 * (self.v[t + 1] - self.v[t])
+                + term.d_e1 * (self.v[t + 2] - self.v[t + 1]);
+            let (g0, g1) = term.transpose_mul(w * self.stiffness[t]);
+            self.scratch[t] -= g0;
+            self.scratch[t + 1] += g0 - g1;
+            self.scratch[t + 2] += g1;
         }
         for j in 1..self.edge_dir.len() {
             let d = self.edge_dir[j];
@@ -429,7 +454,7 @@ impl Rod {
         }
         let chain = Chain { rest_len: &self.rest_len, inv_mass: &self.inv_mass };
         self.accel_scratch.copy_from_slice(&self.accel);
-        if self.projector.project_accelerations(&chain, &self.x, &mut self.accel_scratch, &self.v) {
+        if self.projector.project_accelerations(&chain, &self.x, &mut self.accel_scratch) {
             std::mem::swap(&mut self.accel, &mut self.accel_scratch);
         }
         let v_clamp = self.v[1];
@@ -440,8 +465,14 @@ impl Rod {
             self.rhs[a - 2] = r;
         }
         self.system.solve(&mut self.rhs);
+        // Trust region: one kick may not move a vertex by more than the shortest edge over the
+        // step. Only unresolvable steps hit it (kinks the linearisation cannot follow, where the
+        // Newton-like kick would otherwise overshoot and feed on itself).
+        let largest = self.rhs.iter().map(|dv| dv.length_squared()).fold(0.0, f64::max).sqrt();
+        let reach = self.min_rest_len / h;
+        let scale = self.kick_scale * if largest > reach { reach / largest } else { 1.0 };
         for a in 2..n {
-            let dv = self.rhs[a - 2];
+            let dv = self.rhs[a - 2] * scale;
             if dv.is_finite() {
                 self.v[a] += dv;
             }
@@ -462,25 +493,85 @@ impl Rod {
             self.asleep = false;
         }
         self.last_env = Some(env);
-        let n = self.x.len();
         let h = h_s;
-        let hh = 0.5 * h;
         self.x_start.copy_from_slice(&self.x);
         for r in 0..2 {
             self.v[r] = (self.root_target[r] - self.x[r]) / h;
         }
 
-        // With the roots and the canvas still, nothing can add energy: remember it so the step
-        // can be kept from creating any (projection of very large violations could).
+        // With the roots and the canvas still nothing can add energy, so a step that would
+        // (a kick overshooting in a strongly nonlinear, badly resolved step) is redone with a
+        // shorter kick; kinetic energy is trimmed when that suffices; as a last resort the rod
+        // stays where it was, at rest.
         let closed = self.v[0] == DVec3::ZERO
             && self.v[1] == DVec3::ZERO
             && env.canvas.is_none_or(|c| c.velocity_m_s == DVec3::ZERO)
             && env.plasticity.is_none();
-        let kinetic_start = self.kinetic_energy_j();
+        if !closed {
+            self.advance(&env, h);
+        } else {
+            self.v_start.copy_from_slice(&self.v);
+            let kinetic_start = self.kinetic_energy_j();
+            let bending_start = self.bending_energy_j();
+            let potential_start = self.potential_energy_j(&env);
+            let start = kinetic_start + bending_start + potential_start;
+            let mass: f64 = self.mass.iter().sum();
+            let length: f64 = self.rest_len[1..].iter().sum();
+            let tolerance = 1e-9
+                * (kinetic_start
+                    + bending_start
+                    + (mass * env.gravity_m_s2.length() + env.tip_force_n.length()) * length)
+                + 1e-300;
+            for attempt in 0..4 {
+                self.kick_scale = 0.25f64.powi(attempt);
+                self.advance(&env, h);
+                let kinetic = self.kinetic_energy_j();
+                let positional = self.stored_energy(&env);
+                if kinetic + positional <= start + tolerance {
+                    break;
+                }
+                if positional <= start + tolerance && kinetic > 0.0 {
+                    let scale = ((start - positional).max(0.0) / kinetic).sqrt();
+                    for v in &mut self.v[2..] {
+                        *v *= scale;
+                    }
+                    break;
+                }
+                self.x.copy_from_slice(&self.x_start);
+                self.v.copy_from_slice(&self.v_start);
+                self.factored_for = None;
+                if attempt == 3 {
+                    for v in &mut self.v[2..] {
+                        *v = DVec3::ZERO;
+                    }
+                }
+            }
+            self.kick_scale = 1.0;
+        }
+        if let Some(p) = env.plasticity {
+            self.yield_rest_shape(&p, h);
+        }
+        self.guard_finite();
 
+        let in_contact = self.contact[2..].iter().filter(|&&c| c).count() as u32;
+        if in_contact == 0 {
+            self.asleep = self.settled(&env);
+            if self.asleep {
+                for v in &mut self.v[2..] {
+                    *v = DVec3::ZERO;
+                }
+            }
+        }
+        StepReport { skipped_asleep: false, vertices_in_contact: in_contact }
+    }
+
+    /// Steps a) to h) and the end-of-step velocity filters (see `step`).
+    fn advance(&mut self, env: &Environment, h: f64) {
+        let env = *env;
+        let n = self.x.len();
+        let hh = 0.5 * h;
         // a) implicit half step.
         self.implicit_half_step(&env, hh, h);
-        let energy_start = if closed { kinetic_start + self.stored_energy(&env) } else { 0.0 };
 
         // b-e) collision impulses with continuous detection, explicit position update.
         let plane = env.canvas.map(|c| Plane { point: c.point_m, normal: c.normal });
@@ -544,44 +635,17 @@ impl Rod {
         }
         let normal = env.canvas.map_or(DVec3::ZERO, |c| c.normal);
         let chain = Chain { rest_len: &self.rest_len, inv_mass: &self.inv_mass };
-        self.scratch.copy_from_slice(&self.v);
-        if !self.projector.project_velocities(
-            &chain,
-            &self.x,
-            &mut self.scratch,
-            &self.contact,
-            normal,
-        ) || !self.scratch.iter().all(|v| v.is_finite())
-        {
-            self.scratch.copy_from_slice(&self.v);
-        }
-        self.v.copy_from_slice(&self.scratch);
+        // On failure the velocities are left as they are (the guard below catches non-finite).
+        self.projector.project_velocities(&chain, &self.x, &mut self.v, &self.contact, normal);
+    }
 
-        if closed {
-            let kinetic = self.kinetic_energy_j();
-            let excess = kinetic + self.stored_energy(&env) - energy_start;
-            if excess > 0.0 && kinetic > 0.0 {
-                let scale = ((kinetic - excess).max(0.0) / kinetic).sqrt();
-                for v in &mut self.v[2..] {
-                    *v *= scale;
-                }
-            }
+    /// Potential energy of gravity and the tip force, J (origin of the rod frame as reference).
+    fn potential_energy_j(&self, env: &Environment) -> f64 {
+        let mut e = -env.tip_force_n.dot(self.x[self.x.len() - 1]);
+        for i in 2..self.x.len() {
+            e -= self.mass[i] * env.gravity_m_s2.dot(self.x[i]);
         }
-        if let Some(p) = env.plasticity {
-            self.yield_rest_shape(&p, h);
-        }
-        self.guard_finite();
-
-        let in_contact = self.contact[2..].iter().filter(|&&c| c).count() as u32;
-        if in_contact == 0 {
-            self.asleep = self.settled(&env);
-            if self.asleep {
-                for v in &mut self.v[2..] {
-                    *v = DVec3::ZERO;
-                }
-            }
-        }
-        StepReport { skipped_asleep: false, vertices_in_contact: in_contact }
+        e
     }
 
     /// Bending energy (from the last evaluated terms) plus the potential of gravity and the tip
