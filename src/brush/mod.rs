@@ -147,6 +147,8 @@ pub struct Brush {
     pub density_kg_m3: f64,
     /// Pressure to ferrule height.
     pub pressure: PressureMapping,
+    /// The cross-section outline at the ferrule (brush frame, z = 0), mm.
+    pub outline_mm: Vec<[f64; 2]>,
 }
 
 impl Brush {
@@ -193,6 +195,7 @@ impl Brush {
             youngs_modulus_pa: youngs_modulus_pa(params.stiffness),
             density_kg_m3: NYLON_DENSITY_KG_M3,
             pressure: PressureMapping::new(params),
+            outline_mm: outline,
         })
     }
 

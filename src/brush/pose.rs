@@ -17,12 +17,17 @@
 //! so contact grows from nothing as pressure rises). A soft brush
 //! (stiffness 0) is pushed down 60 % of its length at full pressure, nylon (0.5) 37.5 %, a
 //! stiff one (1) 15 %: stiff bristles deform less for the same pressure. Pressure 0 is a
-//! hover: the ferrule is lifted until no bristle can reach the canvas.
+//! hover: the ferrule is lifted until no bristle can reach the canvas; between 0 and
+//! [`HOVER_PRESSURE`] it moves smoothly between the two.
 
 use glam::{DQuat, DVec3};
 
 use super::{profile_value, Brush, BrushParams};
 use crate::path::PathPose;
+
+/// Below this stylus pressure the ferrule rises smoothly to the hover height (reached at 0),
+/// so lifting the pen is a motion the driver can follow, not a jump.
+pub const HOVER_PRESSURE: f64 = 0.02;
 
 /// Height of the lightest touch above the canvas, in bristle radii.
 const LIFT_RADII: f64 = 1.05;
@@ -120,14 +125,27 @@ impl Brush {
         let up_axis = -(orientation * DVec3::Z);
         let stylus = DVec3::new(pose.position_mm[0], pose.position_mm[1], 0.0);
         let reach = self.reach_along_axis_mm();
-        if pose.pressure <= 0.0 {
-            let mut position = stylus + up_axis * (reach + self.max_bristle_diameter_mm());
-            // Hover: lift until no bristle can reach the canvas whatever its shape.
-            position.z = position.z.max(self.reach_radius_mm() + self.max_bristle_diameter_mm());
-            return FerrulePose { position_mm: position, orientation };
+        // The ferrule itself never goes into the canvas (a pen held almost flat): its lowest
+        // rim point stays a bristle radius above it.
+        let rim_drop = self
+            .outline_mm
+            .iter()
+            .map(|p| (orientation * DVec3::new(p[0], p[1], 0.0)).z)
+            .fold(0.0, f64::min);
+        let clearance = self.max_bristle_diameter_mm() / 2.0 - rim_drop;
+        let touching = |pressure: f64| {
+            let mut p = stylus + up_axis * (reach - self.press_depth_mm(pressure));
+            p.z = p.z.max(clearance);
+            p
+        };
+        if pose.pressure >= HOVER_PRESSURE {
+            return FerrulePose { position_mm: touching(pose.pressure), orientation };
         }
-        let distance = reach - self.press_depth_mm(pose.pressure);
-        FerrulePose { position_mm: stylus + up_axis * distance, orientation }
+        let mut hover = stylus + up_axis * (reach + self.max_bristle_diameter_mm());
+        // Lifted until no bristle can reach the canvas whatever its shape.
+        hover.z = hover.z.max(self.reach_radius_mm() + self.max_bristle_diameter_mm());
+        let w = if pose.pressure > 0.0 { pose.pressure / HOVER_PRESSURE } else { 0.0 };
+        FerrulePose { position_mm: hover.lerp(touching(HOVER_PRESSURE), w), orientation }
     }
 }
 

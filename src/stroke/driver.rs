@@ -93,7 +93,7 @@ pub fn simulate_stroke(
     let settings = sanitized(settings);
     let mut bristles: Vec<BristleState> =
         brush.bristles.iter().map(|b| BristleState::new(brush, b, &settings)).collect();
-    let instants = schedule(path, &settings);
+    let instants = schedule(brush, path, &settings);
     let poses: Vec<FerrulePose> = instants.iter().map(|p| brush.ferrule_pose(p)).collect();
     let parallel = bristles.len() >= settings.parallel_min_bristles;
     let record_motion = settings.record_motion;
@@ -225,7 +225,7 @@ fn sanitized(s: &DriverSettings) -> DriverSettings {
 
 /// Path poses of the physics instants: the start, then whichever of `physics_step_mm` of arc
 /// length or `max_physics_interval_s` of time comes first, up to the end.
-fn schedule(path: &BrushPath, settings: &DriverSettings) -> Vec<PathPose> {
+fn schedule(brush: &Brush, path: &BrushPath, settings: &DriverSettings) -> Vec<PathPose> {
     let (t0, t_end) = path.time_range_s();
     let length = path.length_mm();
     let step = settings.physics_step_mm;
@@ -253,10 +253,46 @@ fn schedule(path: &BrushPath, settings: &DriverSettings) -> Vec<PathPose> {
         if next.s_mm <= current.s_mm && next.t_s <= current.t_s {
             break;
         }
+        let next = limit_pose_change(brush, path, &current, next, step);
         out.push(next);
         current = next;
     }
     out
+}
+
+/// Brings `next` back toward `current` (halving the time or arc length between them) until
+/// the ferrule moves at most `step_mm` (height changes from pressure included) and turns by
+/// at most `step_mm` at the reach of the brush, so a quick twist, tilt or press is split into
+/// small steps too.
+fn limit_pose_change(
+    brush: &Brush,
+    path: &BrushPath,
+    current: &PathPose,
+    mut next: PathPose,
+    step_mm: f64,
+) -> PathPose {
+    let from = brush.ferrule_pose(current);
+    let lever_mm = brush.reach_radius_mm().max(1e-3);
+    for _ in 0..40 {
+        let to = brush.ferrule_pose(&next);
+        let moved = (to.position_mm - from.position_mm).length();
+        let turned = from.orientation.angle_between(to.orientation) * lever_mm;
+        if moved.max(turned) <= step_mm * 1.000_001 {
+            break;
+        }
+        let candidate = if next.t_s - current.t_s > 1e-7 {
+            path.pose_at_time(0.5 * (current.t_s + next.t_s))
+        } else if next.s_mm - current.s_mm > 1e-7 {
+            path.pose_at_length(0.5 * (current.s_mm + next.s_mm))
+        } else {
+            break;
+        };
+        if candidate.t_s <= current.t_s && candidate.s_mm <= current.s_mm {
+            break;
+        }
+        next = candidate;
+    }
+    next
 }
 
 /// Stamps of the interval from `a` to `b`: by arc length, at least one (at `b`).
@@ -354,7 +390,9 @@ fn step_input(from: &FerrulePose, to: &FerrulePose, h_s: f64, s: &DriverSettings
     let foot_end = to.point_to_brush(foot);
     let canvas = CanvasPlane {
         point_m: foot_start * MM,
-        normal: from.direction_to_brush(DVec3::Z),
+        // The normal it has at the end: the plane then ends the step exactly where the canvas
+        // is at `to` (the rod's plane can translate, not turn, within a step).
+        normal: to.direction_to_brush(DVec3::Z),
         friction: s.friction,
         velocity_m_s: (foot_end - foot_start) * MM / h_s,
     };
@@ -426,6 +464,25 @@ impl BristleState {
         self.can_reach(&input.from) || self.can_reach(&input.to)
     }
 
+    /// The step's environment with the canvas, adjusted so no free vertex starts the step
+    /// below it: when the canvas turned (tilt, twist) or rose into the bristle since the last
+    /// step, it starts at the lowest vertex and moves on to where it belongs during the step,
+    /// so the rod's continuous collision pushes the vertex out instead of missing it.
+    fn canvas_env(&self, input: &StepInput) -> Environment {
+        let mut env = input.env_with_canvas;
+        if let Some(c) = env.canvas.as_mut() {
+            let lowest = self.rod.positions()[2..]
+                .iter()
+                .map(|x| c.normal.dot(*x - c.point_m))
+                .fold(f64::INFINITY, f64::min);
+            if lowest < 0.0 {
+                c.point_m += c.normal * lowest;
+                c.velocity_m_s -= c.normal * (lowest / input.h_s);
+            }
+        }
+        env
+    }
+
     /// Asleep in the physics, or found at rest by the driver (see `REST_MM`).
     fn resting(&self) -> bool {
         self.at_rest || self.rod.asleep()
@@ -446,8 +503,8 @@ impl BristleState {
                 return;
             }
         }
-        let env = if reach { &input.env_with_canvas } else { &input.env_in_air };
-        let report = self.rod.step(env, input.h_s);
+        let env = if reach { self.canvas_env(input) } else { input.env_in_air };
+        let report = self.rod.step(&env, input.h_s);
         if report.skipped_asleep {
             self.counters.sleeping_skipped += 1;
             return;
