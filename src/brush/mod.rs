@@ -149,6 +149,28 @@ pub struct Brush {
     pub pressure: PressureMapping,
     /// The cross-section outline at the ferrule (brush frame, z = 0), mm.
     pub outline_mm: Vec<[f64; 2]>,
+    /// Extents over all bristles, computed once (poses are built per stamp).
+    extents: Extents,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Extents {
+    reach_along_axis_mm: f64,
+    reach_radius_mm: f64,
+    max_diameter_mm: f64,
+}
+
+impl Extents {
+    fn of(bristles: &[BristleSpec]) -> Extents {
+        let fold = |f: &dyn Fn(&BristleSpec) -> f64| bristles.iter().map(f).fold(0.0, f64::max);
+        Extents {
+            reach_along_axis_mm: fold(&|b| b.rest_tip_mm()[2]),
+            reach_radius_mm: fold(&|b| {
+                b.root_mm[0].hypot(b.root_mm[1]) + b.rest_length_mm + b.diameter_mm
+            }),
+            max_diameter_mm: fold(&|b| b.diameter_mm),
+        }
+    }
 }
 
 impl Brush {
@@ -188,8 +210,9 @@ impl Brush {
                     direction: direction.to_array(),
                 }
             })
-            .collect();
+            .collect::<Vec<BristleSpec>>();
         Ok(Brush {
+            extents: Extents::of(&bristles),
             params: params.clone(),
             bristles,
             youngs_modulus_pa: youngs_modulus_pa(params.stiffness),
@@ -201,21 +224,18 @@ impl Brush {
 
     /// Largest distance of a rest tip below the ferrule along the handle, mm.
     pub fn reach_along_axis_mm(&self) -> f64 {
-        self.bristles.iter().map(|b| b.rest_tip_mm()[2]).fold(0.0, f64::max)
+        self.extents.reach_along_axis_mm
     }
 
     /// Radius of a ball around the ferrule centre holding every bristle whatever its shape
     /// (bristles are inextensible), mm.
     pub fn reach_radius_mm(&self) -> f64 {
-        self.bristles
-            .iter()
-            .map(|b| b.root_mm[0].hypot(b.root_mm[1]) + b.rest_length_mm + b.diameter_mm)
-            .fold(0.0, f64::max)
+        self.extents.reach_radius_mm
     }
 
     /// Largest bristle diameter, mm.
     pub fn max_bristle_diameter_mm(&self) -> f64 {
-        self.bristles.iter().map(|b| b.diameter_mm).fold(0.0, f64::max)
+        self.extents.max_diameter_mm
     }
 
     /// Paint colour as 8-bit RGB.

@@ -71,6 +71,10 @@ struct BristleState {
     probe_tips: Vec<[f64; 3]>,
     last_stamp_mm: Option<Vec<DVec3>>,
     own_motion_mm: Vec<f64>,
+    /// Scratch: the shape at a stamp, document space, mm.
+    shape_mm: Vec<DVec3>,
+    /// Plan entries (first, last) this bristle skipped at rest.
+    skipped_runs: Vec<(usize, usize)>,
     counters: Counters,
 }
 
@@ -95,73 +99,87 @@ pub fn simulate_stroke(
         brush.bristles.iter().map(|b| BristleState::new(brush, b, &settings)).collect();
     let instants = schedule(brush, path, &settings);
     let poses: Vec<FerrulePose> = instants.iter().map(|p| brush.ferrule_pose(p)).collect();
-    let parallel = bristles.len() >= settings.parallel_min_bristles;
     let record_motion = settings.record_motion;
 
-    // Pre-roll: lower the brush from just above the canvas to the first pose, so bristles
-    // meet the canvas gradually instead of starting inside it.
+    // The whole stroke's plan, shared by all bristles: the pre-roll (the brush lowered from
+    // just above the canvas to the first pose, so bristles meet the canvas gradually), stamp
+    // 0 at the start, then every physics interval with its stamps and probes.
+    let mut plan: Vec<Planned> = Vec::new();
     let mut previous: Option<FerrulePose> = None;
     for (pose, h_s) in pre_roll(brush, &poses[0], &settings) {
         let input = step_input(&previous.unwrap_or(pose), &pose, h_s, &settings);
         previous = Some(pose);
-        if brush_rests(&bristles, &input) {
-            stats.resting_brush_steps_skipped += bristles.len() as u64;
-            continue;
-        }
-        stats.physics_steps += 1;
-        for_each_bristle(&mut bristles, parallel, |b| {
-            b.step(&input);
-            b.previous_mm.clone_from(&b.current_mm);
-        });
+        plan.push(Planned { input: Some(input), stamps: Vec::new(), probes: Vec::new() });
     }
-
-    // Stamp 0 at the start, then stamps and probes inside every physics interval.
     let stamp_ds = settings.stamp_spacing * brush.max_bristle_diameter_mm();
     let probe_ds = settings.tip_probe_spacing_mm;
-    let mut stamp_count: u32 = 0;
+    let mut stamp_count: u32 = 1;
     let mut probe_s: Vec<f64> = Vec::new();
-    let first = Sample { alpha: 1.0, pose: poses[0], t_s: instants[0].t_s, index: 0 };
-    let first_probe = (probe_ds > 0.0).then(|| Sample { index: 0, ..first_copy(&first) });
-    if first_probe.is_some() {
+    let first = || Sample { alpha: 1.0, pose: poses[0], t_s: instants[0].t_s, index: 0 };
+    if probe_ds > 0.0 {
         probe_s.push(0.0);
     }
-    for_each_bristle(&mut bristles, parallel, |b| {
-        b.record(std::slice::from_ref(&first), first_probe.as_slice(), record_motion)
-    });
-    stamp_count += 1;
-
+    let first_probes = if probe_ds > 0.0 { vec![first()] } else { Vec::new() };
+    plan.push(Planned { input: None, stamps: vec![first()], probes: first_probes });
     for k in 1..instants.len() {
         let (a, b) = (&instants[k - 1], &instants[k]);
         let h_s = (b.t_s - a.t_s).clamp(settings.min_step_s, settings.max_step_s);
-        let input = step_input(&poses[k - 1], &poses[k], h_s, &settings);
-        let stamps = interval_stamps(brush, path, a, b, stamp_ds, &mut stamp_count);
-        let probes = interval_probes(brush, path, a, b, probe_ds, &mut probe_s);
-        let rests = brush_rests(&bristles, &input);
-        if rests {
-            stats.resting_brush_steps_skipped += bristles.len() as u64;
-        } else {
-            stats.physics_steps += 1;
-        }
-        for_each_bristle(&mut bristles, parallel, |bristle| {
-            if !rests {
-                bristle.step(&input);
-            }
-            bristle.record(&stamps, &probes, record_motion);
-            bristle.previous_mm.clone_from(&bristle.current_mm);
+        plan.push(Planned {
+            input: Some(step_input(&poses[k - 1], &poses[k], h_s, &settings)),
+            stamps: interval_stamps(brush, path, a, b, stamp_ds, &mut stamp_count),
+            probes: interval_probes(brush, path, a, b, probe_ds, &mut probe_s),
         });
     }
 
+    // Bristles are independent: each runs the whole plan on its own (one parallel task per
+    // bristle, sequential in time), so results do not depend on the number of threads.
+    let run = |b: &mut BristleState| {
+        for (index, planned) in plan.iter().enumerate() {
+            if let Some(input) = &planned.input {
+                b.step(input, index);
+            }
+            b.record(&planned.stamps, &planned.probes, record_motion);
+            b.previous_mm.clone_from(&b.current_mm);
+        }
+    };
+    if bristles.len() >= settings.parallel_min_bristles {
+        bristles.par_iter_mut().for_each(run);
+    } else {
+        bristles.iter_mut().for_each(run);
+    }
+
+    // A step that every bristle skipped is a resting brush: no physics at all.
+    let physics_plans = plan.iter().filter(|p| p.input.is_some()).count() as u64;
+    let mut skipping = vec![0i64; plan.len() + 1];
+    for b in &bristles {
+        for &(first, last) in &b.skipped_runs {
+            skipping[first] += 1;
+            skipping[last + 1] -= 1;
+        }
+    }
+    let n = bristles.len() as i64;
+    let mut resting_steps = 0u64;
+    let mut count = 0i64;
+    for (index, delta) in skipping.iter().take(plan.len()).enumerate() {
+        count += delta;
+        if count == n && plan[index].input.is_some() {
+            resting_steps += 1;
+        }
+    }
+    stats.physics_steps += physics_plans - resting_steps;
+    stats.resting_brush_steps_skipped += resting_steps * n as u64;
     stats.stamps += u64::from(stamp_count);
     let mut tip_probes: Vec<TipProbe> =
         probe_s.iter().map(|&s_mm| TipProbe { s_mm, tips_mm: Vec::new() }).collect();
     let mut out = Vec::with_capacity(bristles.len());
     let mut own_motion_mm = Vec::new();
+    let mut sleeping_skipped = 0u64;
     for b in bristles {
         if record_motion {
             own_motion_mm.push(b.own_motion_mm);
         }
         stats.bristle_steps += b.counters.bristle_steps;
-        stats.sleeping_bristle_steps_skipped += b.counters.sleeping_skipped;
+        sleeping_skipped += b.counters.sleeping_skipped;
         stats.contact_tests_skipped += b.counters.contact_tests_skipped;
         stats.contacts += b.counters.contacts;
         for (probe, tip) in tip_probes.iter_mut().zip(&b.probe_tips) {
@@ -169,6 +187,8 @@ pub fn simulate_stroke(
         }
         out.push(BristleContacts { id: b.spec.id, diameter_mm: b.spec.diameter_mm, runs: b.runs });
     }
+    // Skips of a resting brush are counted there, not as sleeping bristles.
+    stats.sleeping_bristle_steps_skipped += sleeping_skipped - resting_steps * n as u64;
     StrokeSimulation {
         contacts: StrokeContacts { bristles: out, stamp_count },
         tip_probes,
@@ -176,20 +196,12 @@ pub fn simulate_stroke(
     }
 }
 
-fn first_copy(s: &Sample) -> Sample {
-    Sample { alpha: s.alpha, pose: s.pose, t_s: s.t_s, index: s.index }
-}
-
-fn for_each_bristle(
-    bristles: &mut [BristleState],
-    parallel: bool,
-    f: impl Fn(&mut BristleState) + Sync + Send,
-) {
-    if parallel {
-        bristles.par_iter_mut().with_min_len(4).for_each(f);
-    } else {
-        bristles.iter_mut().for_each(f);
-    }
+/// One entry of a stroke's plan: a physics step (none for the first stamp) and the stamps
+/// and tip probes that follow it.
+struct Planned {
+    input: Option<StepInput>,
+    stamps: Vec<Sample>,
+    probes: Vec<Sample>,
 }
 
 /// Settings with every knob in a range the driver can work with (no NaN, no zero spacing).
@@ -411,14 +423,6 @@ fn step_input(from: &FerrulePose, to: &FerrulePose, h_s: f64, s: &DriverSettings
     }
 }
 
-/// True when the whole brush step can be skipped: no bristle can reach the canvas, all
-/// sleep, and gravity has not turned since they were last stepped.
-fn brush_rests(bristles: &[BristleState], input: &StepInput) -> bool {
-    bristles.iter().all(|b| {
-        b.resting() && !b.can_reach_during(input) && !b.gravity_turned(input.gravity_brush)
-    })
-}
-
 impl BristleState {
     fn new(brush: &Brush, spec: &BristleSpec, settings: &DriverSettings) -> BristleState {
         let material = Material {
@@ -450,6 +454,8 @@ impl BristleState {
             probe_tips: Vec::new(),
             last_stamp_mm: None,
             own_motion_mm: Vec::new(),
+            shape_mm: Vec::new(),
+            skipped_runs: Vec::new(),
             counters: Counters::default(),
         }
     }
@@ -492,21 +498,30 @@ impl BristleState {
         (g - self.gravity_brush).length() > 1e-9 * g.length().max(1.0)
     }
 
-    fn step(&mut self, input: &StepInput) {
+    fn note_skip(&mut self, index: usize) {
+        self.counters.sleeping_skipped += 1;
+        match self.skipped_runs.last_mut() {
+            Some(run) if run.1 + 1 == index => run.1 = index,
+            _ => self.skipped_runs.push((index, index)),
+        }
+    }
+
+    /// Steps the rod unless it rests (plan entry `index`, for the resting-brush count).
+    fn step(&mut self, input: &StepInput, index: usize) {
         let reach = self.can_reach_during(input);
         if self.resting() {
             if reach || self.gravity_turned(input.gravity_brush) {
                 self.rod.wake();
                 self.at_rest = false;
             } else {
-                self.counters.sleeping_skipped += 1;
+                self.note_skip(index);
                 return;
             }
         }
         let env = if reach { self.canvas_env(input) } else { input.env_in_air };
         let report = self.rod.step(&env, input.h_s);
         if report.skipped_asleep {
-            self.counters.sleeping_skipped += 1;
+            self.note_skip(index);
             return;
         }
         self.counters.bristle_steps += 1;
@@ -545,7 +560,7 @@ impl BristleState {
     }
 
     fn record(&mut self, stamps: &[Sample], probes: &[Sample], motion: bool) {
-        let mut shape = Vec::with_capacity(self.current_mm.len());
+        let mut shape = std::mem::take(&mut self.shape_mm);
         for stamp in stamps {
             if motion {
                 self.note_motion(stamp.alpha);
@@ -585,5 +600,6 @@ impl BristleState {
             let tip = shape.last().copied().unwrap_or_default();
             self.probe_tips.push(tip.to_array());
         }
+        self.shape_mm = shape;
     }
 }
