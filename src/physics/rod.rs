@@ -8,7 +8,7 @@ use glam::{DMat3, DVec3};
 
 use super::bending::curvature;
 use super::project::{follow_the_leader, Chain, Plane, Projector};
-use super::solver::BandedSpd;
+use super::solver::BlockPentadiagonal;
 use super::{Environment, Material, StepReport};
 use crate::error::{BristleError, Result};
 
@@ -57,8 +57,8 @@ pub struct Rod {
     /// The axial stiffness used in the current factorisation (capped for conditioning).
     axial_k: Vec<f64>,
     elastic_force: Vec<DVec3>,
-    system: BandedSpd,
-    rhs: Vec<f64>,
+    system: BlockPentadiagonal,
+    rhs: Vec<DVec3>,
     projector: Projector,
     x_start: Vec<DVec3>,
     x_drift: Vec<DVec3>,
@@ -186,8 +186,8 @@ impl Rod {
             axial_stiffness,
             axial_k: vec![0.0; n - 1],
             elastic_force: vec![DVec3::ZERO; n],
-            system: BandedSpd::new(3 * free),
-            rhs: vec![0.0; 3 * free],
+            system: BlockPentadiagonal::new(free),
+            rhs: vec![DVec3::ZERO; free],
             projector: Projector::new(n - 1),
             x_start: x.clone(),
             x_drift: x.clone(),
@@ -246,6 +246,11 @@ impl Rod {
     /// Out of contact, with kinetic energy and residual force below the sleep thresholds.
     pub fn asleep(&self) -> bool {
         self.asleep
+    }
+
+    /// Tridiagonal constraint solves so far (a work counter for benchmarks).
+    pub fn constraint_solves(&self) -> u64 {
+        self.projector.solves
     }
 
     /// Steps so far whose Newton projection fell back to follow-the-leader.
@@ -338,10 +343,7 @@ impl Rod {
         self.system.clear();
         let mass_scale = 1.0 + hh * damping;
         for a in 2..n {
-            let r = 3 * (a - 2);
-            for d in 0..3 {
-                self.system.add(r + d, r + d, self.mass[a] * mass_scale);
-            }
+            self.system.diag[a - 2] = DMat3::from_diagonal(DVec3::splat(self.mass[a] * mass_scale));
         }
         for (t, term) in self.terms.iter().enumerate() {
             let k = self.stiffness[t] * hh * h;
@@ -350,20 +352,17 @@ impl Rod {
                 if va < 2 {
                     continue;
                 }
-                let jp_t = term.jac[p].transpose();
+                let jp_t = term.jac[p].transpose() * k;
                 for q in 0..=p {
                     let vb = t + q;
                     if vb < 2 {
                         continue;
                     }
                     let block = jp_t * term.jac[q];
-                    let (ra, rb) = (3 * (va - 2), 3 * (vb - 2));
-                    for r in 0..3 {
-                        let row = block.row(r);
-                        let cols = if p == q { r + 1 } else { 3 };
-                        for s in 0..cols {
-                            self.system.add(ra + r, rb + s, k * row[s]);
-                        }
+                    match p - q {
+                        0 => self.system.diag[va - 2] += block,
+                        1 => self.system.sub1[va - 2] += block,
+                        _ => self.system.sub2[va - 2] += block,
                     }
                 }
             }
@@ -375,21 +374,14 @@ impl Rod {
             self.axial_k[j] = k;
             let d = self.edge_dir[j];
             let block = DMat3::from_cols(d * d.x, d * d.y, d * d.z) * (k * hh * h);
-            for (va, vb, sign) in [(j, j, 1.0), (j + 1, j + 1, 1.0), (j + 1, j, -1.0)] {
-                if vb < 2 {
-                    continue;
-                }
-                let (ra, rb) = (3 * (va - 2), 3 * (vb - 2));
-                for r in 0..3 {
-                    let cols = if va == vb { r + 1 } else { 3 };
-                    for c in 0..cols {
-                        self.system.add(ra + r, rb + c, sign * block.col(c)[r]);
-                    }
-                }
+            self.system.diag[j - 1] += block;
+            if j >= 2 {
+                self.system.diag[j - 2] += block;
+                self.system.sub1[j - 1] -= block;
             }
         }
         let mass = &self.mass;
-        self.system.factor(|row| mass[row / 3 + 2] * mass_scale);
+        self.system.factor(|i| mass[i + 2] * mass_scale);
         self.factored_for = Some((hh, h, damping));
     }
 
@@ -437,25 +429,19 @@ impl Rod {
         }
         let chain = Chain { rest_len: &self.rest_len, inv_mass: &self.inv_mass };
         self.accel_scratch.copy_from_slice(&self.accel);
-        if self.projector.project_accelerations(&chain, &self.x, &mut self.accel_scratch, &self.v)
-            && self.accel_scratch.iter().all(|a| a.is_finite())
-        {
-            self.accel.copy_from_slice(&self.accel_scratch);
+        if self.projector.project_accelerations(&chain, &self.x, &mut self.accel_scratch, &self.v) {
+            std::mem::swap(&mut self.accel, &mut self.accel_scratch);
         }
         let v_clamp = self.v[1];
         for a in 2..n {
             let m = self.mass[a];
             let f = self.accel[a] * m - (self.v[a] - v_clamp) * (c * m);
             let r = (f - self.scratch[a] * h) * hh;
-            let i = 3 * (a - 2);
-            self.rhs[i] = r.x;
-            self.rhs[i + 1] = r.y;
-            self.rhs[i + 2] = r.z;
+            self.rhs[a - 2] = r;
         }
         self.system.solve(&mut self.rhs);
         for a in 2..n {
-            let i = 3 * (a - 2);
-            let dv = DVec3::new(self.rhs[i], self.rhs[i + 1], self.rhs[i + 2]);
+            let dv = self.rhs[a - 2];
             if dv.is_finite() {
                 self.v[a] += dv;
             }
@@ -484,8 +470,17 @@ impl Rod {
             self.v[r] = (self.root_target[r] - self.x[r]) / h;
         }
 
+        // With the roots and the canvas still, nothing can add energy: remember it so the step
+        // can be kept from creating any (projection of very large violations could).
+        let closed = self.v[0] == DVec3::ZERO
+            && self.v[1] == DVec3::ZERO
+            && env.canvas.is_none_or(|c| c.velocity_m_s == DVec3::ZERO)
+            && env.plasticity.is_none();
+        let kinetic_start = if closed { self.kinetic_energy_j() } else { 0.0 };
+
         // a) implicit half step.
         self.implicit_half_step(&env, hh, h);
+        let energy_start = if closed { kinetic_start + self.stored_energy(&env) } else { 0.0 };
 
         // b-e) collision impulses with continuous detection, explicit position update.
         let plane = env.canvas.map(|c| Plane { point: c.point_m, normal: c.normal });
@@ -523,9 +518,16 @@ impl Rod {
             follow_the_leader(&chain, &mut self.x, &mut self.contact, plane);
         }
 
-        // g) velocity correction.
+        // g) velocity correction. Contacts are plastic: lifting a vertex back onto the canvas
+        // must not make it bounce off, so no outward normal velocity is kept from it.
         for i in 2..n {
             self.v[i] += (self.x[i] - self.x_drift[i]) / h;
+            if let (true, Some(c)) = (self.contact[i], env.canvas) {
+                let vn = c.normal.dot(self.v[i] - c.velocity_m_s);
+                if vn > 0.0 {
+                    self.v[i] -= c.normal * vn;
+                }
+            }
         }
 
         // h) second implicit half step, at the new positions.
@@ -542,19 +544,19 @@ impl Rod {
         }
         let normal = env.canvas.map_or(DVec3::ZERO, |c| c.normal);
         let chain = Chain { rest_len: &self.rest_len, inv_mass: &self.inv_mass };
-        self.scratch.copy_from_slice(&self.v);
-        if !self.projector.project_velocities(
-            &chain,
-            &self.x,
-            &mut self.scratch,
-            &self.contact,
-            normal,
-        ) || !self.scratch.iter().all(|v| v.is_finite())
-        {
-            self.scratch.copy_from_slice(&self.v);
-        }
-        self.v.copy_from_slice(&self.scratch);
+        // On failure the velocities are left as they are (the guard below catches non-finite).
+        self.projector.project_velocities(&chain, &self.x, &mut self.v, &self.contact, normal);
 
+        if closed {
+            let kinetic = self.kinetic_energy_j();
+            let excess = kinetic + self.stored_energy(&env) - energy_start;
+            if excess > 0.0 && kinetic > 0.0 {
+                let scale = ((kinetic - excess).max(0.0) / kinetic).sqrt();
+                for v in &mut self.v[2..] {
+                    *v *= scale;
+                }
+            }
+        }
         if let Some(p) = env.plasticity {
             self.yield_rest_shape(&p, h);
         }
@@ -570,6 +572,19 @@ impl Rod {
             }
         }
         StepReport { skipped_asleep: false, vertices_in_contact: in_contact }
+    }
+
+    /// Bending energy (from the last evaluated terms) plus the potential of gravity and the tip
+    /// force at the current positions, J.
+    fn stored_energy(&self, env: &Environment) -> f64 {
+        let mut e = -env.tip_force_n.dot(self.x[self.x.len() - 1]);
+        for (t, term) in self.terms.iter().enumerate() {
+            e += 0.5 * self.stiffness[t] * term.residual.length_squared();
+        }
+        for i in 2..self.x.len() {
+            e -= self.mass[i] * env.gravity_m_s2.dot(self.x[i]);
+        }
+        e
     }
 
     /// Paper eq. 4: where the bending energy density reaches the threshold, move the rest
