@@ -393,20 +393,19 @@ fn pre_roll(
 
 fn step_input(from: &FerrulePose, to: &FerrulePose, h_s: f64, s: &DriverSettings) -> StepInput {
     let gravity_brush = to.direction_to_brush(DVec3::new(0.0, 0.0, -s.gravity_m_s2));
-    // The canvas is fixed in document space and the brush moves: in the brush frame the
-    // canvas plane starts the step where it is at `from` and moves with the velocity of the
-    // canvas point under the ferrule, normal motion (pressure, tilt) included. So the rod's
-    // continuous collision sees the canvas arrive instead of finding vertices already below it.
-    let foot = DVec3::new(from.position_mm.x, from.position_mm.y, 0.0);
-    let foot_start = from.point_to_brush(foot);
+    // The canvas is fixed in document space and the brush moves. The rod's plane is where the
+    // canvas is at the end of the step (the solver puts every vertex that ends below it back
+    // onto it); its velocity, for friction, is that of the canvas point under the ferrule in
+    // the brush frame, along the plane (normal motion is already in the plane's position).
+    let foot = DVec3::new(to.position_mm.x, to.position_mm.y, 0.0);
     let foot_end = to.point_to_brush(foot);
+    let normal = to.direction_to_brush(DVec3::Z);
+    let slide = (foot_end - from.point_to_brush(foot)) * MM / h_s;
     let canvas = CanvasPlane {
-        point_m: foot_start * MM,
-        // The normal it has at the end: the plane then ends the step exactly where the canvas
-        // is at `to` (the rod's plane can translate, not turn, within a step).
-        normal: to.direction_to_brush(DVec3::Z),
+        point_m: foot_end * MM,
+        normal,
         friction: s.friction,
-        velocity_m_s: (foot_end - foot_start) * MM / h_s,
+        velocity_m_s: slide - normal * normal.dot(slide),
     };
     let base = Environment {
         gravity_m_s2: gravity_brush,
@@ -470,25 +469,6 @@ impl BristleState {
         self.can_reach(&input.from) || self.can_reach(&input.to)
     }
 
-    /// The step's environment with the canvas, adjusted so no free vertex starts the step
-    /// below it: when the canvas turned (tilt, twist) or rose into the bristle since the last
-    /// step, it starts at the lowest vertex and moves on to where it belongs during the step,
-    /// so the rod's continuous collision pushes the vertex out instead of missing it.
-    fn canvas_env(&self, input: &StepInput) -> Environment {
-        let mut env = input.env_with_canvas;
-        if let Some(c) = env.canvas.as_mut() {
-            let lowest = self.rod.positions()[2..]
-                .iter()
-                .map(|x| c.normal.dot(*x - c.point_m))
-                .fold(f64::INFINITY, f64::min);
-            if lowest < 0.0 {
-                c.point_m += c.normal * lowest;
-                c.velocity_m_s -= c.normal * (lowest / input.h_s);
-            }
-        }
-        env
-    }
-
     /// Asleep in the physics, or found at rest by the driver (see `REST_MM`).
     fn resting(&self) -> bool {
         self.at_rest || self.rod.asleep()
@@ -518,7 +498,7 @@ impl BristleState {
                 return;
             }
         }
-        let env = if reach { self.canvas_env(input) } else { input.env_in_air };
+        let env = if reach { input.env_with_canvas } else { input.env_in_air };
         let report = self.rod.step(&env, input.h_s);
         if report.skipped_asleep {
             self.note_skip(index);
