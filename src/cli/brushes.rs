@@ -6,7 +6,7 @@ use bristle::error::{BristleError, Result};
 use serde::Serialize;
 
 use super::brush_args::load_brush;
-use super::io::write_json;
+use super::io::{write_atomic, write_json};
 
 #[derive(clap::Args)]
 pub struct BrushesArgs {
@@ -33,7 +33,10 @@ pub fn run(args: BrushesArgs) -> Result<i32> {
     if let Some(name) = &args.save {
         let params = load_brush(name)?;
         Brush::build(&params).map_err(|e| e.in_file(name))?;
-        write_json(args.out.as_deref().unwrap_or("-"), &params)?;
+        let text = serde_json::to_string_pretty(&params)
+            .map_err(|e| BristleError::internal(format!("cannot serialize JSON: {e}")))?;
+        let text = format!("{}\n", collapse_number_arrays(&text));
+        write_atomic(args.out.as_deref().unwrap_or("-"), text.as_bytes())?;
         return Ok(0);
     }
     let mut listed = Vec::new();
@@ -64,4 +67,26 @@ pub fn run(args: BrushesArgs) -> Result<i32> {
     }
     println!("\nSave one as JSON to edit: bristle brushes --save round-point > my.json; use it with --brush my.json");
     Ok(0)
+}
+
+/// Puts every innermost array (numbers only) of pretty JSON on one line, so points read as
+/// `[0.35, 0.82]` rather than four lines each.
+fn collapse_number_arrays(pretty: &str) -> String {
+    let mut out = String::with_capacity(pretty.len());
+    let mut rest = pretty;
+    while let Some(open) = rest.find('[') {
+        out.push_str(&rest[..=open]);
+        rest = &rest[open + 1..];
+        let Some(close) = rest.find(']') else { break };
+        let inner = &rest[..close];
+        if inner.contains(['[', '{', '"']) {
+            continue;
+        }
+        let items: Vec<&str> = inner.split(',').map(str::trim).filter(|t| !t.is_empty()).collect();
+        out.push_str(&items.join(", "));
+        out.push(']');
+        rest = &rest[close + 1..];
+    }
+    out.push_str(rest);
+    out
 }

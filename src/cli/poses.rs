@@ -58,7 +58,6 @@ pub fn write_poses(
     bytes.push(b'\n');
     write_atomic(out, &bytes)?;
     stats.time_s.write = started.elapsed().as_secs_f64();
-    stats.output_bytes = 0;
     if let Some(dest) = stats_out {
         write_json(dest, &stats)?;
     }
