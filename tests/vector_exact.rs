@@ -16,10 +16,17 @@ fn hard_cases_are_exact_within_tolerance() {
 
 #[test]
 fn coarser_tolerance_is_still_honoured() {
-    for (name, contacts) in [("curve", curve()), ("loop", loop_stroke())] {
-        let (sweep_coarse, _) = check_exact(name, &contacts, 0.05);
-        let (sweep_fine, _) = check_exact(name, &contacts, TOL);
-        assert!(sweep_coarse.curve_segments <= sweep_fine.curve_segments);
+    for (name, contacts) in [("curve", curve()), ("loop", loop_stroke()), ("zig-zag", zigzag())] {
+        check_exact(name, &contacts, 0.05);
+    }
+    // On smooth strokes a coarser tolerance buys fewer segments. (Where a bristle's boundary
+    // meets itself head-on, as in the loop, pieces are written exactly over a reach that grows
+    // with the tolerance, so there it need not.)
+    for (name, contacts) in [("curve", curve()), ("straight drag", straight_drag())] {
+        let coarse = sweep_bristle(&contacts, 0.05).unwrap().curve_segments;
+        let fine = sweep_bristle(&contacts, TOL).unwrap().curve_segments;
+        println!("{name}: {coarse} segments at 0.05 mm, {fine} at 0.01 mm");
+        assert!(coarse <= fine, "{name}: {coarse} > {fine}");
     }
 }
 
@@ -80,10 +87,37 @@ fn random_walk() -> impl Strategy<Value = bristle::stroke::BristleContacts> {
     })
 }
 
+/// A harsher walk: jumps in any direction, pauses, in-place growth and shrinking, fast spins.
+fn wild_walk() -> impl Strategy<Value = bristle::stroke::BristleContacts> {
+    let step = (-0.3f64..0.3, -0.3f64..0.3, 0.5f64..1.5, -0.4f64..0.4, prop::bool::weighted(0.15));
+    (0.05f64..0.8, 0.2f64..1.0, prop::collection::vec(step, 1..60)).prop_map(|(a0, flat, steps)| {
+        let (mut x, mut y, mut a, mut ang) = (0.0, 0.0, a0, 0.0);
+        let run = steps
+            .iter()
+            .enumerate()
+            .map(|(i, &(dx, dy, grow, turn, pause))| {
+                if !pause {
+                    x += dx;
+                    y += dy;
+                }
+                a = (a * grow.sqrt()).clamp(0.05, 1.0);
+                ang += turn;
+                pose(i, x, y, a, (a * flat).max(0.02), ang)
+            })
+            .collect();
+        bristle(vec![run])
+    })
+}
+
 proptest! {
     #![proptest_config(ProptestConfig { cases: 64, ..ProptestConfig::default() })]
     #[test]
     fn random_walks_are_exact(contacts in random_walk()) {
         check_exact("random walk", &contacts, TOL);
+    }
+
+    #[test]
+    fn wild_walks_are_exact(contacts in wild_walk()) {
+        check_exact("wild walk", &contacts, TOL);
     }
 }

@@ -268,7 +268,8 @@ pub fn fit_chain(chain: &[Seg], tol: f64, path: &mut BezPath) -> FitReport {
     let first = cuts.first().copied().unwrap_or(0);
     let rotated: Vec<Seg> = segs[first..].iter().chain(&segs[..first]).copied().collect();
     let turns: Vec<f64> = (0..n).map(|i| turn_before((i + first) % n)).collect();
-    let exact = exact_near_cusps(&rotated, &turns, tol);
+    let mut exact = exact_near_cusps(&rotated, &turns, tol);
+    exact_near_opposites(&rotated, tol, &mut exact);
     let mut bounds: Vec<usize> = cuts.iter().map(|&c| (c + n - first) % n).collect();
     if bounds.is_empty() {
         bounds.push(0);
@@ -308,6 +309,122 @@ pub fn fit_chain(chain: &[Seg], tol: f64, path: &mut BezPath) -> FitReport {
     let chosen = if raw_count < segment_count(&fitted) { raw } else { fitted };
     path.extend(chosen);
     report
+}
+
+/// Marks `exact` the pieces where the chain runs close to itself in the opposite direction
+/// (pieces of non-neighbouring segments, within a tolerance of each other and more than eight
+/// apart along the chain, directions within 25 degrees of opposite).
+/// There the filled region has a thin wedge or gap, and a fit error `d` moves its tip by
+/// `d / sin a` for an angle `a` between the sides: both sides are written exactly over that
+/// reach (at most 50 tolerances) around the encounter.
+fn exact_near_opposites(segs: &[Seg], tol: f64, exact: &mut [bool]) {
+    let n = segs.len();
+    if n < 3 {
+        return;
+    }
+    // Short straight pieces along the chain: (start, end, seg index), and the chain length at
+    // each piece's start.
+    let step = 4.0 * tol;
+    let mut pieces: Vec<(Point, Point, usize)> = Vec::new();
+    let mut along: Vec<f64> = Vec::new();
+    let mut total = 0.0;
+    for (i, seg) in segs.iter().enumerate() {
+        let k = ((seg.length() / step).ceil() as usize).clamp(1, 256);
+        let mut prev = seg.start();
+        for j in 1..=k {
+            let p = seg.eval(j as f64 / k as f64);
+            pieces.push((prev, p, i));
+            along.push(total);
+            total += (p - prev).hypot();
+            prev = p;
+        }
+    }
+    let near = tol;
+    // Closer than this along the chain, the two sides belong to one smooth turn (a contact's
+    // tip) that a fit follows as a whole.
+    let min_along = 8.0 * tol;
+    let cell = step.max(near);
+    let key = |p: Point| ((p.x / cell).floor() as i64, (p.y / cell).floor() as i64);
+    let mut grid: std::collections::HashMap<(i64, i64), Vec<u32>> =
+        std::collections::HashMap::new();
+    for (idx, &(a, b, _)) in pieces.iter().enumerate() {
+        let (k0, k1) = (key(a), key(b));
+        for x in k0.0.min(k1.0) - 1..=k0.0.max(k1.0) + 1 {
+            for y in k0.1.min(k1.1) - 1..=k0.1.max(k1.1) + 1 {
+                grid.entry((x, y)).or_default().push(idx as u32);
+            }
+        }
+    }
+    let mut zones: Vec<(usize, f64)> = Vec::new();
+    let mut keys: Vec<&(i64, i64)> = grid.keys().collect();
+    keys.sort_unstable();
+    for cell_key in keys {
+        let members = &grid[cell_key];
+        for (u, &pi) in members.iter().enumerate() {
+            let (a0, a1, i) = pieces[pi as usize];
+            let da = a1 - a0;
+            for &pj in &members[u + 1..] {
+                let (b0, b1, j) = pieces[pj as usize];
+                let apart = (i + n - j) % n;
+                let gap = (along[pi as usize] - along[pj as usize]).abs();
+                if apart <= 1 || apart >= n - 1 || gap.min(total - gap) < min_along {
+                    continue;
+                }
+                let db = b1 - b0;
+                let (la, lb) = (da.hypot(), db.hypot());
+                if la == 0.0 || lb == 0.0 || da.dot(db) > -0.9 * la * lb {
+                    continue;
+                }
+                if segment_distance(a0, a1, b0, b1) > near {
+                    continue;
+                }
+                let sin = (da.cross(db) / (la * lb)).abs().max(0.02);
+                let reach = (tol / sin).min(50.0 * tol);
+                zones.push((i, reach));
+                zones.push((j, reach));
+            }
+        }
+    }
+    for (i, reach) in zones {
+        mark_around(segs, i, reach, exact);
+    }
+}
+
+/// Marks piece `i` and its neighbours both ways until `reach` mm of chain is covered.
+fn mark_around(segs: &[Seg], i: usize, reach: f64, exact: &mut [bool]) {
+    let n = segs.len();
+    exact[i] = true;
+    for dir in [1, n - 1] {
+        let mut covered = 0.0;
+        let mut k = i;
+        for _ in 0..n {
+            k = (k + dir) % n;
+            if covered >= reach {
+                break;
+            }
+            exact[k] = true;
+            covered += segs[k].length();
+        }
+    }
+}
+
+/// Distance between segments a0-a1 and b0-b1 (0 when they cross).
+fn segment_distance(a0: Point, a1: Point, b0: Point, b1: Point) -> f64 {
+    let (da, db) = (a1 - a0, b1 - b0);
+    let denom = da.cross(db);
+    if denom != 0.0 {
+        let s = (b0 - a0).cross(db) / denom;
+        let t = (b0 - a0).cross(da) / denom;
+        if (0.0..=1.0).contains(&s) && (0.0..=1.0).contains(&t) {
+            return 0.0;
+        }
+    }
+    let to_seg = |p: Point, q0: Point, q1: Point| {
+        let d = q1 - q0;
+        let t = if d.hypot2() > 0.0 { ((p - q0).dot(d) / d.hypot2()).clamp(0.0, 1.0) } else { 0.0 };
+        (p - (q0 + d * t)).hypot()
+    };
+    to_seg(a0, b0, b1).min(to_seg(a1, b0, b1)).min(to_seg(b0, a0, a1)).min(to_seg(b1, a0, a1))
 }
 
 /// Which pieces to write exactly: backward arcs, and pieces within `sqrt(2 R tol)` of a cusp
