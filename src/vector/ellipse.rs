@@ -58,9 +58,14 @@ impl Ellipse {
         self.center.to_vec2().dot(n) + self.radial_support(n)
     }
 
-    /// The boundary point whose outward normal is `n` (unit).
+    /// The boundary point whose outward normal is `n` (unit):
+    /// `c + (a^2 (u.n) u + b^2 (v.n) v) / sqrt(a^2 (u.n)^2 + b^2 (v.n)^2)`.
     pub fn support_point(&self, n: Vec2) -> Point {
-        self.point_at(self.phi_of_normal(n))
+        let v = self.v();
+        let (nu, nv) = (self.u.dot(n), v.dot(n));
+        let (a2, b2) = (self.a * self.a, self.b * self.b);
+        let s = (a2 * nu * nu + b2 * nv * nv).sqrt();
+        self.center + (self.u * (a2 * nu) + v * (b2 * nv)) / s
     }
 
     /// Ellipse parameter `phi` (point `c + a cos(phi) u + b sin(phi) v`) of the boundary point

@@ -268,8 +268,6 @@ pub fn fit_chain(chain: &[Seg], tol: f64, path: &mut BezPath) -> FitReport {
     let first = cuts.first().copied().unwrap_or(0);
     let rotated: Vec<Seg> = segs[first..].iter().chain(&segs[..first]).copied().collect();
     let turns: Vec<f64> = (0..n).map(|i| turn_before((i + first) % n)).collect();
-    let mut exact = exact_near_cusps(&rotated, &turns, tol);
-    exact_near_opposites(&rotated, tol, &mut exact);
     let mut bounds: Vec<usize> = cuts.iter().map(|&c| (c + n - first) % n).collect();
     if bounds.is_empty() {
         bounds.push(0);
@@ -284,6 +282,8 @@ pub fn fit_chain(chain: &[Seg], tol: f64, path: &mut BezPath) -> FitReport {
         path.extend(raw);
         return report;
     }
+    let mut exact = exact_near_cusps(&rotated, &turns, tol);
+    exact_near_opposites(&rotated, tol, &mut exact);
     let mut fitted = BezPath::new();
     fitted.move_to(rotated[0].start());
     for w in bounds.windows(2) {
@@ -347,32 +347,33 @@ fn exact_near_opposites(segs: &[Seg], tol: f64, exact: &mut [bool]) {
     let key = |p: Point| ((p.x / cell).floor() as i64, (p.y / cell).floor() as i64);
     let mut grid: std::collections::HashMap<(i64, i64), Vec<u32>> =
         std::collections::HashMap::new();
+    let pad = 0.5 * near;
     for (idx, &(a, b, _)) in pieces.iter().enumerate() {
-        let (k0, k1) = (key(a), key(b));
-        for x in k0.0.min(k1.0) - 1..=k0.0.max(k1.0) + 1 {
-            for y in k0.1.min(k1.1) - 1..=k0.1.max(k1.1) + 1 {
+        // Pieces within `near` of each other have padded boxes sharing a cell.
+        let k0 = key(Point::new(a.x.min(b.x) - pad, a.y.min(b.y) - pad));
+        let k1 = key(Point::new(a.x.max(b.x) + pad, a.y.max(b.y) + pad));
+        for x in k0.0..=k1.0 {
+            for y in k0.1..=k1.1 {
                 grid.entry((x, y)).or_default().push(idx as u32);
             }
         }
     }
-    let mut zones: Vec<(usize, f64)> = Vec::new();
-    let mut keys: Vec<&(i64, i64)> = grid.keys().collect();
-    keys.sort_unstable();
-    for cell_key in keys {
-        let members = &grid[cell_key];
+    // Largest reach per flagged segment (marking is a union, so cell order does not matter).
+    let mut zones: std::collections::HashMap<usize, f64> = std::collections::HashMap::new();
+    for members in grid.values() {
         for (u, &pi) in members.iter().enumerate() {
             let (a0, a1, i) = pieces[pi as usize];
             let da = a1 - a0;
             for &pj in &members[u + 1..] {
                 let (b0, b1, j) = pieces[pj as usize];
-                let apart = (i + n - j) % n;
-                let gap = (along[pi as usize] - along[pj as usize]).abs();
-                if apart <= 1 || apart >= n - 1 || gap.min(total - gap) < min_along {
-                    continue;
-                }
                 let db = b1 - b0;
                 let (la, lb) = (da.hypot(), db.hypot());
                 if la == 0.0 || lb == 0.0 || da.dot(db) > -0.9 * la * lb {
+                    continue;
+                }
+                let apart = (i + n - j) % n;
+                let gap = (along[pi as usize] - along[pj as usize]).abs();
+                if apart <= 1 || apart >= n - 1 || gap.min(total - gap) < min_along {
                     continue;
                 }
                 if segment_distance(a0, a1, b0, b1) > near {
@@ -380,8 +381,10 @@ fn exact_near_opposites(segs: &[Seg], tol: f64, exact: &mut [bool]) {
                 }
                 let sin = (da.cross(db) / (la * lb)).abs().max(0.02);
                 let reach = (tol / sin).min(50.0 * tol);
-                zones.push((i, reach));
-                zones.push((j, reach));
+                for k in [i, j] {
+                    let r = zones.entry(k).or_insert(0.0);
+                    *r = r.max(reach);
+                }
             }
         }
     }

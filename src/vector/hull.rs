@@ -33,8 +33,17 @@ pub enum PairHull {
 }
 
 fn gap(a: &Ellipse, b: &Ellipse, theta: f64) -> f64 {
-    let n = normal(theta);
+    gap_at(a, b, normal(theta))
+}
+
+fn gap_at(a: &Ellipse, b: &Ellipse, n: kurbo::Vec2) -> f64 {
     b.support(n) - a.support(n)
+}
+
+/// The sample normals, computed once.
+fn sample_normals() -> &'static [kurbo::Vec2; ROOT_SAMPLES] {
+    static NORMALS: std::sync::OnceLock<[kurbo::Vec2; ROOT_SAMPLES]> = std::sync::OnceLock::new();
+    NORMALS.get_or_init(|| std::array::from_fn(|k| normal(TAU * k as f64 / ROOT_SAMPLES as f64)))
 }
 
 /// d gap / d theta = (p_B - p_A) . n'(theta), with p the support points.
@@ -73,8 +82,8 @@ fn refine_root(a: &Ellipse, b: &Ellipse, mut lo: f64, mut hi: f64, rising: bool)
 /// Classifies the hull of `a` then `b`.
 pub fn pair_hull(a: &Ellipse, b: &Ellipse) -> PairHull {
     let mut f = [0.0; ROOT_SAMPLES];
-    for (k, fk) in f.iter_mut().enumerate() {
-        *fk = gap(a, b, TAU * k as f64 / ROOT_SAMPLES as f64);
+    for (fk, n) in f.iter_mut().zip(sample_normals()) {
+        *fk = gap_at(a, b, *n);
     }
     let scale = a.a.max(b.a) + (b.center - a.center).hypot();
     let max_abs = f.iter().fold(0.0f64, |m, v| m.max(v.abs()));
