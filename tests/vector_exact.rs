@@ -121,3 +121,28 @@ proptest! {
         check_exact("wild walk", &contacts, TOL);
     }
 }
+
+#[test]
+fn stroke_sweeps_skip_untouched_bristles_and_count_work() {
+    use bristle::stroke::StrokeContacts;
+    use bristle::vector::{record_sweep_stats, sweep_stroke};
+    let mut bristles: Vec<_> = all_cases().into_iter().map(|(_, c)| c).collect();
+    for (k, b) in bristles.iter_mut().enumerate() {
+        b.id = k as u32;
+    }
+    bristles.insert(3, bristle(vec![]));
+    let stroke = StrokeContacts { bristles, stamp_count: 200 };
+    let sweeps = sweep_stroke(&stroke, TOL);
+    assert_eq!(sweeps.len(), 9);
+    let mut stats = bristle::stats::Stats::default();
+    record_sweep_stats(&mut stats, &stroke, &sweeps);
+    assert_eq!(stats.swept_bristles, 9);
+    assert_eq!(stats.unswept_bristles, 1);
+    let pieces: u64 = stroke.bristles.iter().map(bristle::vector::hull_piece_count).sum();
+    assert_eq!(stats.hull_pieces, pieces);
+    assert_eq!(stats.curve_segments, sweeps.iter().map(|s| s.curve_segments).sum::<u64>());
+    // Same result on one thread as on the default pool.
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap();
+    let single = pool.install(|| sweep_stroke(&stroke, TOL));
+    assert_eq!(single, sweeps);
+}

@@ -14,7 +14,8 @@ pub mod svg;
 
 use kurbo::{BezPath, PathEl, Rect, Shape};
 
-use crate::stroke::BristleContacts;
+use crate::stats::Stats;
+use crate::stroke::{BristleContacts, StrokeContacts};
 
 pub use hull::{hull_piece_count, hull_union_path, hull_union_path_with};
 pub use pdf::write_pdf;
@@ -71,6 +72,30 @@ pub fn sweep_bristle(contacts: &BristleContacts, tolerance_mm: f64) -> Option<Sw
         hull_pieces,
         fell_back,
     })
+}
+
+/// Sweeps of every bristle of a stroke that touched, in bristle order (bristles in parallel
+/// with rayon; the result does not depend on the number of threads).
+pub fn sweep_stroke(stroke: &StrokeContacts, tolerance_mm: f64) -> Vec<Sweep> {
+    use rayon::prelude::*;
+    stroke
+        .bristles
+        .par_iter()
+        .map(|b| sweep_bristle(b, tolerance_mm))
+        .collect::<Vec<_>>()
+        .into_iter()
+        .flatten()
+        .collect()
+}
+
+/// Adds a stroke's sweep counters to `stats`: hull pieces, curve segments, swept and unswept
+/// bristles.
+pub fn record_sweep_stats(stats: &mut Stats, stroke: &StrokeContacts, sweeps: &[Sweep]) {
+    stats.hull_pieces += sweeps.iter().map(|s| s.hull_pieces).sum::<u64>();
+    stats.curve_segments += sweeps.iter().map(|s| s.curve_segments).sum::<u64>();
+    stats.swept_bristles += sweeps.len() as u64;
+    stats.unswept_bristles +=
+        (stroke.bristles.len() - sweeps.len().min(stroke.bristles.len())) as u64;
 }
 
 /// Drawing segments (lines, quadratics, cubics) of a path.
