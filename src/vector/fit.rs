@@ -242,8 +242,14 @@ const EXACT_ARC_FRACTION: f64 = 0.01;
 /// `d` would move the wedge tip by about `sqrt(2 R d)` (R the curvature radius): pieces within
 /// that distance of a cusp are written exactly.
 pub fn fit_chain(chain: &[Seg], tol: f64, path: &mut BezPath) -> FitReport {
+    let segs = clean_chain(chain);
+    let marks = head_on_marks(std::slice::from_ref(&segs), tol);
+    fit_clean_chain(&segs, &marks[0], tol, path)
+}
+
+/// [`fit_chain`] for a chain from [`clean_chain`] with its [`head_on_marks`].
+pub fn fit_clean_chain(segs: &[Seg], head_on: &[bool], tol: f64, path: &mut BezPath) -> FitReport {
     let mut report = FitReport::default();
-    let segs: Vec<Seg> = chain.iter().copied().filter(|s| s.length() > 1e-12).collect();
     if segs.is_empty() {
         return report;
     }
@@ -283,7 +289,9 @@ pub fn fit_chain(chain: &[Seg], tol: f64, path: &mut BezPath) -> FitReport {
         return report;
     }
     let mut exact = exact_near_cusps(&rotated, &turns, tol);
-    exact_near_opposites(&rotated, tol, &mut exact);
+    for (k, e) in exact.iter_mut().enumerate() {
+        *e |= head_on[(k + first) % n];
+    }
     let mut fitted = BezPath::new();
     fitted.move_to(rotated[0].start());
     for w in bounds.windows(2) {
@@ -311,36 +319,45 @@ pub fn fit_chain(chain: &[Seg], tol: f64, path: &mut BezPath) -> FitReport {
     report
 }
 
-/// Marks `exact` the pieces where the chain runs close to itself in the opposite direction
-/// (pieces of non-neighbouring segments, within a tolerance of each other and more than eight
-/// apart along the chain, directions within 25 degrees of opposite).
-/// There the filled region has a thin wedge or gap, and a fit error `d` moves its tip by
-/// `d / sin a` for an angle `a` between the sides: both sides are written exactly over that
-/// reach (at most 50 tolerances) around the encounter.
-fn exact_near_opposites(segs: &[Seg], tol: f64, exact: &mut [bool]) {
-    let n = segs.len();
-    if n < 3 {
-        return;
-    }
-    // Short straight pieces along the chain: (start, end, seg index), and the chain length at
-    // each piece's start.
+/// Drops pieces too short to carry a direction; chains go through this before marking and
+/// fitting so that piece indices agree.
+pub fn clean_chain(chain: &[Seg]) -> Vec<Seg> {
+    chain.iter().copied().filter(|s| s.length() > 1e-12).collect()
+}
+
+/// Pieces to write exactly because a bristle's boundary meets itself head-on there: pieces of
+/// the bristle's (cleaned) chains within a tolerance of each other, directions within 25
+/// degrees of opposite, and (within one chain) not neighbours and more than eight tolerances
+/// apart along it. There the filled region has a thin wedge or gap between two boundary
+/// curves, and a fit error `d` moves its tip by `d / sin a` for an angle `a` between them:
+/// both sides are written exactly over that reach (at most 50 tolerances) around the
+/// encounter. Chains of one bristle are taken together because abutting pieces (split joins,
+/// overlapping runs) meet across chains too.
+pub fn head_on_marks(chains: &[Vec<Seg>], tol: f64) -> Vec<Vec<bool>> {
+    let mut marks: Vec<Vec<bool>> = chains.iter().map(|c| vec![false; c.len()]).collect();
+    // Short straight pieces along the chains: (start, end, chain, seg), the length along the
+    // chain at each piece's start, and each chain's length.
     let step = 4.0 * tol;
-    let mut pieces: Vec<(Point, Point, usize)> = Vec::new();
+    let mut pieces: Vec<(Point, Point, usize, usize)> = Vec::new();
     let mut along: Vec<f64> = Vec::new();
-    let mut total = 0.0;
-    for (i, seg) in segs.iter().enumerate() {
-        let k = ((seg.length() / step).ceil() as usize).clamp(1, 256);
-        let mut prev = seg.start();
-        for j in 1..=k {
-            let p = seg.eval(j as f64 / k as f64);
-            pieces.push((prev, p, i));
-            along.push(total);
-            total += (p - prev).hypot();
-            prev = p;
+    let mut totals: Vec<f64> = Vec::with_capacity(chains.len());
+    for (c, chain) in chains.iter().enumerate() {
+        let mut total = 0.0;
+        for (i, seg) in chain.iter().enumerate() {
+            let k = ((seg.length() / step).ceil() as usize).clamp(1, 256);
+            let mut prev = seg.start();
+            for j in 1..=k {
+                let p = seg.eval(j as f64 / k as f64);
+                pieces.push((prev, p, c, i));
+                along.push(total);
+                total += (p - prev).hypot();
+                prev = p;
+            }
         }
+        totals.push(total);
     }
     let near = tol;
-    // Closer than this along the chain, the two sides belong to one smooth turn (a contact's
+    // Closer than this along a chain, the two sides belong to one smooth turn (a contact's
     // tip) that a fit follows as a whole.
     let min_along = 8.0 * tol;
     let cell = step.max(near);
@@ -348,7 +365,7 @@ fn exact_near_opposites(segs: &[Seg], tol: f64, exact: &mut [bool]) {
     let mut grid: std::collections::HashMap<(i64, i64), Vec<u32>> =
         std::collections::HashMap::new();
     let pad = 0.5 * near;
-    for (idx, &(a, b, _)) in pieces.iter().enumerate() {
+    for (idx, &(a, b, _, _)) in pieces.iter().enumerate() {
         // Pieces within `near` of each other have padded boxes sharing a cell.
         let k0 = key(Point::new(a.x.min(b.x) - pad, a.y.min(b.y) - pad));
         let k1 = key(Point::new(a.x.max(b.x) + pad, a.y.max(b.y) + pad));
@@ -358,39 +375,45 @@ fn exact_near_opposites(segs: &[Seg], tol: f64, exact: &mut [bool]) {
             }
         }
     }
-    // Largest reach per flagged segment (marking is a union, so cell order does not matter).
-    let mut zones: std::collections::HashMap<usize, f64> = std::collections::HashMap::new();
+    // Largest reach per flagged piece (marking is a union, so cell order does not matter).
+    let mut zones: std::collections::HashMap<(usize, usize), f64> =
+        std::collections::HashMap::new();
     for members in grid.values() {
         for (u, &pi) in members.iter().enumerate() {
-            let (a0, a1, i) = pieces[pi as usize];
+            let (a0, a1, ca, i) = pieces[pi as usize];
             let da = a1 - a0;
             for &pj in &members[u + 1..] {
-                let (b0, b1, j) = pieces[pj as usize];
+                let (b0, b1, cb, j) = pieces[pj as usize];
                 let db = b1 - b0;
                 let (la, lb) = (da.hypot(), db.hypot());
                 if la == 0.0 || lb == 0.0 || da.dot(db) > -0.9 * la * lb {
                     continue;
                 }
-                let apart = (i + n - j) % n;
-                let gap = (along[pi as usize] - along[pj as usize]).abs();
-                if apart <= 1 || apart >= n - 1 || gap.min(total - gap) < min_along {
-                    continue;
+                if ca == cb {
+                    let n = chains[ca].len();
+                    let apart = (i + n - j) % n;
+                    let gap = (along[pi as usize] - along[pj as usize]).abs();
+                    let total = totals[ca];
+                    if apart <= 1 || apart >= n - 1 || gap.min(total - gap) < min_along {
+                        continue;
+                    }
                 }
                 if segment_distance(a0, a1, b0, b1) > near {
                     continue;
                 }
                 let sin = (da.cross(db) / (la * lb)).abs().max(0.02);
                 let reach = (tol / sin).min(50.0 * tol);
-                for k in [i, j] {
+                for k in [(ca, i), (cb, j)] {
                     let r = zones.entry(k).or_insert(0.0);
                     *r = r.max(reach);
                 }
             }
         }
     }
-    for (i, reach) in zones {
-        mark_around(segs, i, reach, exact);
+    for ((c, i), reach) in zones {
+        mark_around(&chains[c], i, reach, &mut marks[c]);
     }
+    marks
 }
 
 /// Marks piece `i` and its neighbours both ways until `reach` mm of chain is covered.

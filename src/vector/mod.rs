@@ -49,6 +49,7 @@ pub fn sweep_bristle(contacts: &BristleContacts, tolerance_mm: f64) -> Option<Sw
     let mut path = BezPath::new();
     let mut fell_back = false;
     let mut hull_pieces = 0;
+    let mut chains = Vec::new();
     for run in &contacts.runs {
         let ellipses = hull::run_ellipses(run);
         hull_pieces += match ellipses.len() {
@@ -58,9 +59,13 @@ pub fn sweep_bristle(contacts: &BristleContacts, tolerance_mm: f64) -> Option<Sw
         };
         for chain in envelope::run_chains(&ellipses) {
             fell_back |= chain.hull_fallback;
-            let report = fit::fit_chain(&chain.segs, tol, &mut path);
-            fell_back |= report.exact_ranges > 0;
+            chains.push(fit::clean_chain(&chain.segs));
         }
+    }
+    let marks = fit::head_on_marks(&chains, tol);
+    for (segs, head_on) in chains.iter().zip(&marks) {
+        let report = fit::fit_clean_chain(segs, head_on, tol, &mut path);
+        fell_back |= report.exact_ranges > 0;
     }
     if path.elements().is_empty() {
         return None;
