@@ -319,6 +319,20 @@ pub fn fit_clean_chain(segs: &[Seg], head_on: &[bool], tol: f64, path: &mut BezP
     report
 }
 
+/// Whether [`fit_clean_chain`] writes `segs` as they are (a lone ellipse, or a chain whose
+/// exact form is at most [`SMALL_CHAIN_SEGMENTS`] long).
+fn written_exactly(segs: &[Seg], tol: f64) -> bool {
+    match segs {
+        [] | [Seg::Arc { .. }] => true,
+        _ if segs.len() as u64 <= SMALL_CHAIN_SEGMENTS => {
+            let mut raw = BezPath::new();
+            append_chain(segs, &mut raw, tol * EXACT_ARC_FRACTION);
+            segment_count(&raw) <= SMALL_CHAIN_SEGMENTS
+        }
+        _ => false,
+    }
+}
+
 /// Drops pieces too short to carry a direction; chains go through this before marking and
 /// fitting so that piece indices agree.
 pub fn clean_chain(chain: &[Seg]) -> Vec<Seg> {
@@ -335,6 +349,12 @@ pub fn clean_chain(chain: &[Seg]) -> Vec<Seg> {
 /// overlapping runs) meet across chains too.
 pub fn head_on_marks(chains: &[Vec<Seg>], tol: f64) -> Vec<Vec<bool>> {
     let mut marks: Vec<Vec<bool>> = chains.iter().map(|c| vec![false; c.len()]).collect();
+    // Chains written exactly anyway still count as the other side of an encounter, but two of
+    // them need no check against each other.
+    let exact_chain: Vec<bool> = chains.iter().map(|c| written_exactly(c, tol)).collect();
+    if exact_chain.iter().all(|&e| e) {
+        return marks;
+    }
     // Short straight pieces along the chains: (start, end, chain, seg), the length along the
     // chain at each piece's start, and each chain's length.
     let step = 4.0 * tol;
@@ -382,8 +402,14 @@ pub fn head_on_marks(chains: &[Vec<Seg>], tol: f64) -> Vec<Vec<bool>> {
         for (u, &pi) in members.iter().enumerate() {
             let (a0, a1, ca, i) = pieces[pi as usize];
             let da = a1 - a0;
-            for &pj in &members[u + 1..] {
+            // Each pair once: a fitted piece against any later piece, or against any earlier
+            // piece of an exactly written chain.
+            for (v, &pj) in members.iter().enumerate() {
                 let (b0, b1, cb, j) = pieces[pj as usize];
+                let wanted = if exact_chain[ca] { false } else { v > u || exact_chain[cb] };
+                if !wanted {
+                    continue;
+                }
                 let db = b1 - b0;
                 let (la, lb) = (da.hypot(), db.hypot());
                 if la == 0.0 || lb == 0.0 || da.dot(db) > -0.9 * la * lb {
