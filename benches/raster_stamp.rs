@@ -7,6 +7,9 @@
 //! that is wet paint everywhere, so pickup, deposition and smearing all do their work, on a
 //! stroke whose stamps advance 1 px each.
 //!
+//! Times are the benchmark thread's CPU time (`CLOCK_THREAD_CPUTIME_ID`), not wall time:
+//! the machine is shared, and waiting for a core is not work done.
+//!
 //! Run: `cargo bench --bench raster_stamp -- --warm-up-time 1 --measurement-time 3`
 
 use bristle::raster::synthetic::RoundBrush;
@@ -15,7 +18,42 @@ use bristle::raster::{
     StampMask, StrokePainter,
 };
 use bristle::stats::Stats;
+use criterion::measurement::{Measurement, ValueFormatter, WallTime};
 use criterion::{black_box, criterion_group, criterion_main, BenchmarkId, Criterion};
+
+/// CPU time of the calling thread, ns.
+fn thread_cpu_ns() -> u64 {
+    let mut ts = libc::timespec { tv_sec: 0, tv_nsec: 0 };
+    // SAFETY: clock_gettime writes one timespec through a valid pointer.
+    unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut ts) };
+    ts.tv_sec as u64 * 1_000_000_000 + ts.tv_nsec as u64
+}
+
+/// Criterion measurement of thread CPU time, formatted like wall time.
+struct ThreadCpuTime(WallTime);
+
+impl Measurement for ThreadCpuTime {
+    type Intermediate = u64;
+    type Value = u64;
+    fn start(&self) -> u64 {
+        thread_cpu_ns()
+    }
+    fn end(&self, start: u64) -> u64 {
+        thread_cpu_ns() - start
+    }
+    fn add(&self, a: &u64, b: &u64) -> u64 {
+        a + b
+    }
+    fn zero(&self) -> u64 {
+        0
+    }
+    fn to_f64(&self, v: &u64) -> f64 {
+        *v as f64
+    }
+    fn formatter(&self) -> &dyn ValueFormatter {
+        self.0.formatter()
+    }
+}
 
 const DPI: f64 = 300.0;
 const PX_PER_MM: f64 = DPI / 25.4;
@@ -45,7 +83,7 @@ fn canvas_for(d: f64) -> Canvas {
     c
 }
 
-fn bench(c: &mut Criterion) {
+fn bench(c: &mut Criterion<ThreadCpuTime>) {
     let mut group = c.benchmark_group("raster_stamp");
     for (d, n, t) in SETTINGS {
         let brush = RoundBrush { diameter_mm: d, bristles: n, thickness: t / 100.0 };
@@ -109,7 +147,7 @@ fn bench(c: &mut Criterion) {
 
 criterion_group! {
     name = benches;
-    config = Criterion::default().sample_size(20);
+    config = Criterion::default().with_measurement(ThreadCpuTime(WallTime)).sample_size(20);
     targets = bench
 }
 criterion_main!(benches);

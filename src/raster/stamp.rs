@@ -62,6 +62,8 @@ struct Geometry {
     /// `1 / (a b)^2`.
     inv_ab2: f64,
     qa: f64,
+    /// `1 / A`.
+    inv_qa: f64,
     qb: f64,
     /// Half extents along x and y, px.
     ex: f64,
@@ -73,9 +75,11 @@ impl Geometry {
         let [a, b] = e.radii;
         let (sin, cos) = e.angle_rad.sin_cos();
         let (ia2, ib2) = (1.0 / (a * a), 1.0 / (b * b));
+        let qa = cos * cos * ia2 + sin * sin * ib2;
         Geometry {
             inv_ab2: ia2 * ib2,
-            qa: cos * cos * ia2 + sin * sin * ib2,
+            qa,
+            inv_qa: 1.0 / qa,
             qb: 2.0 * cos * sin * (ia2 - ib2),
             ex: (a * a * cos * cos + b * b * sin * sin).sqrt(),
             ey: (a * a * sin * sin + b * b * cos * cos).sqrt(),
@@ -93,8 +97,7 @@ impl Geometry {
         }
         let root = disc.sqrt();
         let mid = -0.5 * self.qb * dy;
-        let inv = 1.0 / self.qa;
-        Some(((mid - root) * inv, (mid + root) * inv))
+        Some(((mid - root) * self.inv_qa, (mid + root) * self.inv_qa))
     }
 }
 
@@ -176,71 +179,94 @@ pub fn rasterize_stamp(ellipses: &[EllipsePx], clip: [i64; 4], mask: &mut StampM
     }
 }
 
-/// Sample bits of one sub-scanline over pixel `x` for the span `[l, r]` (canvas px).
-#[inline]
-fn row_bits(l: f64, r: f64, x: f64) -> u64 {
-    const N: f64 = SUBSAMPLES as f64;
-    // Sample i of the pixel sits at x + (i + 0.5) / N.
-    let lo = ((l - x) * N - 0.5).ceil().max(0.0);
-    let hi = ((r - x) * N - 0.5).floor().min(N - 1.0);
-    if lo > hi {
-        return 0;
-    }
-    let (lo, hi) = (lo as u32, hi as u32);
-    ((0xFFu32 << lo) & (0xFFu32 >> (7 - hi))) as u64
+/// `v.ceil() as i64` without a libm call (the baseline x86-64 target has no rounding
+/// instruction); saturates like `as`.
+#[inline(always)]
+fn ceil_i64(v: f64) -> i64 {
+    let t = v as i64;
+    t.saturating_add(((t as f64) < v) as i64)
+}
+
+/// `v.floor() as i64`, see [`ceil_i64`].
+#[inline(always)]
+fn floor_i64(v: f64) -> i64 {
+    let t = v as i64;
+    t.saturating_sub(((t as f64) > v) as i64)
+}
+
+/// Sample bits of one sub-scanline over a pixel whose samples inside the span are those
+/// with indices `lo..=hi` (relative to the pixel's first sample; any range). Branch-free.
+#[inline(always)]
+fn row_bits(lo: i64, hi: i64) -> u64 {
+    let n = SUBSAMPLES as i64;
+    let lo = lo.clamp(0, n);
+    let end = (hi + 1).clamp(lo, n);
+    ((1u64 << end) - (1u64 << lo)) & 0xFF
 }
 
 fn rasterize_ellipse(e: &EllipsePx, mask: &mut StampMask) {
     const N: usize = SUBSAMPLES;
+    const NF: f64 = SUBSAMPLES as f64;
     let g = Geometry::new(e);
     let [cx, cy] = e.center;
     let row_lo = ((cy - g.ey).floor() as i64).max(mask.y0);
     let row_hi = ((cy + g.ey).ceil() as i64).min(mask.y0 + mask.h as i64);
     let (mx0, mx1) = (mask.x0, mask.x0 + mask.w as i64);
-    // Sample points sit 1/16 px inside the pixel's edges.
-    let inset = 0.5 / N as f64;
-    let mut spans = [None::<(f64, f64)>; N];
+    // Per sub-scanline, the global indices (canvas px * 8) of the first and last sample
+    // inside the span; sample j sits at (j + 0.5) / 8.
+    let (mut first, mut last) = ([0i64; N], [0i64; N]);
     for y in row_lo..row_hi {
-        let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
-        let (mut full_lo, mut full_hi) = (f64::NEG_INFINITY, f64::INFINITY);
-        for (s, span) in spans.iter_mut().enumerate() {
-            let dy = y as f64 + (s as f64 + 0.5) / N as f64 - cy;
-            *span = g.span(dy).map(|(l, r)| (cx + l, cx + r));
-            match *span {
-                Some((l, r)) => {
-                    lo = lo.min(l);
-                    hi = hi.max(r);
-                    full_lo = full_lo.max(l);
-                    full_hi = full_hi.min(r);
-                }
-                None => (full_lo, full_hi) = (f64::INFINITY, f64::NEG_INFINITY),
+        let (mut lo, mut hi) = (i64::MAX, i64::MIN);
+        let (mut full_lo, mut full_hi) = (i64::MIN, i64::MAX);
+        for s in 0..N {
+            let dy = y as f64 + (s as f64 + 0.5) / NF - cy;
+            let (f, l) = match g.span(dy) {
+                Some((l, r)) => (ceil_i64((cx + l) * NF - 0.5), floor_i64((cx + r) * NF - 0.5)),
+                None => (i64::MAX / 4, i64::MIN / 4),
+            };
+            (first[s], last[s]) = (f, l);
+            if f <= l {
+                lo = lo.min(f);
+                hi = hi.max(l);
             }
+            full_lo = full_lo.max(f);
+            full_hi = full_hi.min(l);
         }
         if lo > hi {
             continue;
         }
-        let x_lo = ((lo - inset).floor() as i64).max(mx0);
-        let x_hi = ((hi - inset).floor() as i64 + 1).min(mx1);
+        let x_lo = lo.div_euclid(N as i64).max(mx0);
+        let x_hi = (hi.div_euclid(N as i64) + 1).min(mx1);
         if x_lo >= x_hi {
             continue;
         }
-        // Pixels whose samples are all inside every sub-scanline's span.
-        let in_lo = ((full_lo - inset).ceil() as i64).clamp(x_lo, x_hi);
-        let in_hi = (((full_hi - 1.0 + inset).floor() as i64) + 1).clamp(in_lo, x_hi);
+        // Pixels whose 64 samples are all inside.
+        let (in_lo, in_hi) = if full_lo <= full_hi {
+            let in_lo = (-((-full_lo).div_euclid(N as i64))).clamp(x_lo, x_hi);
+            let in_hi = ((full_hi - (N as i64 - 1)).div_euclid(N as i64) + 1).clamp(in_lo, x_hi);
+            (in_lo, in_hi)
+        } else {
+            (x_hi, x_hi)
+        };
         let row = (y - mask.y0) as usize;
         let cells = &mut mask.samples[row * mask.w..(row + 1) * mask.w];
-        let edge = |x: i64| -> u64 {
-            let xf = x as f64;
-            spans.iter().enumerate().fold(0u64, |bits, (s, span)| match span {
-                Some((l, r)) => bits | row_bits(*l, *r, xf) << (8 * s),
-                None => bits,
-            })
-        };
-        for x in (x_lo..in_lo).chain(in_hi..x_hi) {
-            cells[(x - mx0) as usize] |= edge(x);
-        }
         for cell in &mut cells[(in_lo - mx0) as usize..(in_hi - mx0) as usize] {
             *cell = u64::MAX;
+        }
+        // Outside the whole pixels, each sub-scanline sets its bits over its own span only.
+        for s in 0..N {
+            let (f, l) = (first[s], last[s]);
+            if f > l {
+                continue;
+            }
+            let (pf, pl) = (f.div_euclid(N as i64), l.div_euclid(N as i64) + 1);
+            let shift = 8 * s;
+            for range in [pf.max(x_lo)..pl.min(in_lo), pf.max(in_hi)..pl.min(x_hi)] {
+                for x in range {
+                    let base = x * N as i64;
+                    cells[(x - mx0) as usize] |= row_bits(f - base, l - base) << shift;
+                }
+            }
         }
         let span = &mut mask.row_spans[row];
         span.0 = span.0.min((x_lo - mx0) as u32);
@@ -336,12 +362,21 @@ mod tests {
     }
 
     #[test]
+    fn fast_rounding_matches_std() {
+        for v in [-2.5, -2.0, -0.3, 0.0, 0.3, 1.0, 7.999, 1e300, -1e300] {
+            assert_eq!(ceil_i64(v), v.ceil() as i64, "{v}");
+            assert_eq!(floor_i64(v), v.floor() as i64, "{v}");
+        }
+    }
+
+    #[test]
     fn sample_bits_of_a_span() {
-        assert_eq!(row_bits(0.0, 1.0, 0.0), 0xFF);
-        assert_eq!(row_bits(0.5, 1.0, 0.0), 0xF0);
-        assert_eq!(row_bits(0.3, 0.32, 0.0), 0b100);
-        assert_eq!(row_bits(0.01, 0.02, 0.0), 0);
-        assert_eq!(row_bits(-5.0, 0.07, 0.0), 1);
+        assert_eq!(row_bits(0, 7), 0xFF);
+        assert_eq!(row_bits(4, 9), 0xF0);
+        assert_eq!(row_bits(2, 2), 0b100);
+        assert_eq!(row_bits(3, 2), 0);
+        assert_eq!(row_bits(-40, 0), 1);
+        assert_eq!(row_bits(8, 20), 0);
     }
 
     #[test]
