@@ -206,3 +206,45 @@ fn identical_input_gives_identical_bytes() {
     };
     assert_eq!(render(), render());
 }
+
+#[test]
+fn hostile_poses_paint_what_is_valid_and_never_panic() {
+    use bristle::stroke::{BristleContacts, ContactPose};
+    let pose = |stamp: u32, center_mm: [f64; 2], radii_mm: [f64; 2], angle_rad: f64| ContactPose {
+        t_s: 0.0,
+        stamp,
+        center_mm,
+        radii_mm,
+        angle_rad,
+    };
+    let runs = vec![vec![
+        pose(0, [f64::NAN, 1.0], [1.0, 0.5], 0.0),
+        pose(1, [5.0, 5.0], [f64::INFINITY, 0.5], 0.0),
+        pose(2, [5.0, 5.0], [0.0, 0.0], 0.0),
+        pose(3, [-1e12, 1e12], [1.0, 0.5], 0.0),
+        pose(4, [25.0, 5.0], [1e9, 1e9], 0.3),
+        pose(4, [25.0, 5.0], [40.0, 30.0], 0.3),
+        pose(5, [10.0, 5.0], [0.5, 2.0], f64::NAN),
+        pose(6, [10.0, 5.0], [2.0, 1.0], 1e18),
+    ]];
+    let stroke = StrokeContacts {
+        bristles: vec![BristleContacts { id: 7, diameter_mm: 1.0, runs }],
+        stamp_count: 7,
+    };
+    let mut c = Canvas::new(spec(ColorModel::Cmyk, true, BitDepth::U16, true)).unwrap();
+    let mut stats = Stats::default();
+    let paint =
+        PaintSettings { wetness: f32::NAN, load: 7.0, opacity: -1.0, ..PaintSettings::default() };
+    assert!(paint.validate().is_err());
+    c.paint_stroke(&stroke, &paint, &mut stats);
+    c.paint_stroke(&StrokeContacts::default(), &PaintSettings::default(), &mut stats);
+    // Opacity clamps to 0: nothing visible, no NaN anywhere.
+    assert!(c.coverage().iter().all(|v| v.is_finite()));
+    let valid = PaintSettings::default();
+    c.paint_stroke(&stroke, &valid, &mut stats);
+    // The 40 x 30 mm ellipse covers the whole canvas (the 1e9 mm one is dropped); every value
+    // stays finite and in range.
+    assert!(c.coverage().iter().all(|&v| (0.0..=1.0).contains(&v)));
+    assert_eq!(c.pixel(0, 0)[4], 1.0);
+    assert!(c.total_paint_amount().unwrap().is_finite());
+}

@@ -247,7 +247,8 @@ impl StrokePainter {
     }
 
     /// Applies one stamp's mask with the brush anchored at canvas pixel `anchor`, after the
-    /// brush travelled `step_px` since the previous stamp.
+    /// brush travelled `step_px` since the previous stamp. The mask must have been rasterized
+    /// with the canvas bounds as clip (others are skipped).
     pub fn composite(
         &mut self,
         canvas: &mut Canvas,
@@ -257,6 +258,17 @@ impl StrokePainter {
         stats: &mut Stats,
     ) {
         self.stamps += 1;
+        let [w, h] = canvas.spec.size_px.map(|v| v as i64);
+        let inside = mask.x0 >= 0
+            && mask.y0 >= 0
+            && mask.x0 + mask.w as i64 <= w
+            && mask.y0 + mask.h as i64 <= h
+            && mask.samples.len() == mask.w * mask.h
+            && mask.row_spans.len() == mask.h;
+        if !inside || mask.w == 0 {
+            // Not rasterized with this canvas as the clip: nothing of it can be painted.
+            return;
+        }
         let pickup_on = self.paint.wetness > 0.0 && any_painted(canvas, mask);
         let step_mm = (step_px / canvas.spec.px_per_mm()).clamp(0.0, MAX_STEP_MM) as f32;
         let k = Coeffs {

@@ -11,6 +11,9 @@
 
 use crate::stroke::{ContactPose, StrokeContacts};
 
+/// Largest half axis of a contact ellipse accepted, mm.
+pub const MAX_CONTACT_RADIUS_MM: f64 = 50.0;
+
 /// A contact ellipse in canvas pixels: pixel `(i, j)` is the unit square `[i, i+1] x [j, j+1]`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct EllipsePx {
@@ -22,8 +25,12 @@ pub struct EllipsePx {
 
 impl EllipsePx {
     /// The pose in pixels of a canvas whose top-left corner is at `origin_mm`, at `px_per_mm`.
-    /// `None` for poses that are not finite or have no area.
+    /// `None` for poses that are not finite, have no area, or are larger than any bristle
+    /// contact can be ([`MAX_CONTACT_RADIUS_MM`]; they would only cost memory).
     pub fn from_pose(pose: &ContactPose, origin_mm: [f64; 2], px_per_mm: f64) -> Option<Self> {
+        if pose.radii_mm.iter().any(|&r| r > MAX_CONTACT_RADIUS_MM) {
+            return None;
+        }
         let e = EllipsePx {
             center: [
                 (pose.center_mm[0] - origin_mm[0]) * px_per_mm,
