@@ -17,7 +17,37 @@ use crate::error::{BristleError, Result};
 /// Largest PNG background accepted for decoding, bytes of decoded pixels.
 const MAX_DECODED_BYTES: usize = 1 << 30;
 
+/// Image file formats for canvases.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ImageFormat {
+    Png,
+    Tiff,
+}
+
+impl ImageFormat {
+    /// The format named by a file name's extension: `.png`, `.tif` or `.tiff` (any case).
+    pub fn from_path(path: &str) -> Result<Self> {
+        let ext = path.rsplit_once('.').map(|(_, e)| e.to_ascii_lowercase()).unwrap_or_default();
+        match ext.as_str() {
+            "png" => Ok(ImageFormat::Png),
+            "tif" | "tiff" => Ok(ImageFormat::Tiff),
+            _ => Err(BristleError::usage(
+                "raster output must end in .png, .tif or .tiff".to_string(),
+            )
+            .in_file(path)),
+        }
+    }
+}
+
 impl Canvas {
+    /// The canvas in `format` (see [`Canvas::encode_png`], [`Canvas::encode_tiff`]).
+    pub fn encode(&self, format: ImageFormat) -> Result<Vec<u8>> {
+        match format {
+            ImageFormat::Png => self.encode_png(),
+            ImageFormat::Tiff => self.encode_tiff(),
+        }
+    }
+
     /// The canvas as PNG: 8-bit canvases as 8-bit, 16-bit and float ones as 16-bit.
     /// CMYK cannot be stored in PNG: use [`Canvas::encode_tiff`].
     pub fn encode_png(&self) -> Result<Vec<u8>> {
@@ -255,6 +285,14 @@ mod tests {
             assert_eq!(back.pixel(0, 0), c.pixel(0, 0));
             assert_eq!((back.width(), back.height()), (9, 5));
         }
+    }
+
+    #[test]
+    fn format_from_extension() {
+        assert_eq!(ImageFormat::from_path("a/b.PNG").unwrap(), ImageFormat::Png);
+        assert_eq!(ImageFormat::from_path("x.tiff").unwrap(), ImageFormat::Tiff);
+        let e = ImageFormat::from_path("out.jpg").unwrap_err();
+        assert_eq!(e.to_string(), "out.jpg: raster output must end in .png, .tif or .tiff");
     }
 
     #[test]

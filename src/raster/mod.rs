@@ -17,6 +17,7 @@ pub mod stamp;
 pub mod synthetic;
 
 pub use canvas::{BitDepth, Canvas, CanvasSpec, ColorModel};
+pub use encode::ImageFormat;
 pub use paint::{BrushBuffers, PaintSettings, StrokePainter, StrokeReport};
 pub use stamp::{rasterize_stamp, stamps_from_contacts, EllipsePx, Stamp, StampMask};
 
