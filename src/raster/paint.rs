@@ -247,7 +247,8 @@ impl StrokePainter {
     }
 
     /// Applies one stamp's mask with the brush anchored at canvas pixel `anchor`, after the
-    /// brush travelled `step_px` since the previous stamp.
+    /// brush travelled `step_px` since the previous stamp. The mask must have been rasterized
+    /// with the canvas bounds as clip (others are skipped).
     pub fn composite(
         &mut self,
         canvas: &mut Canvas,
@@ -257,6 +258,17 @@ impl StrokePainter {
         stats: &mut Stats,
     ) {
         self.stamps += 1;
+        let [w, h] = canvas.spec.size_px.map(|v| v as i64);
+        let inside = mask.x0 >= 0
+            && mask.y0 >= 0
+            && mask.x0 + mask.w as i64 <= w
+            && mask.y0 + mask.h as i64 <= h
+            && mask.samples.len() == mask.w * mask.h
+            && mask.row_spans.len() == mask.h;
+        if !inside || mask.w == 0 {
+            // Not rasterized with this canvas as the clip: nothing of it can be painted.
+            return;
+        }
         let pickup_on = self.paint.wetness > 0.0 && any_painted(canvas, mask);
         let step_mm = (step_px / canvas.spec.px_per_mm()).clamp(0.0, MAX_STEP_MM) as f32;
         let k = Coeffs {
@@ -604,6 +616,18 @@ fn round_px(p: [f64; 2]) -> [i64; 2] {
 }
 
 impl Canvas {
+    /// Paints strokes in order (later ones pick up earlier ones), all with `paint`.
+    pub fn paint_strokes(
+        &mut self,
+        strokes: &[StrokeContacts],
+        paint: &PaintSettings,
+        stats: &mut Stats,
+    ) {
+        for stroke in strokes {
+            self.paint_stroke(stroke, paint, stats);
+        }
+    }
+
     /// Paints one stroke: its poses regrouped into stamps (in stamp order), each rasterized
     /// within its bounds and composited with the paint model. Strokes painted one after
     /// another interact: a later stroke picks up the paint of earlier ones.
