@@ -9,14 +9,18 @@
 //! At a stamp, each bristle's shape is linearly interpolated between the two physics states
 //! around it (brush frame) and placed with the ferrule pose of the smooth path at the stamp.
 //!
-//! Skips: a sleeping bristle is not stepped unless the canvas comes within its reach or
-//! gravity turns in the brush frame; when the ferrule is out of every bristle's reach, every
-//! bristle sleeps and gravity has not turned, the whole brush step is skipped; a bristle whose
-//! root is further above the canvas than its length is not tested for contact.
+//! Each stroke starts from a brush at rest, lowered onto the first pose (pre-roll). Physics
+//! steps are split so the ferrule moves and turns at most `physics_step_mm` per step.
 //!
-//! Bristles are independent, so each physics step runs them in parallel (rayon, for brushes
-//! of at least `parallel_min_bristles`); each bristle's work is sequential in time and
-//! results stay in bristle order, so output is identical on any number of threads.
+//! Skips: a sleeping (or motionless, out-of-reach) bristle is not stepped until the canvas
+//! comes within its reach or gravity turns in the brush frame; a step every bristle skips is a
+//! resting brush and counts as no physics step; a bristle whose root is further above the
+//! canvas than its length is not tested for contact.
+//!
+//! Bristles are independent: the stroke's plan (steps, stamps, probes) is built once, then
+//! each bristle runs it on its own, in parallel with rayon for brushes of at least
+//! `parallel_min_bristles`. Each bristle's work is sequential in time and results stay in
+//! bristle order, so output is identical on any number of threads.
 
 use glam::DVec3;
 use rayon::prelude::*;
