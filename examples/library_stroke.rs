@@ -39,8 +39,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let sim = simulate_stroke(&brush, &path, &driver, &mut stats);
     let contacts = [&sim.contacts];
     let tolerance_mm = pipeline::DEFAULT_TOLERANCE_MM;
-    let sweeps =
-        pipeline::sweep_strokes(&contacts, tolerance_mm, pipeline::vector_paint(&brush), &mut stats);
+    let sweeps = pipeline::sweep_strokes(
+        &contacts,
+        tolerance_mm,
+        pipeline::vector_paint(&brush),
+        &mut stats,
+    );
     let view_box = pipeline::contact_bounds(&contacts, 2.0).unwrap_or([0.0, 0.0, 80.0, 40.0]);
     let meta = pipeline::metadata_json(&brush, &driver, tolerance_mm);
     let drawing = pipeline::drawing(sweeps, view_box, meta, tolerance_mm);

@@ -27,12 +27,9 @@ enum Command {
     /// List the brush presets (or save one as JSON).
     Brushes(cli::brushes::BrushesArgs),
     /// Render recordings to SVG, PDF or PNG (or write contact poses with --poses).
-    Render(cli::render::RenderArgs),
+    Render(Box<cli::render::RenderArgs>),
     /// Measure run time against error for every speed/accuracy knob.
-    Bench(cli::bench::BenchArgs),
-    /// Write contact poses as JSON (temporary; `render --poses` will replace it).
-    #[command(hide = true)]
-    Poses(cli::poses::PosesArgs),
+    Bench(Box<cli::bench::BenchArgs>),
 }
 
 fn main() {
@@ -41,9 +38,8 @@ fn main() {
         Command::Inspect(args) => cli::inspect::run(args),
         Command::Rod(args) => cli::rod::run(args),
         Command::Brushes(args) => cli::brushes::run(args),
-        Command::Render(args) => cli::render::run(args),
-        Command::Bench(args) => cli::bench::run(args),
-        Command::Poses(args) => cli::poses::run(args),
+        Command::Render(args) => cli::render::run(*args),
+        Command::Bench(args) => cli::bench::run(*args),
     };
     match result {
         Ok(code) => std::process::exit(code),

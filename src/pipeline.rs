@@ -102,11 +102,7 @@ pub fn contact_bounds(strokes: &[&StrokeContacts], margin_mm: f64) -> Option<[f6
 }
 
 /// The view box of a render: the contacts' bounds, else the document page, else a 1 mm box.
-pub fn view_box_mm(
-    strokes: &[&StrokeContacts],
-    recording: &Recording,
-    margin_mm: f64,
-) -> [f64; 4] {
+pub fn view_box_mm(strokes: &[&StrokeContacts], recording: &Recording, margin_mm: f64) -> [f64; 4] {
     contact_bounds(strokes, margin_mm)
         .or_else(|| recording.document_size_mm.map(|[w, h]| [0.0, 0.0, w.max(1.0), h.max(1.0)]))
         .unwrap_or([0.0, 0.0, 1.0, 1.0])

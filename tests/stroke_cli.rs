@@ -24,7 +24,7 @@ fn poses(input: &str, extra: &[&str]) -> (serde_json::Value, serde_json::Value) 
         format!("{}-{}", Path::new(input).file_name().unwrap().to_string_lossy(), extra.join("_"));
     let out_file = tmp(&format!("poses-{tag}.json"));
     let stats_file = tmp(&format!("stats-{tag}.json"));
-    let mut args = vec!["poses", input, "--out", out_file.to_str().unwrap()];
+    let mut args = vec!["render", input, "--poses", out_file.to_str().unwrap()];
     args.extend(["--stats", stats_file.to_str().unwrap()]);
     args.extend(extra);
     let out = bristle(&args);
@@ -75,7 +75,7 @@ fn same_input_same_bytes_and_options_take_effect() {
     let a = tmp("a.json");
     let b = tmp("b.json");
     for out in [&a, &b] {
-        let o = bristle(&["poses", &input, "--out", out.to_str().unwrap(), "--bristles", "16"]);
+        let o = bristle(&["render", &input, "--poses", out.to_str().unwrap(), "--bristles", "16"]);
         assert!(o.status.success());
     }
     assert_eq!(std::fs::read(&a).unwrap(), std::fs::read(&b).unwrap());
@@ -90,13 +90,13 @@ fn same_input_same_bytes_and_options_take_effect() {
 fn stats_to_stdout_and_bad_options_exit_2() {
     let input = fixture("json/perfect_freehand_onePoint.json");
     let out_file = tmp("one.json");
-    let out = bristle(&["poses", &input, "--out", out_file.to_str().unwrap(), "--stats", "-"]);
+    let out = bristle(&["render", &input, "--poses", out_file.to_str().unwrap(), "--stats", "-"]);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let stats: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert!(stats["physics_steps"].as_u64().unwrap() > 0);
     for bad in [&["--stiffness", "2"][..], &["--bristles", "5000"], &["--physics-step", "0"]] {
         let target = tmp("never.json");
-        let mut args = vec!["poses", &input, "--out", target.to_str().unwrap()];
+        let mut args = vec!["render", &input, "--poses", target.to_str().unwrap()];
         args.extend(bad);
         let out = bristle(&args);
         assert_eq!(out.status.code(), Some(2), "{bad:?}");

@@ -5,6 +5,5 @@ pub mod brush_args;
 pub mod brushes;
 pub mod inspect;
 pub mod io;
-pub mod poses;
 pub mod render;
 pub mod rod;

@@ -156,6 +156,9 @@ struct Targets {
     poses: Option<String>,
 }
 
+/// A batch input, its targets, its result (counters and stroke count) and its wall time, s.
+type FileOutcome = (String, Targets, Result<(Stats, usize)>, f64);
+
 #[derive(Serialize)]
 struct FileSummary {
     input: String,
@@ -197,7 +200,7 @@ pub fn run(args: RenderArgs) -> Result<i32> {
     let targets = batch_targets(&inputs, &dir, format)?;
 
     let progress = progress_bar(targets.len());
-    let results: Vec<(String, Targets, Result<(Stats, usize)>, f64)> = targets
+    let results: Vec<FileOutcome> = targets
         .into_par_iter()
         .map(|(input, targets)| {
             let start = Instant::now();
@@ -390,7 +393,10 @@ fn batch_targets(
                 "{other} and {input} would both be written to {path}"
             )));
         }
-        out.push((input.clone(), Targets { output: Some((path, format)), preview: None, poses: None }));
+        out.push((
+            input.clone(),
+            Targets { output: Some((path, format)), preview: None, poses: None },
+        ));
     }
     Ok(out)
 }
@@ -425,7 +431,11 @@ fn render_one(input: &str, targets: &Targets, job: &Job) -> Result<(Stats, usize
 
     if let Some(path) = &targets.poses {
         let file = PosesFile { strokes: contacts.iter().map(|c| (*c).clone()).collect() };
-        write_json(path, &file)?;
+        // Compact: a poses file holds one object per bristle per stamp.
+        let mut bytes = serde_json::to_vec(&file)
+            .map_err(|e| BristleError::internal(format!("cannot serialize poses: {e}")))?;
+        bytes.push(b'\n');
+        write_atomic(path, &bytes)?;
     }
 
     let vector = targets.output.as_ref().filter(|(_, f)| !f.is_raster());
