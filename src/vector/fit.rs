@@ -9,7 +9,7 @@
 //! instead, so the output never strays more than the tolerance from the exact chain.
 
 use kurbo::{
-    fit_to_cubic, BezPath, CubicBez, CurveFitSample, ParamCurve, ParamCurveFit, ParamCurveNearest,
+    fit_to_cubic, BezPath, CubicBez, CurveFitSample, ParamCurve, ParamCurveDeriv, ParamCurveFit,
     Point, Vec2,
 };
 
@@ -142,10 +142,38 @@ impl<'a> SmoothRun<'a> {
         (1..CHECK_SAMPLES).all(|k| {
             let f = k as f64 / CHECK_SAMPLES as f64;
             let p = self.point(t0 + (t1 - t0) * f);
-            c.nearest(p, 1e-7).distance_sq <= tol * tol
+            cubic_distance(c, p) <= tol
                 && self.distance_to(c.eval(f), t0 + (t1 - t0) * f, t0, t1) <= tol
         })
     }
+}
+
+/// Distance from `q` to the cubic: 16 samples, then Gauss-Newton from the nearest. (kurbo's
+/// `nearest` loses its way on nearly straight cubics, which our straight stretches fit to.) A
+/// local minimum can only overstate the distance.
+fn cubic_distance(c: &CubicBez, q: Point) -> f64 {
+    const N: usize = 16;
+    let dist2 = |t: f64| (c.eval(t) - q).hypot2();
+    let (mut best_t, mut best) = (0.0, dist2(0.0));
+    for k in 1..=N {
+        let t = k as f64 / N as f64;
+        let d = dist2(t);
+        if d < best {
+            (best_t, best) = (t, d);
+        }
+    }
+    let deriv = c.deriv();
+    let mut t = best_t;
+    for _ in 0..4 {
+        let d = deriv.eval(t).to_vec2();
+        let dd = d.hypot2();
+        if dd == 0.0 {
+            break;
+        }
+        t = (t - (c.eval(t) - q).dot(d) / dd).clamp(0.0, 1.0);
+        best = best.min(dist2(t));
+    }
+    best.sqrt()
 }
 
 /// Half-width of the search window for the nearest source point, as a fraction of the range.
