@@ -146,3 +146,51 @@ fn stroke_sweeps_skip_untouched_bristles_and_count_work() {
     let single = pool.install(|| sweep_stroke(&stroke, TOL));
     assert_eq!(single, sweeps);
 }
+
+#[test]
+fn degenerate_poses_give_finite_exact_paths() {
+    let finite = |s: &bristle::vector::Sweep| {
+        s.path.elements().iter().all(|el| {
+            let pts: Vec<kurbo::Point> = match *el {
+                kurbo::PathEl::MoveTo(p) | kurbo::PathEl::LineTo(p) => vec![p],
+                kurbo::PathEl::QuadTo(a, b) => vec![a, b],
+                kurbo::PathEl::CurveTo(a, b, c) => vec![a, b, c],
+                kurbo::PathEl::ClosePath => vec![],
+            };
+            pts.iter().all(|p| p.x.is_finite() && p.y.is_finite())
+        })
+    };
+    // A resting bristle: the same pose 50 times is one ellipse.
+    let resting = bristle(vec![(0..50).map(|i| pose(i, 1.0, 1.0, 0.3, 0.1, 0.2)).collect()]);
+    let (sweep, _) = check_exact("resting", &resting, TOL);
+    assert_eq!(sweep.curve_segments, 4);
+    // Non-finite and non-positive numbers are dropped or clamped, never propagated.
+    let mut bad = vec![pose(0, 0.0, 0.0, 0.2, 0.1, 0.0)];
+    bad.push(pose(1, f64::NAN, 0.0, 0.2, 0.1, 0.0));
+    bad.push(pose(2, 0.1, 0.0, f64::INFINITY, 0.1, 0.0));
+    bad.push(pose(3, 0.2, 0.0, 0.2, 0.1, f64::NAN));
+    let mut zero = pose(4, 0.3, 0.0, 0.0, 0.0, 0.0);
+    zero.radii_mm = [0.0, -1.0];
+    bad.push(zero);
+    bad.push(pose(5, 0.4, 0.0, 0.2, 0.1, 0.0));
+    let sweep = sweep_bristle(&bristle(vec![bad.clone()]), TOL).unwrap();
+    assert!(finite(&sweep));
+    assert_eq!(sweep.hull_pieces, 2, "three finite poses remain");
+    // Far from the origin and very small: still exact.
+    let far = bristle(vec![(0..40)
+        .map(|i| pose(i, 1.0e5 + 0.05 * i as f64, -2.0e5, 0.2, 0.05, 0.1))
+        .collect()]);
+    let (far_sweep, _) = check_exact("far away", &far, TOL);
+    let near =
+        bristle(vec![(0..40).map(|i| pose(i, 0.05 * i as f64, 0.0, 0.2, 0.05, 0.1)).collect()]);
+    let near_sweep = sweep_bristle(&near, TOL).unwrap();
+    assert_eq!(far_sweep.curve_segments, near_sweep.curve_segments);
+    let tiny =
+        bristle(vec![(0..40).map(|i| pose(i, 1e-4 * i as f64, 0.0, 1e-4, 5e-5, 0.0)).collect()]);
+    let sweep = sweep_bristle(&tiny, TOL).unwrap();
+    assert!(finite(&sweep) && sweep.curve_segments <= 8, "{}", sweep.curve_segments);
+    // A bad tolerance falls back to the default.
+    let a = sweep_bristle(&curve(), f64::NAN).unwrap();
+    let b = sweep_bristle(&curve(), TOL).unwrap();
+    assert_eq!(a, b);
+}

@@ -47,7 +47,7 @@ impl Ellipse {
     }
 
     /// `sqrt(a^2 (u.n)^2 + b^2 (v.n)^2)`: the support of the centred ellipse.
-    fn radial_support(&self, n: Vec2) -> f64 {
+    pub fn radial_support(&self, n: Vec2) -> f64 {
         let nu = self.u.dot(n);
         let nv = self.v().dot(n);
         (self.a * self.a * nu * nu + self.b * self.b * nv * nv).sqrt()
@@ -179,6 +179,16 @@ impl Seg {
             Seg::Line(..) => Seg::Line(self.eval(t0), self.eval(t1)),
             Seg::Arc { e, phi0, dphi } => {
                 Seg::Arc { e, phi0: phi0 + dphi * t0, dphi: dphi * (t1 - t0) }
+            }
+        }
+    }
+
+    /// The piece moved by `d`.
+    pub fn translated(&self, d: Vec2) -> Seg {
+        match *self {
+            Seg::Line(p0, p1) => Seg::Line(p0 + d, p1 + d),
+            Seg::Arc { e, phi0, dphi } => {
+                Seg::Arc { e: Ellipse { center: e.center + d, ..e }, phi0, dphi }
             }
         }
     }

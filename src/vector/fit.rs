@@ -10,7 +10,7 @@
 
 use kurbo::{
     fit_to_cubic, BezPath, CubicBez, CurveFitSample, ParamCurve, ParamCurveDeriv, ParamCurveFit,
-    Point, Vec2,
+    PathEl, Point, Vec2,
 };
 
 use super::ellipse::{append_chain, Seg};
@@ -277,6 +277,29 @@ pub fn fit_chain(chain: &[Seg], tol: f64, path: &mut BezPath) -> FitReport {
 
 /// [`fit_chain`] for a chain from [`clean_chain`] with its [`head_on_marks`].
 pub fn fit_clean_chain(segs: &[Seg], head_on: &[bool], tol: f64, path: &mut BezPath) -> FitReport {
+    let Some(first) = segs.first() else {
+        return FitReport::default();
+    };
+    // Fit near the origin: kurbo's moment integrals lose digits far from it.
+    let origin = first.start().to_vec2();
+    let local: Vec<Seg> = segs.iter().map(|s| s.translated(-origin)).collect();
+    let mut out = BezPath::new();
+    let report = fit_local_chain(&local, head_on, tol, &mut out);
+    path.extend(out.iter().map(|el| translate_el(el, origin)));
+    report
+}
+
+fn translate_el(el: PathEl, d: Vec2) -> PathEl {
+    match el {
+        PathEl::MoveTo(p) => PathEl::MoveTo(p + d),
+        PathEl::LineTo(p) => PathEl::LineTo(p + d),
+        PathEl::QuadTo(p1, p2) => PathEl::QuadTo(p1 + d, p2 + d),
+        PathEl::CurveTo(p1, p2, p3) => PathEl::CurveTo(p1 + d, p2 + d, p3 + d),
+        PathEl::ClosePath => PathEl::ClosePath,
+    }
+}
+
+fn fit_local_chain(segs: &[Seg], head_on: &[bool], tol: f64, path: &mut BezPath) -> FitReport {
     let mut report = FitReport::default();
     if segs.is_empty() {
         return report;

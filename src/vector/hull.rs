@@ -36,8 +36,10 @@ fn gap(a: &Ellipse, b: &Ellipse, theta: f64) -> f64 {
     gap_at(a, b, normal(theta))
 }
 
+/// `h_B(n) - h_A(n)` with the centres taken relative to each other, so that strokes far from
+/// the origin keep their digits.
 fn gap_at(a: &Ellipse, b: &Ellipse, n: kurbo::Vec2) -> f64 {
-    b.support(n) - a.support(n)
+    (b.center - a.center).dot(n) + b.radial_support(n) - a.radial_support(n)
 }
 
 /// The sample normals, computed once.
@@ -50,7 +52,8 @@ fn sample_normals() -> &'static [kurbo::Vec2; ROOT_SAMPLES] {
 fn gap_slope(a: &Ellipse, b: &Ellipse, theta: f64) -> f64 {
     let n = normal(theta);
     let dn = normal(theta + std::f64::consts::FRAC_PI_2);
-    (b.support_point(n) - a.support_point(n)).dot(dn)
+    let offset = |e: &Ellipse| e.support_point(n) - e.center;
+    ((b.center - a.center) + offset(b) - offset(a)).dot(dn)
 }
 
 /// The root of `gap` in [lo, hi] where it turns positive (`rising`) or non-positive, by
