@@ -9,8 +9,8 @@
 //! instead, so the output never strays more than the tolerance from the exact chain.
 
 use kurbo::{
-    fit_to_cubic, BezPath, CubicBez, CurveFitSample, ParamCurve, ParamCurveFit, ParamCurveNearest,
-    Point, Vec2,
+    fit_to_cubic, BezPath, CubicBez, CurveFitSample, ParamCurve, ParamCurveDeriv, ParamCurveFit,
+    PathEl, Point, Vec2,
 };
 
 use super::ellipse::{append_chain, Seg};
@@ -142,10 +142,38 @@ impl<'a> SmoothRun<'a> {
         (1..CHECK_SAMPLES).all(|k| {
             let f = k as f64 / CHECK_SAMPLES as f64;
             let p = self.point(t0 + (t1 - t0) * f);
-            c.nearest(p, 1e-7).distance_sq <= tol * tol
+            cubic_distance(c, p) <= tol
                 && self.distance_to(c.eval(f), t0 + (t1 - t0) * f, t0, t1) <= tol
         })
     }
+}
+
+/// Distance from `q` to the cubic: 16 samples, then Gauss-Newton from the nearest. (kurbo's
+/// `nearest` loses its way on nearly straight cubics, which our straight stretches fit to.) A
+/// local minimum can only overstate the distance.
+fn cubic_distance(c: &CubicBez, q: Point) -> f64 {
+    const N: usize = 16;
+    let dist2 = |t: f64| (c.eval(t) - q).hypot2();
+    let (mut best_t, mut best) = (0.0, dist2(0.0));
+    for k in 1..=N {
+        let t = k as f64 / N as f64;
+        let d = dist2(t);
+        if d < best {
+            (best_t, best) = (t, d);
+        }
+    }
+    let deriv = c.deriv();
+    let mut t = best_t;
+    for _ in 0..4 {
+        let d = deriv.eval(t).to_vec2();
+        let dd = d.hypot2();
+        if dd == 0.0 {
+            break;
+        }
+        t = (t - (c.eval(t) - q).dot(d) / dd).clamp(0.0, 1.0);
+        best = best.min(dist2(t));
+    }
+    best.sqrt()
 }
 
 /// Half-width of the search window for the nearest source point, as a fraction of the range.
@@ -249,6 +277,29 @@ pub fn fit_chain(chain: &[Seg], tol: f64, path: &mut BezPath) -> FitReport {
 
 /// [`fit_chain`] for a chain from [`clean_chain`] with its [`head_on_marks`].
 pub fn fit_clean_chain(segs: &[Seg], head_on: &[bool], tol: f64, path: &mut BezPath) -> FitReport {
+    let Some(first) = segs.first() else {
+        return FitReport::default();
+    };
+    // Fit near the origin: kurbo's moment integrals lose digits far from it.
+    let origin = first.start().to_vec2();
+    let local: Vec<Seg> = segs.iter().map(|s| s.translated(-origin)).collect();
+    let mut out = BezPath::new();
+    let report = fit_local_chain(&local, head_on, tol, &mut out);
+    path.extend(out.iter().map(|el| translate_el(el, origin)));
+    report
+}
+
+fn translate_el(el: PathEl, d: Vec2) -> PathEl {
+    match el {
+        PathEl::MoveTo(p) => PathEl::MoveTo(p + d),
+        PathEl::LineTo(p) => PathEl::LineTo(p + d),
+        PathEl::QuadTo(p1, p2) => PathEl::QuadTo(p1 + d, p2 + d),
+        PathEl::CurveTo(p1, p2, p3) => PathEl::CurveTo(p1 + d, p2 + d, p3 + d),
+        PathEl::ClosePath => PathEl::ClosePath,
+    }
+}
+
+fn fit_local_chain(segs: &[Seg], head_on: &[bool], tol: f64, path: &mut BezPath) -> FitReport {
     let mut report = FitReport::default();
     if segs.is_empty() {
         return report;
