@@ -199,12 +199,19 @@ fn eight_sixteen_and_float_canvases_agree_within_one_step() {
 }
 
 #[test]
-fn identical_input_gives_identical_bytes() {
-    let render = || {
-        let (c, _) = red_patch_canvas(0.5);
-        c.encode_png().unwrap()
+fn identical_input_gives_identical_bytes_on_any_number_of_threads() {
+    let render = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+        pool.install(|| {
+            let (c, stats) = red_patch_canvas(0.5);
+            (c.encode_png().unwrap(), stats)
+        })
     };
-    assert_eq!(render(), render());
+    let (one, one_stats) = render(1);
+    let (two, two_stats) = render(2);
+    assert_eq!(one, two);
+    assert_eq!(one_stats, two_stats);
+    assert_eq!(render(3).0, one);
 }
 
 #[test]

@@ -23,6 +23,8 @@
 use super::canvas::{Canvas, Sample, Samples, TILE};
 use super::stamp::{mask_coverage, rasterize_stamp, stamp_bounds, stamps_from_contacts};
 use super::stamp::{Stamp, StampMask};
+use rayon::prelude::*;
+
 use crate::error::{BristleError, Result};
 use crate::stats::Stats;
 use crate::stroke::StrokeContacts;
@@ -103,6 +105,9 @@ pub const PICKUP_RATE_PER_MM: f32 = 2.0;
 pub const SMEAR_RATE_PER_MM: f32 = 1.0;
 /// Most paint one pickup-buffer pixel holds, coats (a full coat of one pixel is 1).
 pub const PICKUP_CAPACITY_COATS: f32 = 16.0;
+/// Stamps rasterized ahead of compositing at a time.
+const PIPELINE_CHUNK: usize = 16;
+
 /// Longest travel between stamps that still counts for pickup and smearing, mm.
 const MAX_STEP_MM: f64 = 0.25;
 
@@ -661,10 +666,41 @@ impl Canvas {
             return StrokeReport::default();
         }
         let mut painter = StrokePainter::new(self, paint, extent);
-        let mut mask = StampMask::default();
-        for (s, (anchor, step)) in stamps.iter().zip(&anchors) {
-            rasterize_stamp(&s.ellipses, clip, &mut mask);
-            painter.composite(self, &mask, round_px(*anchor), *step, stats);
+        // Pipelined: the next chunk of stamps is rasterized (in parallel, each mask a pure
+        // function of its stamp) while the current one is composited in stamp order, so the
+        // result is the same on any number of threads.
+        let rasterize = |chunk: &[Stamp], masks: &mut Vec<StampMask>| {
+            masks.resize_with(chunk.len(), StampMask::default);
+            masks
+                .par_iter_mut()
+                .zip(chunk)
+                .for_each(|(m, s)| rasterize_stamp(&s.ellipses, clip, m));
+        };
+        let chunks: Vec<(&[Stamp], &[([f64; 2], f64)])> =
+            stamps.chunks(PIPELINE_CHUNK).zip(anchors.chunks(PIPELINE_CHUNK)).collect();
+        let (mut current, mut next) = (Vec::new(), Vec::new());
+        if let Some(first) = chunks.first() {
+            rasterize(first.0, &mut current);
+        }
+        for k in 0..chunks.len() {
+            let upcoming = chunks.get(k + 1).map(|c| c.0);
+            let canvas = &mut *self;
+            let painter = &mut painter;
+            let done = &current;
+            let ahead = &mut next;
+            rayon::join(
+                || {
+                    for (mask, (anchor, step)) in done.iter().zip(chunks[k].1) {
+                        painter.composite(canvas, mask, round_px(*anchor), *step, stats);
+                    }
+                },
+                || {
+                    if let Some(chunk) = upcoming {
+                        rasterize(chunk, ahead);
+                    }
+                },
+            );
+            std::mem::swap(&mut current, &mut next);
         }
         painter.finish(self)
     }
