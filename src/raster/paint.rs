@@ -566,14 +566,17 @@ fn flush<S: Sample, const N: usize>(px: &mut [S], t: &mut FlushTarget, layer: &S
     }
 }
 
+/// Brush anchor of a stamp (canvas px) and the travel since the previous stamp (px).
+pub type Anchor = ([f64; 2], f64);
+
 /// Brush anchors per stamp (canvas px) and the travel since the previous stamp (px).
 ///
 /// The brush position is not part of the contact contract, so it is tracked from the poses:
 /// the anchor moves by the mean displacement of the bristles in contact at both stamps
 /// (bristles touching down or lifting off do not jerk it); a stamp sharing no bristle with
 /// the previous one restarts at its area-weighted centroid.
-pub fn brush_anchors(stamps: &[Stamp]) -> Vec<([f64; 2], f64)> {
-    let mut out: Vec<([f64; 2], f64)> = Vec::with_capacity(stamps.len());
+pub fn brush_anchors(stamps: &[Stamp]) -> Vec<Anchor> {
+    let mut out: Vec<Anchor> = Vec::with_capacity(stamps.len());
     let mut prev: Option<&Stamp> = None;
     for s in stamps {
         let centroid = {
@@ -676,7 +679,7 @@ impl Canvas {
                 .zip(chunk)
                 .for_each(|(m, s)| rasterize_stamp(&s.ellipses, clip, m));
         };
-        let chunks: Vec<(&[Stamp], &[([f64; 2], f64)])> =
+        let chunks: Vec<(&[Stamp], &[Anchor])> =
             stamps.chunks(PIPELINE_CHUNK).zip(anchors.chunks(PIPELINE_CHUNK)).collect();
         let (mut current, mut next) = (Vec::new(), Vec::new());
         if let Some(first) = chunks.first() {
