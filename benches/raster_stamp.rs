@@ -99,7 +99,7 @@ fn bench(c: &mut Criterion<ThreadCpuTime>) {
         group.bench_function(BenchmarkId::new("rasterize", &id), |b| {
             let mut k = 0;
             b.iter(|| {
-                rasterize_stamp(black_box(&stamps[k % stamps.len()].ellipses), clip, &mut mask);
+                rasterize_stamp(black_box(&stamps[k % stamps.len()].shapes), clip, &mut mask);
                 k += 1;
             })
         });
@@ -108,7 +108,7 @@ fn bench(c: &mut Criterion<ThreadCpuTime>) {
             .iter()
             .map(|s| {
                 let mut m = StampMask::default();
-                rasterize_stamp(&s.ellipses, clip, &mut m);
+                rasterize_stamp(&s.shapes, clip, &mut m);
                 m
             })
             .collect();

@@ -652,7 +652,7 @@ impl Canvas {
         let anchors = brush_anchors(&stamps);
         let mut extent = [i64::MAX, i64::MAX, i64::MIN, i64::MIN];
         for (s, (anchor, _)) in stamps.iter().zip(&anchors) {
-            let b = stamp_bounds(&s.ellipses, clip);
+            let b = stamp_bounds(&s.shapes, clip);
             if b[0] >= b[2] || b[1] >= b[3] {
                 continue;
             }
@@ -674,10 +674,7 @@ impl Canvas {
         // result is the same on any number of threads.
         let rasterize = |chunk: &[Stamp], masks: &mut Vec<StampMask>| {
             masks.resize_with(chunk.len(), StampMask::default);
-            masks
-                .par_iter_mut()
-                .zip(chunk)
-                .for_each(|(m, s)| rasterize_stamp(&s.ellipses, clip, m));
+            masks.par_iter_mut().zip(chunk).for_each(|(m, s)| rasterize_stamp(&s.shapes, clip, m));
         };
         let chunks: Vec<(&[Stamp], &[Anchor])> =
             stamps.chunks(PIPELINE_CHUNK).zip(anchors.chunks(PIPELINE_CHUNK)).collect();

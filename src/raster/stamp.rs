@@ -281,40 +281,97 @@ fn rasterize_ellipse(e: &EllipsePx, mask: &mut StampMask) {
     }
 }
 
-/// One stamp of a stroke: its index and the contacting bristles' ellipses (with bristle ids),
-/// in bristle order.
+/// One stamp of a stroke: its index, the contacting bristles' pose ellipses (with bristle
+/// ids, in bristle order), and the shapes to rasterize: the poses plus, for each bristle also
+/// in contact at the previous stamp, ellipses interpolated between its two poses.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Stamp {
     pub index: u32,
     pub bristle_ids: Vec<u32>,
     pub ellipses: Vec<EllipsePx>,
+    pub shapes: Vec<EllipsePx>,
+}
+
+/// Most interpolated ellipses between two poses of one bristle.
+const MAX_IN_BETWEEN: usize = 64;
+
+/// Ellipses interpolated between consecutive poses `p` and `q` of one bristle (both
+/// excluded), spaced so that consecutive ones are at most a half axis apart along and
+/// across the axis (and where rotation moves the tips): their union with the poses fills the
+/// area the bristle swept between the two stamps, as the vector sweep's hull does, however
+/// far apart the stamps are (up to [`MAX_IN_BETWEEN`] steps).
+pub fn in_between(p: &EllipsePx, q: &EllipsePx, out: &mut Vec<EllipsePx>) {
+    // Widths below the sample spacing need no finer steps than it.
+    const MIN_HALF: f64 = 1.0 / 16.0;
+    let (dx, dy) = (q.center[0] - p.center[0], q.center[1] - p.center[1]);
+    let half_turn = std::f64::consts::PI;
+    let mut turn = q.angle_rad - p.angle_rad;
+    turn -= half_turn * (turn / half_turn).round();
+    let (sin, cos) = p.angle_rad.sin_cos();
+    let along = (dx * cos + dy * sin).abs();
+    let across = (dy * cos - dx * sin).abs();
+    let a = p.radii[0].min(q.radii[0]).max(MIN_HALF);
+    let b = p.radii[1].min(q.radii[1]).max(MIN_HALF);
+    let tip = p.radii[0].max(q.radii[0]) * turn.abs();
+    let steps = (along / a).max(across / b).max(tip / b).ceil();
+    let n = if steps.is_finite() { (steps as usize).min(MAX_IN_BETWEEN) } else { 0 };
+    for j in 1..n {
+        let t = j as f64 / n as f64;
+        let lerp = |u: f64, v: f64| u + t * (v - u);
+        out.push(EllipsePx {
+            center: [lerp(p.center[0], q.center[0]), lerp(p.center[1], q.center[1])],
+            radii: [lerp(p.radii[0], q.radii[0]), lerp(p.radii[1], q.radii[1])],
+            angle_rad: p.angle_rad + t * turn,
+        });
+    }
 }
 
 /// Regroups a stroke's per-bristle contact runs into stamps, in stamp order, converting to
-/// canvas pixels. Poses that are not finite or have no area are dropped.
+/// canvas pixels, with the in-between shapes of [`in_between`] for consecutive poses of a run
+/// (stamp indices one apart). Poses that are not finite or have no area are dropped.
 pub fn stamps_from_contacts(
     contacts: &StrokeContacts,
     origin_mm: [f64; 2],
     px_per_mm: f64,
 ) -> Vec<Stamp> {
-    let mut all: Vec<(u32, usize, u32, EllipsePx)> = Vec::new();
+    type Entry = (u32, usize, u32, EllipsePx, Vec<EllipsePx>);
+    let mut all: Vec<Entry> = Vec::new();
     for (order, bristle) in contacts.bristles.iter().enumerate() {
-        for pose in bristle.runs.iter().flatten() {
-            if let Some(e) = EllipsePx::from_pose(pose, origin_mm, px_per_mm) {
-                all.push((pose.stamp, order, bristle.id, e));
+        for run in &bristle.runs {
+            let mut prev: Option<(u32, EllipsePx)> = None;
+            for pose in run {
+                let Some(e) = EllipsePx::from_pose(pose, origin_mm, px_per_mm) else {
+                    prev = None;
+                    continue;
+                };
+                let mut extra = Vec::new();
+                if let Some((stamp, p)) = prev {
+                    if stamp.checked_add(1) == Some(pose.stamp) {
+                        in_between(&p, &e, &mut extra);
+                    }
+                }
+                all.push((pose.stamp, order, bristle.id, e, extra));
+                prev = Some((pose.stamp, e));
             }
         }
     }
     // Stable on (stamp, bristle order): deterministic whatever the input order of runs.
-    all.sort_by_key(|&(stamp, order, _, _)| (stamp, order));
+    all.sort_by_key(|&(stamp, order, _, _, _)| (stamp, order));
     let mut stamps: Vec<Stamp> = Vec::new();
-    for (stamp, _, id, e) in all {
-        match stamps.last_mut() {
-            Some(s) if s.index == stamp => {
-                s.bristle_ids.push(id);
-                s.ellipses.push(e);
-            }
-            _ => stamps.push(Stamp { index: stamp, bristle_ids: vec![id], ellipses: vec![e] }),
+    for (stamp, _, id, e, extra) in all {
+        if stamps.last().map(|s| s.index) != Some(stamp) {
+            stamps.push(Stamp {
+                index: stamp,
+                bristle_ids: Vec::new(),
+                ellipses: Vec::new(),
+                shapes: Vec::new(),
+            });
+        }
+        if let Some(s) = stamps.last_mut() {
+            s.bristle_ids.push(id);
+            s.ellipses.push(e);
+            s.shapes.push(e);
+            s.shapes.extend(extra);
         }
     }
     stamps
@@ -407,6 +464,28 @@ mod tests {
         let single = m.area();
         rasterize_stamp(&[e, e], [-100, -100, 100, 100], &mut m);
         assert_eq!(m.area(), single);
+    }
+
+    #[test]
+    fn in_betweens_fill_the_gap_between_far_poses() {
+        let p = EllipsePx { center: [0.0, 0.0], radii: [4.0, 1.0], angle_rad: 0.0 };
+        // Sideways by 10 px: steps of at most 1 px (the minor half axis) across.
+        let q = EllipsePx { center: [0.0, 10.0], ..p };
+        let mut out = Vec::new();
+        in_between(&p, &q, &mut out);
+        assert_eq!(out.len(), 9);
+        let mut m = StampMask::default();
+        let mut all = vec![p, q];
+        all.extend(&out);
+        rasterize_stamp(&all, [-50, -50, 50, 50], &mut m);
+        // The band between the two poses is covered.
+        for y in 0..10 {
+            assert_eq!(m.at(0, y), 1.0, "y {y}");
+        }
+        // Along the axis by 3 px: the ellipses overlap already.
+        out.clear();
+        in_between(&p, &EllipsePx { center: [3.0, 0.0], ..p }, &mut out);
+        assert!(out.is_empty());
     }
 
     #[test]
