@@ -301,8 +301,8 @@ const MAX_IN_BETWEEN: usize = 64;
 /// area the bristle swept between the two stamps, as the vector sweep's hull does, however
 /// far apart the stamps are (up to [`MAX_IN_BETWEEN`] steps).
 pub fn in_between(p: &EllipsePx, q: &EllipsePx, out: &mut Vec<EllipsePx>) {
-    // Widths below the sample spacing need no finer steps than it.
-    const MIN_HALF: f64 = 1.0 / 16.0;
+    // Steps finer than the sample spacing (1/8 px) add nothing the samples can see.
+    const MIN_HALF: f64 = 1.0 / 8.0;
     let (dx, dy) = (q.center[0] - p.center[0], q.center[1] - p.center[1]);
     let half_turn = std::f64::consts::PI;
     let mut turn = q.angle_rad - p.angle_rad;
