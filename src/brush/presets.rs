@@ -36,7 +36,7 @@ pub fn preset(name: &str) -> Option<BrushParams> {
     const NATURAL: f64 = 6.0;
     let (along, points, fan_spread_deg): (ProfileAxis, Vec<[f64; 2]>, f64) = match (round, shape) {
         (true, "point") => {
-            (ProfileAxis::Radius, vec![[0.0, 1.0], [0.35, 0.82], [0.7, 0.6], [1.0, 0.4]], NATURAL)
+            (ProfileAxis::Radius, vec![[0.0, 1.0], [0.4, 0.9], [0.75, 0.78], [1.0, 0.66]], NATURAL)
         }
         (true, "blunt") => {
             (ProfileAxis::Radius, vec![[0.0, 1.0], [0.75, 0.97], [1.0, 0.88]], NATURAL)
