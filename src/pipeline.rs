@@ -6,7 +6,6 @@
 
 use std::time::Instant;
 
-use rayon::prelude::*;
 use serde::Serialize;
 
 use crate::brush::{Brush, BrushParams};
@@ -15,7 +14,7 @@ use crate::path::BrushPath;
 use crate::raster::{Canvas, PaintSettings};
 use crate::stats::Stats;
 use crate::stroke::{simulate_stroke, DriverSettings, StrokeContacts, StrokeSimulation};
-use crate::vector::{sweep_bristle, Drawing, Paint, StrokeSweeps};
+use crate::vector::{record_sweep_stats, sweep_stroke, Drawing, Paint, StrokeSweeps};
 
 /// Default curve-fit tolerance of the vector output, mm.
 pub const DEFAULT_TOLERANCE_MM: f64 = 0.01;
@@ -58,18 +57,8 @@ pub fn sweep_strokes(
     let out = contacts
         .iter()
         .map(|stroke| {
-            let sweeps: Vec<_> = stroke
-                .bristles
-                .par_iter()
-                .filter(|b| !b.runs.is_empty())
-                .filter_map(|b| sweep_bristle(b, tolerance_mm))
-                .collect();
-            stats.swept_bristles += sweeps.len() as u64;
-            stats.unswept_bristles += (stroke.bristles.len() - sweeps.len()) as u64;
-            for s in &sweeps {
-                stats.hull_pieces += s.hull_pieces;
-                stats.curve_segments += s.curve_segments;
-            }
+            let sweeps = sweep_stroke(stroke, tolerance_mm);
+            record_sweep_stats(stats, stroke, &sweeps);
             StrokeSweeps { sweeps, paint }
         })
         .collect();
