@@ -81,6 +81,10 @@ pub struct Rod {
     scratch: Vec<DVec3>,
     accel: Vec<DVec3>,
     accel_scratch: Vec<DVec3>,
+    /// `accel` holds the projected accelerations for the current positions and these loads
+    /// (gravity, tip force); cleared whenever the bending terms are evaluated again.
+    accel_valid: bool,
+    accel_loads: (DVec3, DVec3),
     contact: Vec<bool>,
 }
 
@@ -213,6 +217,8 @@ impl Rod {
             scratch: vec![DVec3::ZERO; n],
             accel: vec![DVec3::ZERO; n],
             accel_scratch: vec![DVec3::ZERO; n],
+            accel_valid: false,
+            accel_loads: (DVec3::ZERO, DVec3::ZERO),
             contact: vec![false; n],
             x,
         })
@@ -323,6 +329,7 @@ impl Rod {
 
     /// Bending Jacobians, residuals and elastic forces at the current positions.
     fn evaluate_bending(&mut self) {
+        self.accel_valid = false;
         for f in &mut self.elastic_force {
             *f = DVec3::ZERO;
         }
@@ -443,19 +450,26 @@ impl Rod {
         // Accelerations the constraints let through (the rest the edges carry as tension):
         // without this the explicit update would be thrown far off the constraints by loads
         // along the rod, and a rod at equilibrium would keep a velocity of order h f / m.
-        self.accel[0] = DVec3::ZERO;
-        self.accel[1] = DVec3::ZERO;
-        for a in 2..n {
-            let mut f = self.elastic_force[a] + env.gravity_m_s2 * self.mass[a];
-            if a == n - 1 {
-                f += env.tip_force_n;
+        // They depend on positions and loads only: the second kick's are reused by the next
+        // step's first kick.
+        let loads = (env.gravity_m_s2, env.tip_force_n);
+        if !(self.accel_valid && self.accel_loads == loads) {
+            self.accel[0] = DVec3::ZERO;
+            self.accel[1] = DVec3::ZERO;
+            for a in 2..n {
+                let mut f = self.elastic_force[a] + env.gravity_m_s2 * self.mass[a];
+                if a == n - 1 {
+                    f += env.tip_force_n;
+                }
+                self.accel[a] = f * self.inv_mass[a];
             }
-            self.accel[a] = f * self.inv_mass[a];
-        }
-        let chain = Chain { rest_len: &self.rest_len, inv_mass: &self.inv_mass };
-        self.accel_scratch.copy_from_slice(&self.accel);
-        if self.projector.project_accelerations(&chain, &self.x, &mut self.accel_scratch) {
-            std::mem::swap(&mut self.accel, &mut self.accel_scratch);
+            let chain = Chain { rest_len: &self.rest_len, inv_mass: &self.inv_mass };
+            self.accel_scratch.copy_from_slice(&self.accel);
+            if self.projector.project_accelerations(&chain, &self.x, &mut self.accel_scratch) {
+                std::mem::swap(&mut self.accel, &mut self.accel_scratch);
+            }
+            self.accel_valid = true;
+            self.accel_loads = loads;
         }
         let v_clamp = self.v[1];
         for a in 2..n {
