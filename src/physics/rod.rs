@@ -84,6 +84,8 @@ pub struct Rod {
     /// `accel` holds the projected accelerations for the current positions and these loads
     /// (gravity, tip force); cleared whenever the bending terms are evaluated again.
     accel_valid: bool,
+    /// Per vertex: time of free flight before touching the canvas in this step, s.
+    free_flight: Vec<f64>,
     accel_loads: (DVec3, DVec3),
     contact: Vec<bool>,
 }
@@ -218,6 +220,7 @@ impl Rod {
             accel: vec![DVec3::ZERO; n],
             accel_scratch: vec![DVec3::ZERO; n],
             accel_valid: false,
+            free_flight: vec![0.0; n],
             accel_loads: (DVec3::ZERO, DVec3::ZERO),
             contact: vec![false; n],
             x,
@@ -587,28 +590,43 @@ impl Rod {
         // a) implicit half step.
         self.implicit_half_step(&env, hh, h);
 
-        // b-e) collision impulses with continuous detection, explicit position update.
+        // b-d) collision impulses with continuous detection.
         let plane = env.canvas.map(|c| Plane { point: c.point_m, normal: c.normal });
-        for flag in &mut self.contact {
-            *flag = false;
-        }
+        let mut any_contact = false;
         for i in 2..n {
             let v = self.v[i];
+            self.contact[i] = false;
+            self.free_flight[i] = 0.0;
             if let (Some(c), Some(p)) = (env.canvas, plane) {
                 let d = p.distance(self.x[i]);
                 let vn = c.normal.dot(v - c.velocity_m_s);
                 if vn < 0.0 && d + h * vn < 0.0 {
                     // In contact from the crossing time on: free flight until then, then the
                     // post-collision velocity.
-                    let t_cross = if d > 0.0 { (d / -vn).min(h) } else { 0.0 };
-                    let after = collide(v, c.velocity_m_s, c.normal, c.friction);
-                    self.x[i] += v * t_cross + after * (h - t_cross);
-                    self.v[i] = after;
+                    self.free_flight[i] = if d > 0.0 { (d / -vn).min(h) } else { 0.0 };
+                    self.scratch[i] = v;
+                    self.v[i] = collide(v, c.velocity_m_s, c.normal, c.friction);
                     self.contact[i] = true;
-                    continue;
+                    any_contact = true;
                 }
             }
-            self.x[i] += v * h;
+        }
+        // The impulses act on the chain, not on single vertices: pass them on through the
+        // edges (velocity projection, contacts sliding in the plane), so that the position
+        // update below barely stretches an edge and the projection has little left to do.
+        if any_contact {
+            let normal = env.canvas.map_or(DVec3::ZERO, |c| c.normal);
+            let chain = Chain { rest_len: &self.rest_len, inv_mass: &self.inv_mass };
+            self.projector.project_velocities(&chain, &self.x, &mut self.v, &self.contact, normal);
+        }
+        // e) explicit position update.
+        for i in 2..n {
+            let t = self.free_flight[i];
+            if t > 0.0 {
+                self.x[i] += self.scratch[i] * t + self.v[i] * (h - t);
+            } else {
+                self.x[i] += self.v[i] * h;
+            }
         }
         self.x[0] = self.root_target[0];
         self.x[1] = self.root_target[1];
