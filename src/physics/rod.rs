@@ -29,6 +29,13 @@ struct BendTerm {
     residual: DVec3,
 }
 
+/// `k a^T b` from column dot products (no transposed copies; symmetric when `a` is `b`).
+#[inline]
+fn gram(a: &DMat3, b: &DMat3, k: f64) -> DMat3 {
+    let col = |c: DVec3| DVec3::new(a.x_axis.dot(c), a.y_axis.dot(c), a.z_axis.dot(c)) * k;
+    DMat3::from_cols(col(b.x_axis), col(b.y_axis), col(b.z_axis))
+}
+
 impl BendTerm {
     /// (A0^T w, A1^T w), without forming transposes.
     #[inline]
@@ -379,9 +386,9 @@ impl Rod {
             let k = self.stiffness[t] * hh * h;
             let a0 = term.d_e0;
             let a1 = term.d_e1;
-            let p = a0.transpose() * a0 * k;
-            let q = a1.transpose() * a0 * k; // A1^T A0
-            let r = a1.transpose() * a1 * k;
+            let p = gram(&a0, &a0, k);
+            let q = gram(&a1, &a0, k); // A1^T A0
+            let r = gram(&a1, &a1, k);
             let blocks = [
                 (0, 0, p),
                 (1, 0, q - p),
