@@ -527,10 +527,13 @@ impl Rod {
         // (a kick overshooting in a strongly nonlinear, badly resolved step) is redone with a
         // shorter kick; kinetic energy is trimmed when that suffices; as a last resort the rod
         // stays where it was, at rest.
+        // The start must satisfy the constraints: lifting a rod out of the canvas or
+        // restoring a stretched edge rightly costs energy.
         let closed = self.v[0] == DVec3::ZERO
             && self.v[1] == DVec3::ZERO
             && env.canvas.is_none_or(|c| c.velocity_m_s == DVec3::ZERO)
-            && env.plasticity.is_none();
+            && env.plasticity.is_none()
+            && self.feasible(&env);
         if !closed {
             self.advance(&env, h);
         } else {
@@ -676,6 +679,14 @@ impl Rod {
         let chain = Chain { rest_len: &self.rest_len, inv_mass: &self.inv_mass };
         // On failure the velocities are left as they are (the guard below catches non-finite).
         self.projector.project_velocities(&chain, &self.x, &mut self.v, &self.contact, normal);
+    }
+
+    /// Whether the current positions satisfy the constraints (edge strain, canvas).
+    fn feasible(&self, env: &Environment) -> bool {
+        if self.max_edge_strain() > 1e-6 {
+            return false;
+        }
+        env.canvas.is_none_or(|c| self.x[2..].iter().all(|x| c.normal.dot(*x - c.point_m) > -1e-9))
     }
 
     /// Potential energy of gravity and the tip force, J (origin of the rod frame as reference).
