@@ -4,6 +4,7 @@
 use bristle::physics::{CanvasPlane, Environment, Material, Rod};
 use criterion::{criterion_group, criterion_main, Criterion};
 use glam::DVec3;
+use std::time::{Duration, Instant};
 
 fn bristle_in_contact() -> (Rod, Environment) {
     let material = Material { youngs_modulus_pa: 3e9, density_kg_m3: 1150.0, radius_m: 1e-4 };
@@ -32,6 +33,22 @@ fn rod_step(c: &mut Criterion) {
     assert!(rod.step(&env, 1e-3).vertices_in_contact > 0, "the benchmark bristle touches");
     c.bench_function("rod_step_6_vertices_contact_friction", |b| {
         b.iter(|| std::hint::black_box(rod.step(std::hint::black_box(&env), 1e-3)))
+    });
+    // The machine is shared: a sample is also reported as the fastest of its short batches of
+    // 64 steps, which other processes are unlikely to have interrupted.
+    c.bench_function("rod_step_6_vertices_contact_friction_fastest_batch", |b| {
+        b.iter_custom(|iters| {
+            let batch = 64;
+            let mut best = Duration::MAX;
+            for _ in 0..iters.div_ceil(batch) {
+                let start = Instant::now();
+                for _ in 0..batch {
+                    std::hint::black_box(rod.step(std::hint::black_box(&env), 1e-3));
+                }
+                best = best.min(start.elapsed());
+            }
+            best.mul_f64(iters as f64 / batch as f64)
+        })
     });
 }
 
