@@ -29,6 +29,13 @@ struct BendTerm {
     residual: DVec3,
 }
 
+/// `k a^T b` from column dot products (no transposed copies; symmetric when `a` is `b`).
+#[inline]
+fn gram(a: &DMat3, b: &DMat3, k: f64) -> DMat3 {
+    let col = |c: DVec3| DVec3::new(a.x_axis.dot(c), a.y_axis.dot(c), a.z_axis.dot(c)) * k;
+    DMat3::from_cols(col(b.x_axis), col(b.y_axis), col(b.z_axis))
+}
+
 impl BendTerm {
     /// (A0^T w, A1^T w), without forming transposes.
     #[inline]
@@ -81,6 +88,12 @@ pub struct Rod {
     scratch: Vec<DVec3>,
     accel: Vec<DVec3>,
     accel_scratch: Vec<DVec3>,
+    /// `accel` holds the projected accelerations for the current positions and these loads
+    /// (gravity, tip force); cleared whenever the bending terms are evaluated again.
+    accel_valid: bool,
+    /// Per vertex: time of free flight before touching the canvas in this step, s.
+    free_flight: Vec<f64>,
+    accel_loads: (DVec3, DVec3),
     contact: Vec<bool>,
 }
 
@@ -213,6 +226,9 @@ impl Rod {
             scratch: vec![DVec3::ZERO; n],
             accel: vec![DVec3::ZERO; n],
             accel_scratch: vec![DVec3::ZERO; n],
+            accel_valid: false,
+            free_flight: vec![0.0; n],
+            accel_loads: (DVec3::ZERO, DVec3::ZERO),
             contact: vec![false; n],
             x,
         })
@@ -323,6 +339,7 @@ impl Rod {
 
     /// Bending Jacobians, residuals and elastic forces at the current positions.
     fn evaluate_bending(&mut self) {
+        self.accel_valid = false;
         for f in &mut self.elastic_force {
             *f = DVec3::ZERO;
         }
@@ -369,9 +386,9 @@ impl Rod {
             let k = self.stiffness[t] * hh * h;
             let a0 = term.d_e0;
             let a1 = term.d_e1;
-            let p = a0.transpose() * a0 * k;
-            let q = a1.transpose() * a0 * k; // A1^T A0
-            let r = a1.transpose() * a1 * k;
+            let p = gram(&a0, &a0, k);
+            let q = gram(&a1, &a0, k); // A1^T A0
+            let r = gram(&a1, &a1, k);
             let blocks = [
                 (0, 0, p),
                 (1, 0, q - p),
@@ -443,19 +460,26 @@ impl Rod {
         // Accelerations the constraints let through (the rest the edges carry as tension):
         // without this the explicit update would be thrown far off the constraints by loads
         // along the rod, and a rod at equilibrium would keep a velocity of order h f / m.
-        self.accel[0] = DVec3::ZERO;
-        self.accel[1] = DVec3::ZERO;
-        for a in 2..n {
-            let mut f = self.elastic_force[a] + env.gravity_m_s2 * self.mass[a];
-            if a == n - 1 {
-                f += env.tip_force_n;
+        // They depend on positions and loads only: the second kick's are reused by the next
+        // step's first kick.
+        let loads = (env.gravity_m_s2, env.tip_force_n);
+        if !(self.accel_valid && self.accel_loads == loads) {
+            self.accel[0] = DVec3::ZERO;
+            self.accel[1] = DVec3::ZERO;
+            for a in 2..n {
+                let mut f = self.elastic_force[a] + env.gravity_m_s2 * self.mass[a];
+                if a == n - 1 {
+                    f += env.tip_force_n;
+                }
+                self.accel[a] = f * self.inv_mass[a];
             }
-            self.accel[a] = f * self.inv_mass[a];
-        }
-        let chain = Chain { rest_len: &self.rest_len, inv_mass: &self.inv_mass };
-        self.accel_scratch.copy_from_slice(&self.accel);
-        if self.projector.project_accelerations(&chain, &self.x, &mut self.accel_scratch) {
-            std::mem::swap(&mut self.accel, &mut self.accel_scratch);
+            let chain = Chain { rest_len: &self.rest_len, inv_mass: &self.inv_mass };
+            self.accel_scratch.copy_from_slice(&self.accel);
+            if self.projector.project_accelerations(&chain, &self.x, &mut self.accel_scratch) {
+                std::mem::swap(&mut self.accel, &mut self.accel_scratch);
+            }
+            self.accel_valid = true;
+            self.accel_loads = loads;
         }
         let v_clamp = self.v[1];
         for a in 2..n {
@@ -503,10 +527,13 @@ impl Rod {
         // (a kick overshooting in a strongly nonlinear, badly resolved step) is redone with a
         // shorter kick; kinetic energy is trimmed when that suffices; as a last resort the rod
         // stays where it was, at rest.
+        // The start must satisfy the constraints: lifting a rod out of the canvas or
+        // restoring a stretched edge rightly costs energy.
         let closed = self.v[0] == DVec3::ZERO
             && self.v[1] == DVec3::ZERO
             && env.canvas.is_none_or(|c| c.velocity_m_s == DVec3::ZERO)
-            && env.plasticity.is_none();
+            && env.plasticity.is_none()
+            && self.feasible(&env);
         if !closed {
             self.advance(&env, h);
         } else {
@@ -573,28 +600,43 @@ impl Rod {
         // a) implicit half step.
         self.implicit_half_step(&env, hh, h);
 
-        // b-e) collision impulses with continuous detection, explicit position update.
+        // b-d) collision impulses with continuous detection.
         let plane = env.canvas.map(|c| Plane { point: c.point_m, normal: c.normal });
-        for flag in &mut self.contact {
-            *flag = false;
-        }
+        let mut any_contact = false;
         for i in 2..n {
             let v = self.v[i];
+            self.contact[i] = false;
+            self.free_flight[i] = 0.0;
             if let (Some(c), Some(p)) = (env.canvas, plane) {
                 let d = p.distance(self.x[i]);
                 let vn = c.normal.dot(v - c.velocity_m_s);
                 if vn < 0.0 && d + h * vn < 0.0 {
                     // In contact from the crossing time on: free flight until then, then the
                     // post-collision velocity.
-                    let t_cross = if d > 0.0 { (d / -vn).min(h) } else { 0.0 };
-                    let after = collide(v, c.velocity_m_s, c.normal, c.friction);
-                    self.x[i] += v * t_cross + after * (h - t_cross);
-                    self.v[i] = after;
+                    self.free_flight[i] = if d > 0.0 { (d / -vn).min(h) } else { 0.0 };
+                    self.scratch[i] = v;
+                    self.v[i] = collide(v, c.velocity_m_s, c.normal, c.friction);
                     self.contact[i] = true;
-                    continue;
+                    any_contact = true;
                 }
             }
-            self.x[i] += v * h;
+        }
+        // The impulses act on the chain, not on single vertices: pass them on through the
+        // edges (velocity projection, contacts sliding in the plane), so that the position
+        // update below barely stretches an edge and the projection has little left to do.
+        if any_contact {
+            let normal = env.canvas.map_or(DVec3::ZERO, |c| c.normal);
+            let chain = Chain { rest_len: &self.rest_len, inv_mass: &self.inv_mass };
+            self.projector.project_velocities(&chain, &self.x, &mut self.v, &self.contact, normal);
+        }
+        // e) explicit position update.
+        for i in 2..n {
+            let t = self.free_flight[i];
+            if t > 0.0 {
+                self.x[i] += self.scratch[i] * t + self.v[i] * (h - t);
+            } else {
+                self.x[i] += self.v[i] * h;
+            }
         }
         self.x[0] = self.root_target[0];
         self.x[1] = self.root_target[1];
@@ -637,6 +679,14 @@ impl Rod {
         let chain = Chain { rest_len: &self.rest_len, inv_mass: &self.inv_mass };
         // On failure the velocities are left as they are (the guard below catches non-finite).
         self.projector.project_velocities(&chain, &self.x, &mut self.v, &self.contact, normal);
+    }
+
+    /// Whether the current positions satisfy the constraints (edge strain, canvas).
+    fn feasible(&self, env: &Environment) -> bool {
+        if self.max_edge_strain() > 1e-6 {
+            return false;
+        }
+        env.canvas.is_none_or(|c| self.x[2..].iter().all(|x| c.normal.dot(*x - c.point_m) > -1e-9))
     }
 
     /// Potential energy of gravity and the tip force, J (origin of the rod frame as reference).
