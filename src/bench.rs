@@ -25,8 +25,7 @@ use crate::vector::{hull_union_path, write_svg, StrokeSweeps};
 /// Arc length between tip probes in every bench run, mm.
 const TIP_PROBE_SPACING_MM: f64 = 0.5;
 /// Scanline and boundary-sample spacing of the error measurement, mm.
-const MEASURE_RESOLUTION: Resolution =
-    Resolution { flatten_mm: 0.0005, row_mm: 0.0025 };
+const MEASURE_RESOLUTION: Resolution = Resolution { flatten_mm: 0.0005, row_mm: 0.0025 };
 
 /// A speed/accuracy knob.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -102,7 +101,12 @@ pub fn knob_sweeps(defaults: &Settings, quick: bool) -> Vec<KnobSweep> {
         ),
         sweep(
             Knob::Bristles,
-            &[(bristles / 8.0).round(), (bristles / 4.0).round(), (bristles / 2.0).round(), bristles],
+            &[
+                (bristles / 8.0).round(),
+                (bristles / 4.0).round(),
+                (bristles / 2.0).round(),
+                bristles,
+            ],
             &[(bristles / 4.0).round(), (bristles / 2.0).round(), bristles],
             bristles,
             bristles * 2.0,
@@ -267,7 +271,11 @@ pub fn process_cpu_s() -> f64 {
 }
 
 /// Runs `settings` `repeats` times; returns the run of median wall time with its CPU time.
-fn timed_run(recording: &Recording, settings: &Settings, repeats: usize) -> Result<(RunOutput, f64, f64)> {
+fn timed_run(
+    recording: &Recording,
+    settings: &Settings,
+    repeats: usize,
+) -> Result<(RunOutput, f64, f64)> {
     let mut runs = Vec::new();
     for _ in 0..repeats.max(1) {
         let cpu0 = process_cpu_s();
@@ -327,7 +335,10 @@ pub fn sweep_knob(
 pub fn pareto_front(rows: &[&Row]) -> Vec<usize> {
     let mut order: Vec<usize> = (0..rows.len()).collect();
     order.sort_by(|&a, &b| {
-        rows[a].wall_s.total_cmp(&rows[b].wall_s).then(rows[a].hausdorff_mm.total_cmp(&rows[b].hausdorff_mm))
+        rows[a]
+            .wall_s
+            .total_cmp(&rows[b].wall_s)
+            .then(rows[a].hausdorff_mm.total_cmp(&rows[b].hausdorff_mm))
     });
     let mut front = Vec::new();
     let mut best = f64::INFINITY;

@@ -96,8 +96,12 @@ pub fn run(args: BenchArgs) -> Result<i32> {
     let dir = std::path::Path::new(&args.out);
     let path = |name: &str| dir.join(name).to_string_lossy().into_owned();
     write_atomic(&path("bench.csv"), csv(&rows).as_bytes())?;
-    let report =
-        BenchReport { quick: args.quick, inputs: &inputs, threads: rayon::current_num_threads(), rows: &rows };
+    let report = BenchReport {
+        quick: args.quick,
+        inputs: &inputs,
+        threads: rayon::current_num_threads(),
+        rows: &rows,
+    };
     write_json(&path("bench.json"), &report)?;
     write_atomic(&path("bench.svg"), plot_svg(&rows).as_bytes())?;
     print!("{}", table(&rows));
@@ -169,7 +173,8 @@ fn csv(rows: &[Row]) -> String {
 /// One panel per knob: wall time (log) against Hausdorff error (log), every recording's
 /// points, the default ringed, the Pareto front as a line.
 fn plot_svg(rows: &[Row]) -> String {
-    let knobs: Vec<Knob> = Knob::ALL.into_iter().filter(|k| rows.iter().any(|r| r.knob == *k)).collect();
+    let knobs: Vec<Knob> =
+        Knob::ALL.into_iter().filter(|k| rows.iter().any(|r| r.knob == *k)).collect();
     let (pw, ph, pad) = (360.0, 260.0, 50.0);
     let width = pw * knobs.len().max(1) as f64;
     let mut s = format!(
@@ -219,10 +224,12 @@ fn plot_svg(rows: &[Row]) -> String {
             ph - 1.6 * pad,
         );
         let front = pareto_front(&panel);
-        let mut front_pts: Vec<(f64, f64)> = front.iter().map(|&j| (px(ex[j]), py(ty[j]))).collect();
+        let mut front_pts: Vec<(f64, f64)> =
+            front.iter().map(|&j| (px(ex[j]), py(ty[j]))).collect();
         front_pts.sort_by(|a, b| a.0.total_cmp(&b.0));
         if front_pts.len() > 1 {
-            let pts: Vec<String> = front_pts.iter().map(|(x, y)| format!("{x:.1},{y:.1}")).collect();
+            let pts: Vec<String> =
+                front_pts.iter().map(|(x, y)| format!("{x:.1},{y:.1}")).collect();
             let _ = writeln!(
                 s,
                 "<polyline points=\"{}\" fill=\"none\" stroke=\"#d62728\" stroke-width=\"1.5\"/>",
@@ -238,7 +245,13 @@ fn plot_svg(rows: &[Row]) -> String {
                     "<circle cx=\"{x:.1}\" cy=\"{y:.1}\" r=\"7\" fill=\"none\" stroke=\"#2ca02c\" stroke-width=\"2\"/>"
                 );
             }
-            let _ = writeln!(s, "<text x=\"{:.1}\" y=\"{:.1}\" fill=\"#555\">{}</text>", x + 5.0, y - 5.0, r.setting);
+            let _ = writeln!(
+                s,
+                "<text x=\"{:.1}\" y=\"{:.1}\" fill=\"#555\">{}</text>",
+                x + 5.0,
+                y - 5.0,
+                r.setting
+            );
         }
     }
     s.push_str("</svg>\n");

@@ -156,6 +156,9 @@ struct Targets {
     poses: Option<String>,
 }
 
+/// One batch input, where it went, how it ended, and its wall time (s).
+type FileResult = (String, Targets, Result<(Stats, usize)>, f64);
+
 #[derive(Serialize)]
 struct FileSummary {
     input: String,
@@ -197,7 +200,7 @@ pub fn run(args: RenderArgs) -> Result<i32> {
     let targets = batch_targets(&inputs, &dir, format)?;
 
     let progress = progress_bar(targets.len());
-    let results: Vec<(String, Targets, Result<(Stats, usize)>, f64)> = targets
+    let results: Vec<FileResult> = targets
         .into_par_iter()
         .map(|(input, targets)| {
             let start = Instant::now();
@@ -390,7 +393,10 @@ fn batch_targets(
                 "{other} and {input} would both be written to {path}"
             )));
         }
-        out.push((input.clone(), Targets { output: Some((path, format)), preview: None, poses: None }));
+        out.push((
+            input.clone(),
+            Targets { output: Some((path, format)), preview: None, poses: None },
+        ));
     }
     Ok(out)
 }

@@ -1,0 +1,365 @@
+//! Issue 5 end to end, on real recordings through the whole pipeline: every bristle's sweep is
+//! exact against the hull union of its poses; the fitted output is small; every SVG opens in
+//! usvg/resvg, every PDF passes qpdf and renders with poppler like its SVG; `bristle render`
+//! succeeds on every fixture and corpus file and is byte-identical across runs and thread
+//! counts.
+
+mod common;
+mod e2e_support;
+mod vector_support;
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use bristle::brush::{preset, Brush};
+use bristle::input::{read_recording, Recording};
+use bristle::pipeline;
+use bristle::stats::Stats;
+use bristle::stroke::{BristleContacts, DriverSettings, StrokeSimulation};
+use common::*;
+use e2e_support::{count, render_stats, resvg_render};
+use resvg::tiny_skia;
+use vector_support::check_exact;
+
+/// Small real fixtures whose every bristle is checked in full.
+const SMALL_FIXTURES: [&str; 6] = [
+    "json/example.json",
+    "json/perfect_freehand_withDuplicates.json",
+    "json/perfect_freehand_onePoint.json",
+    "inkml/synthetic_journal_style.inkml",
+    "inkml/synthetic_onenote_style.inkml",
+    "xopp/synthetic.xopp",
+];
+
+/// Every bundled fixture file.
+fn all_fixtures() -> Vec<PathBuf> {
+    let mut files = Vec::new();
+    for dir in std::fs::read_dir(fixtures_dir()).unwrap().flatten() {
+        if dir.path().is_dir() {
+            files.extend(dir.path().read_dir().unwrap().flatten().map(|e| e.path()));
+        }
+    }
+    files.sort();
+    files
+}
+
+/// Corpus recordings in the formats we read (InkML, MyPaint, Xournal++), or empty when the
+/// corpus is absent. The corpus also holds formats we do not read (rnote, Wacom UIM,
+/// perfect-freehand's own JSON): those must fail cleanly instead.
+fn corpus_files(readable: bool) -> Vec<PathBuf> {
+    let Some(dir) = corpus_dir() else { return Vec::new() };
+    let mut files = Vec::new();
+    let mut stack = vec![dir];
+    while let Some(d) = stack.pop() {
+        for e in std::fs::read_dir(&d).unwrap().flatten() {
+            let p = e.path();
+            if p.is_dir() {
+                stack.push(p);
+                continue;
+            }
+            let ext = p.extension().map(|x| x.to_string_lossy().into_owned()).unwrap_or_default();
+            if ext == "md" {
+                continue;
+            }
+            if ["inkml", "dat", "xopp"].contains(&ext.as_str()) == readable {
+                files.push(p);
+            }
+        }
+    }
+    files.sort();
+    files
+}
+
+fn recording(path: &Path) -> Recording {
+    let bytes = std::fs::read(path).unwrap();
+    read_recording(&bytes, &path.to_string_lossy(), None).unwrap()
+}
+
+/// The default brush with 16 bristles: what `--bristles 16` renders.
+fn brush16() -> Brush {
+    let mut params = preset("round-point").unwrap();
+    params.bristles = 16;
+    Brush::build(&params).unwrap()
+}
+
+fn simulate(rec: &Recording) -> Vec<StrokeSimulation> {
+    pipeline::simulate_recording(rec, &brush16(), &DriverSettings::default(), &mut Stats::default())
+}
+
+/// The first `max_poses` poses of a bristle (its first runs), as a cropped part of a long
+/// stroke: the exactness check costs time in proportion to the stroke's length.
+fn cropped(b: &BristleContacts, max_poses: usize) -> BristleContacts {
+    let mut out = b.clone();
+    let mut left = max_poses;
+    out.runs.clear();
+    for run in &b.runs {
+        if left == 0 {
+            break;
+        }
+        let take = run.len().min(left);
+        out.runs.push(run[..take].to_vec());
+        left -= take;
+    }
+    out
+}
+
+#[test]
+fn every_bristle_of_the_small_fixtures_is_exact() {
+    let tol = bristle::pipeline::DEFAULT_TOLERANCE_MM;
+    let mut checked = 0;
+    for name in SMALL_FIXTURES {
+        let sims = simulate(&recording(&fixture(name)));
+        for (s, sim) in sims.iter().enumerate() {
+            for b in sim.contacts.bristles.iter().filter(|b| !b.runs.is_empty()) {
+                check_exact(&format!("{name} s{s}-b{}", b.id), &cropped(b, 400), tol);
+                checked += 1;
+            }
+        }
+    }
+    println!("{checked} bristles checked");
+    assert!(checked >= 20, "only {checked} bristles touched the canvas");
+}
+
+#[test]
+fn cropped_parts_of_long_recordings_are_exact() {
+    let tol = bristle::pipeline::DEFAULT_TOLERANCE_MM;
+    let mut checked = 0;
+    for name in ["json/perfect_freehand_hey.json", "json/perfect_freehand_corners.json"] {
+        let sims = simulate(&recording(&fixture(name)));
+        for sim in sims.iter().take(2) {
+            for b in sim.contacts.bristles.iter().filter(|b| !b.runs.is_empty()) {
+                check_exact(&format!("{name} b{}", b.id), &cropped(b, 300), tol);
+                checked += 1;
+            }
+        }
+    }
+    assert!(checked >= 2, "{checked}");
+}
+
+/// Hull pieces, curve segments and bytes per swept bristle of the bundled strokes.
+fn size_counters() -> Vec<(String, u64, u64, f64)> {
+    let dir = scratch_dir("e2e_size");
+    let mut rows = Vec::new();
+    for name in SMALL_FIXTURES.iter().chain(&["json/perfect_freehand_waves.json"]) {
+        let svg = dir.join("out.svg");
+        let f = fixture(name);
+        let st = render_stats(
+            &[f.to_str().unwrap(), "--bristles", "16", "-o", svg.to_str().unwrap()],
+            &dir,
+        );
+        let bytes = std::fs::metadata(&svg).unwrap().len();
+        assert_eq!(count(&st, "output_bytes"), bytes, "{name}");
+        let per_bristle = bytes as f64 / count(&st, "swept_bristles").max(1) as f64;
+        rows.push((
+            name.to_string(),
+            count(&st, "hull_pieces"),
+            count(&st, "curve_segments"),
+            per_bristle,
+        ));
+    }
+    for (name, hulls, segs, per) in &rows {
+        println!(
+            "{name}: hull_pieces {hulls}, curve_segments {segs} (ratio {:.3}), {per:.0} bytes per \
+             bristle",
+            *segs as f64 / *hulls as f64
+        );
+    }
+    rows
+}
+
+#[test]
+fn stats_report_size_counters() {
+    for (name, hulls, segs, per_bristle) in size_counters() {
+        assert!(hulls > 0 && segs > 0, "{name}");
+        assert!(per_bristle > 50.0, "{name}: {per_bristle} bytes per bristle");
+    }
+}
+
+/// Issue 5 "Size": at most 1/5 the segments of the hull representation, summed over the bundled
+/// strokes (the single-sample stroke needs 4 segments for 1 hull piece and is excluded). Measured
+/// on main at 19:30: 0.42 over the bundled strokes (example 0.23, withDuplicates 0.33,
+/// waves 0.43, journal 2.85, xopp 0.69): the vector engineer's fitting is not there yet.
+#[test]
+#[ignore = "fails on main (segments/hull pieces ~0.4, not <= 0.2): waiting for branch vector"]
+fn fitted_output_has_a_fifth_of_the_hull_segments() {
+    let rows: Vec<_> = size_counters().into_iter().filter(|r| !r.0.contains("onePoint")).collect();
+    let hulls: u64 = rows.iter().map(|r| r.1).sum();
+    let segs: u64 = rows.iter().map(|r| r.2).sum();
+    let ratio = segs as f64 / hulls as f64;
+    println!("total: {segs} segments / {hulls} hull pieces = {ratio:.3}");
+    assert!(ratio <= 0.2, "curve_segments / hull_pieces = {ratio:.3}");
+}
+
+/// Are the PDF tools there? Missing tools skip, unless `BRISTLE_REQUIRE_PDF_TOOLS=1`.
+fn pdf_tools_present() -> bool {
+    let ok = |tool: &str| Command::new(tool).arg("-v").output().is_ok();
+    let present = ok("qpdf") && ok("pdftoppm");
+    if !present {
+        assert!(
+            std::env::var("BRISTLE_REQUIRE_PDF_TOOLS").as_deref() != Ok("1"),
+            "qpdf / pdftoppm missing and BRISTLE_REQUIRE_PDF_TOOLS=1"
+        );
+        eprintln!("skipping PDF checks: qpdf or pdftoppm not on PATH (apt-get install qpdf poppler-utils)");
+    }
+    present
+}
+
+/// Reads a binary PPM (P6) as RGB bytes.
+fn read_ppm(path: &Path) -> (u32, u32, Vec<u8>) {
+    let data = std::fs::read(path).unwrap();
+    let mut fields = Vec::new();
+    let mut i = 0;
+    while fields.len() < 4 {
+        while data[i].is_ascii_whitespace() {
+            i += 1;
+        }
+        let start = i;
+        while !data[i].is_ascii_whitespace() {
+            i += 1;
+        }
+        fields.push(String::from_utf8_lossy(&data[start..i]).into_owned());
+    }
+    assert_eq!(fields[0], "P6");
+    let (w, h) = (fields[1].parse().unwrap(), fields[2].parse().unwrap());
+    (w, h, data[i + 1..].to_vec())
+}
+
+/// The resvg render composited on white, RGB.
+fn on_white(pixmap: &tiny_skia::Pixmap) -> Vec<u8> {
+    let mut rgb = Vec::with_capacity(pixmap.data().len() / 4 * 3);
+    for p in pixmap.data().chunks_exact(4) {
+        let a = p[3] as f64 / 255.0;
+        for &c in &p[..3] {
+            // Premultiplied: c + (1 - a) * 255.
+            rgb.push((c as f64 + (1.0 - a) * 255.0).round().clamp(0.0, 255.0) as u8);
+        }
+    }
+    rgb
+}
+
+#[test]
+fn every_svg_opens_and_every_pdf_matches_it() {
+    let dir = scratch_dir("e2e_consumers");
+    let tools = pdf_tools_present();
+    for name in SMALL_FIXTURES.iter().chain(&["json/perfect_freehand_waves.json"]) {
+        let f = fixture(name);
+        let (svg, pdf) = (dir.join("d.svg"), dir.join("d.pdf"));
+        for out in [&svg, &pdf] {
+            render_stats(
+                &[f.to_str().unwrap(), "--bristles", "16", "-o", out.to_str().unwrap()],
+                &dir,
+            );
+        }
+        let svg_bytes = std::fs::read(&svg).unwrap();
+        let pixmap = resvg_render(&svg_bytes, 150.0);
+        let painted = pixmap.data().chunks_exact(4).filter(|p| p[3] > 0).count();
+        assert!(painted > 10, "{name}: resvg painted {painted} pixels");
+        if !tools {
+            continue;
+        }
+        let check = Command::new("qpdf").arg("--check").arg(&pdf).output().unwrap();
+        assert!(
+            check.status.success(),
+            "{name}: qpdf --check: {}",
+            String::from_utf8_lossy(&check.stdout)
+        );
+        let prefix = dir.join("page");
+        let ppm = Command::new("pdftoppm")
+            .args(["-r", "150", "-singlefile"])
+            .arg(&pdf)
+            .arg(&prefix)
+            .output()
+            .unwrap();
+        assert!(ppm.status.success(), "{name}: pdftoppm failed");
+        let (w, h, poppler) = read_ppm(&dir.join("page.ppm"));
+        let ours = on_white(&pixmap);
+        // Page sizes round to whole pixels differently; compare the common area.
+        let (cw, ch) = (w.min(pixmap.width()), h.min(pixmap.height()));
+        assert!(w.abs_diff(pixmap.width()) <= 1 && h.abs_diff(pixmap.height()) <= 1, "{name}");
+        let mut diff = 0u64;
+        for y in 0..ch {
+            for x in 0..cw {
+                for c in 0..3 {
+                    let a = poppler[((y * w + x) * 3 + c) as usize] as i64;
+                    let b = ours[((y * pixmap.width() + x) * 3 + c) as usize] as i64;
+                    diff += a.abs_diff(b);
+                }
+            }
+        }
+        let mean = diff as f64 / (cw as f64 * ch as f64 * 3.0) / 255.0;
+        println!("{name}: poppler vs resvg mean absolute difference {:.4}%", mean * 100.0);
+        assert!(mean < 0.01, "{name}: mean pixel difference {mean}");
+    }
+}
+
+/// Renders `input` to `out` with `bristles` bristles and `RAYON_NUM_THREADS` set or not; returns the bytes.
+fn render_bytes(input: &Path, out: &Path, bristles: &str, threads: Option<&str>) -> Vec<u8> {
+    let mut cmd = Command::new(env!("CARGO_BIN_EXE_bristle"));
+    cmd.args(["render", input.to_str().unwrap(), "--bristles", bristles]);
+    cmd.args(["-o", out.to_str().unwrap()]);
+    match threads {
+        Some(n) => cmd.env("RAYON_NUM_THREADS", n),
+        None => cmd.env_remove("RAYON_NUM_THREADS"),
+    };
+    let result = cmd.output().unwrap();
+    assert!(
+        result.status.success(),
+        "render {} failed: {}",
+        input.display(),
+        String::from_utf8_lossy(&result.stderr)
+    );
+    std::fs::read(out).unwrap()
+}
+
+#[test]
+fn every_fixture_renders_deterministically() {
+    let dir = scratch_dir("e2e_determinism");
+    let files = all_fixtures();
+    assert_eq!(files.len(), 11, "{files:?}");
+    for (i, f) in files.iter().enumerate() {
+        let out = dir.join(format!("{i}.svg"));
+        let first = render_bytes(f, &out, "16", None);
+        let second = render_bytes(f, &out, "16", None);
+        let single = render_bytes(f, &out, "16", Some("1"));
+        assert!(first.starts_with(b"<?xml") || first.starts_with(b"<svg"), "{}", f.display());
+        assert!(first == second, "{}: two runs differ", f.display());
+        assert!(first == single, "{}: 1 thread differs from the default", f.display());
+    }
+}
+
+/// Every readable corpus file renders; the small ones byte-identically across runs and thread
+/// counts. The two 100+ KB InkML files take ~25 and ~50 s each in the dev profile with 16
+/// bristles, so they render once with 4 bristles.
+#[test]
+fn every_corpus_file_renders_deterministically() {
+    let dir = scratch_dir("e2e_corpus");
+    let files = corpus_files(true);
+    for (i, f) in files.iter().enumerate() {
+        let out = dir.join(format!("{i}.svg"));
+        if std::fs::metadata(f).unwrap().len() > 50_000 && !f.to_string_lossy().ends_with(".dat") {
+            let bytes = render_bytes(f, &out, "4", None);
+            assert!(bytes.len() > 1000, "{}", f.display());
+            continue;
+        }
+        let first = render_bytes(f, &out, "16", None);
+        let single = render_bytes(f, &out, "16", Some("1"));
+        assert!(first.len() > 500, "{}", f.display());
+        assert!(first == single, "{}: 1 thread differs from the default", f.display());
+    }
+    println!("{} corpus files rendered", files.len());
+}
+
+/// Corpus files in formats we do not read fail alone with a one-line message and exit code 2.
+#[test]
+fn unreadable_corpus_formats_fail_cleanly() {
+    let dir = scratch_dir("e2e_corpus_bad");
+    for f in corpus_files(false) {
+        let out = dir.join("x.svg");
+        let result = bristle(&["render", f.to_str().unwrap(), "-o", out.to_str().unwrap()]);
+        let err = String::from_utf8_lossy(&result.stderr);
+        assert_eq!(result.status.code(), Some(2), "{}: {err}", f.display());
+        assert_eq!(err.trim().lines().count(), 1, "{err}");
+        assert!(err.contains(f.to_str().unwrap()), "{err}");
+        assert!(!out.exists(), "half-written output for {}", f.display());
+    }
+}
