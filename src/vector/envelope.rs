@@ -222,6 +222,9 @@ fn outline(e: &[Ellipse], steps: &[(f64, f64)], chains: &mut Vec<Chain>) {
             segs.push(arc);
             id = next;
         }
+        // End on the first line, so that the arc closing the loop sits between two lines
+        // where the fishtail trimming sees it.
+        segs.rotate_left(1);
         trim_fishtails(&mut segs);
         chains.push(Chain { segs, hull_fallback: false });
     }
@@ -241,6 +244,10 @@ fn crossing(p0: kurbo::Point, p1: kurbo::Point, q0: kurbo::Point, q1: kurbo::Poi
     ((0.0..=1.0).contains(&s) && (0.0..=1.0).contains(&t)).then_some(s)
 }
 
+/// Backward arcs with ends closer than this are replaced by a corner, mm (far below any
+/// tolerance offered; the exact reference draws arcs within 1e-5 mm).
+const NEGLIGIBLE_MM: f64 = 1e-4;
+
 /// Removes the small backward loops of the inner envelope (see the module notes).
 fn trim_fishtails(segs: &mut Vec<Seg>) {
     let mut out: Vec<Seg> = Vec::with_capacity(segs.len());
@@ -252,6 +259,18 @@ fn trim_fishtails(segs: &mut Vec<Seg>) {
         {
             // Normal sweep and parameter sweep share sign and are within pi/2 of each other.
             if dphi < 0.0 && dphi > -FRAC_PI_2 {
+                if (q0 - p1).hypot() <= NEGLIGIBLE_MM {
+                    // A backward arc too short to matter (nearly parallel tangents of a
+                    // near-round contact, which need not cross): meeting halfway moves the
+                    // boundary by less than NEGLIGIBLE_MM / 2 and spares the fit a false cusp.
+                    let m = p1.midpoint(q0);
+                    if let Some(last) = out.last_mut() {
+                        *last = Seg::Line(p0, m);
+                    }
+                    segs[i + 1] = Seg::Line(m, q1);
+                    i += 1;
+                    continue;
+                }
                 if let Some(s) = crossing(p0, p1, q0, q1) {
                     let x = p0.lerp(p1, s);
                     // Only a positively oriented loop X, P, Q carries the extra winding.

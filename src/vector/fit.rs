@@ -24,15 +24,25 @@ const SMALL_CHAIN_SEGMENTS: u64 = 8;
 const MAX_CUBIC_TURN_RAD: f64 = 3.3;
 /// Halvings before a range is written exactly.
 const MAX_DEPTH: u32 = 12;
-/// Samples per cubic in the verification, each way.
-const CHECK_SAMPLES: usize = 16;
 
 /// What fitting one chain produced.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub struct FitReport {
     /// Ranges written as exact pieces because no verified cubic was found.
     pub exact_ranges: u64,
+    /// Segments written as exact pieces (near cusps, where the boundary meets itself head-on).
+    pub exact_segments: u64,
 }
+
+/// Sagitta allowed when flattening arcs for the verification, as a fraction of the fit
+/// accuracy (the cubic-to-source check is made that much tighter).
+const FLAT_SAGITTA_FRACTION: f64 = 0.05;
+/// Spacing of verification samples along lines, in fit accuracies.
+const LINE_SAMPLE_SPACING: f64 = 16.0;
+/// Probing for the longest cubic stops once the bracket is within this fraction of it.
+const SEARCH_SLACK: f64 = 0.125;
+/// Pieces of the first probe from each knot, at least.
+const MIN_FIRST_PROBE: usize = 8;
 
 /// A smooth run of chain pieces, parametrized over [0, 1] by approximate arc length.
 struct SmoothRun<'a> {
@@ -41,30 +51,66 @@ struct SmoothRun<'a> {
     knots: Vec<f64>,
     /// Tangent turning from the start to each knot, rad (absolute, summed).
     turning: Vec<f64>,
+    /// kurbo's moment integrals (y dx, x y dx, y^2 dx) from the start to each knot, so that
+    /// the integrals over any range are exact and O(1) however many pieces it spans.
+    moments: Vec<[f64; 3]>,
+    /// Points on the run for the verification: each piece's start and interior samples (arcs
+    /// flattened to a small sagitta, lines sampled every few tolerances), then the end.
+    flat: Vec<Point>,
+    /// Index in `flat` of each piece's start, plus the index of the end point.
+    flat_at: Vec<usize>,
+    /// Largest distance between the polyline `flat` and the pieces, mm.
+    flat_sagitta: f64,
 }
 
 impl<'a> SmoothRun<'a> {
-    fn new(segs: &'a [Seg]) -> SmoothRun<'a> {
-        let lengths: Vec<f64> = segs.iter().map(|s| s.length().max(1e-300)).collect();
+    fn new(segs: &'a [Seg], lengths: &[f64], accuracy: f64) -> SmoothRun<'a> {
         let total: f64 = lengths.iter().sum();
         let mut knots = Vec::with_capacity(segs.len() + 1);
         let mut acc = 0.0;
-        for l in &lengths {
+        for l in lengths {
             knots.push(acc / total);
             acc += l;
         }
         knots.push(1.0);
         let mut turning = Vec::with_capacity(segs.len() + 1);
+        let mut moments = Vec::with_capacity(segs.len() + 1);
         let mut acc = 0.0;
+        let mut moment = [0.0; 3];
+        let flat_sagitta = FLAT_SAGITTA_FRACTION * accuracy;
+        let mut flat = Vec::with_capacity(2 * segs.len() + 1);
+        let mut flat_at = Vec::with_capacity(segs.len() + 1);
         for (i, seg) in segs.iter().enumerate() {
             if i > 0 {
                 acc += joint_turn(&segs[i - 1], seg);
             }
             turning.push(acc);
-            acc += seg.turning();
+            moments.push(moment);
+            let seg_turning = seg.turning();
+            acc += seg_turning;
+            let m = piece_moments(seg, 0.0, 1.0);
+            for k in 0..3 {
+                moment[k] += m[k];
+            }
+            flat_at.push(flat.len());
+            let samples = match *seg {
+                Seg::Line(..) => (lengths[i] / (LINE_SAMPLE_SPACING * accuracy)).ceil(),
+                Seg::Arc { e, .. } => {
+                    // A chord over a turn `beta` of curvature radius rho has sagitta rho beta^2 / 8.
+                    let rho = e.a * e.a / e.b;
+                    (seg_turning / (8.0 * flat_sagitta / rho).sqrt()).ceil()
+                }
+            };
+            let samples = samples.clamp(1.0, 4096.0) as usize;
+            flat.extend((0..samples).map(|k| seg.eval(k as f64 / samples as f64)));
         }
         turning.push(acc);
-        SmoothRun { segs, knots, turning }
+        moments.push(moment);
+        flat_at.push(flat.len());
+        if let Some(last) = segs.last() {
+            flat.push(last.end());
+        }
+        SmoothRun { segs, knots, turning, moments, flat, flat_at, flat_sagitta }
     }
 
     /// Tangent turning between parameters t0 < t1, interpolated within pieces, rad.
@@ -109,42 +155,129 @@ impl<'a> SmoothRun<'a> {
         }
     }
 
-    /// Distance from `q` to the run between parameters t0 and t1. A fitted cubic follows its
-    /// source in step, so the nearest source point is sought around `guess`: coarse samples
-    /// over a window, then Gauss-Newton. A local minimum can only overstate the distance,
-    /// which makes the check stricter, never looser.
-    fn distance_to(&self, q: Point, guess: f64, t0: f64, t1: f64) -> f64 {
-        let half = WINDOW * (t1 - t0);
-        let (lo, hi) = ((guess - half).max(t0), (guess + half).min(t1));
-        let dist2 = |t: f64| (self.point(t) - q).hypot2();
-        let (mut best_t, mut best) = (lo, dist2(lo));
-        for k in 1..=COARSE {
-            let t = lo + (hi - lo) * k as f64 / COARSE as f64;
-            let d = dist2(t);
-            if d < best {
-                (best_t, best) = (t, d);
-            }
+    /// Verification points of the run between parameters t0 < t1: the exact points at both
+    /// ends and the `flat` points strictly inside.
+    fn check_points(&self, t0: f64, t1: f64) -> Vec<Point> {
+        let (i0, u0) = self.locate(t0, 1.0);
+        let (i1, u1) = self.locate(t1, -1.0);
+        let first = self.flat_at[i0] + self.flat_offset(i0, u0, true);
+        let last = self.flat_at[i1] + self.flat_offset(i1, u1, false);
+        let mut pts = Vec::with_capacity(last.saturating_sub(first) + 3);
+        pts.push(self.segs[i0].eval(u0));
+        if first <= last {
+            pts.extend_from_slice(&self.flat[first..=last]);
         }
-        let mut t = best_t;
-        for _ in 0..4 {
-            let (p, d) = self.sample_pt_deriv(t);
-            let dd = d.hypot2();
-            if dd == 0.0 {
-                break;
-            }
-            t = (t - (p - q).dot(d) / dd).clamp(lo, hi);
-            best = best.min(dist2(t));
-        }
-        best.sqrt()
+        pts.push(self.segs[i1].eval(u1));
+        pts
     }
 
+    /// Index offset within piece i's flat samples of the first sample after local parameter u
+    /// (`after`), or of the last one before it.
+    fn flat_offset(&self, i: usize, u: f64, after: bool) -> usize {
+        let k = (self.flat_at[i + 1] - self.flat_at[i]) as f64;
+        if after {
+            (u * k).floor() as usize + 1
+        } else {
+            ((u * k).ceil() as usize).max(1) - 1
+        }
+    }
+
+    /// Whether the cubic `c` stands for the run between t0 and t1 within `tol`, both ways:
+    /// every verification point of the run lies within `tol` of the cubic, and every point of
+    /// a dense sampling of the cubic lies within `tol` of the run. Nearest points are followed
+    /// along both curves as they advance (linear time), with a full search before rejecting;
+    /// a local minimum can only overstate a distance, which makes the check stricter.
     fn cubic_within(&self, c: &CubicBez, t0: f64, t1: f64, tol: f64) -> bool {
-        (1..CHECK_SAMPLES).all(|k| {
-            let f = k as f64 / CHECK_SAMPLES as f64;
-            let p = self.point(t0 + (t1 - t0) * f);
-            cubic_distance(c, p) <= tol
-                && self.distance_to(c.eval(f), t0 + (t1 - t0) * f, t0, t1) <= tol
-        })
+        let pts = self.check_points(t0, t1);
+        let d1 = c.deriv();
+        let d2 = d1.deriv();
+        // Source to cubic.
+        let mut tc = 0.0;
+        for q in &pts {
+            let mut t = tc;
+            for _ in 0..4 {
+                let r = c.eval(t) - *q;
+                let v = d1.eval(t).to_vec2();
+                let denom = v.hypot2() + r.dot(d2.eval(t).to_vec2());
+                let step = if denom > 0.0 { r.dot(v) / denom } else { 0.0 };
+                t = (t - step).clamp(0.0, 1.0);
+            }
+            if (c.eval(t) - *q).hypot() <= tol {
+                tc = t;
+            } else if cubic_distance(c, *q) > tol {
+                return false;
+            }
+        }
+        // Cubic to the polyline through the points (within `flat_sagitta` of the run).
+        let limit = tol - self.flat_sagitta;
+        let segs = pts.len() - 1;
+        let samples = (2 * segs).clamp(16, 2048);
+        let mut cur = 0;
+        for k in 1..samples {
+            let p = c.eval(k as f64 / samples as f64);
+            let dist = |j: usize| point_segment_distance(p, pts[j], pts[j + 1]);
+            let mut best = dist(cur);
+            if cur > 0 && dist(cur - 1) < best {
+                cur -= 1;
+                best = dist(cur);
+            }
+            let (mut j, mut misses) = (cur + 1, 0);
+            while j < segs && misses < 4 {
+                let d = dist(j);
+                if d < best {
+                    (best, cur, misses) = (d, j, 0);
+                } else {
+                    misses += 1;
+                }
+                j += 1;
+            }
+            if best > limit && (0..segs).all(|j| dist(j) > limit) {
+                return false;
+            }
+        }
+        true
+    }
+}
+
+/// Distance from `p` to the segment a-b.
+fn point_segment_distance(p: Point, a: Point, b: Point) -> f64 {
+    let d = b - a;
+    let len2 = d.hypot2();
+    let t = if len2 > 0.0 { ((p - a).dot(d) / len2).clamp(0.0, 1.0) } else { 0.0 };
+    (p - (a + d * t)).hypot()
+}
+
+/// kurbo's moment integrals (y dx, x y dx, y^2 dx) over local parameters u0..u1 of `seg`:
+/// exact for lines, Gauss-Legendre over short stretches of arcs.
+fn piece_moments(seg: &Seg, u0: f64, u1: f64) -> [f64; 3] {
+    match *seg {
+        Seg::Line(..) => {
+            let (p0, p1) = (seg.eval(u0), seg.eval(u1));
+            let dx = p1.x - p0.x;
+            [
+                dx * (p0.y + p1.y) / 2.0,
+                dx * (2.0 * p0.x * p0.y + p0.x * p1.y + p1.x * p0.y + 2.0 * p1.x * p1.y) / 6.0,
+                dx * (p0.y * p0.y + p0.y * p1.y + p1.y * p1.y) / 3.0,
+            ]
+        }
+        Seg::Arc { dphi, .. } => {
+            let parts = ((dphi * (u1 - u0)).abs() / 0.5).ceil().max(1.0) as usize;
+            let mut m = [0.0; 3];
+            for k in 0..parts {
+                let a = u0 + (u1 - u0) * k as f64 / parts as f64;
+                let b = u0 + (u1 - u0) * (k + 1) as f64 / parts as f64;
+                let (mid, half) = (0.5 * (a + b), 0.5 * (b - a));
+                for &(w, x) in kurbo::common::GAUSS_LEGENDRE_COEFFS_8 {
+                    let u = mid + x * half;
+                    let (p, d) = (seg.eval(u), seg.deriv(u));
+                    let ydx = w * half * d.x * p.y;
+                    m[0] += ydx;
+                    m[1] += p.x * ydx;
+                    m[2] += p.y * ydx;
+                }
+            }
+            m
+        }
     }
 }
 
@@ -176,16 +309,22 @@ fn cubic_distance(c: &CubicBez, q: Point) -> f64 {
     best.sqrt()
 }
 
-/// Half-width of the search window for the nearest source point, as a fraction of the range.
-const WINDOW: f64 = 0.25;
-/// Coarse samples in that window.
-const COARSE: usize = 8;
-
 impl ParamCurveFit for SmoothRun<'_> {
+    /// At a knot inside the run the tangent is the bisector of the two pieces' tangents: the
+    /// inner envelope is a polyline of tangents with small corners, and a cubic held to one
+    /// side's direction would fail where the smooth curve it stands for does not.
     fn sample_pt_tangent(&self, t: f64, sign: f64) -> CurveFitSample {
         let (i, u) = self.locate(t, sign);
         let seg = &self.segs[i];
-        CurveFitSample { p: seg.eval(u), tangent: seg.deriv(u) }
+        let unit = |v: Vec2| v / v.hypot().max(1e-300);
+        let tangent = if u == 0.0 && i > 0 {
+            unit(self.segs[i - 1].deriv(1.0)) + unit(seg.deriv(0.0))
+        } else if u == 1.0 && i + 1 < self.segs.len() {
+            unit(seg.deriv(1.0)) + unit(self.segs[i + 1].deriv(0.0))
+        } else {
+            seg.deriv(u)
+        };
+        CurveFitSample { p: seg.eval(u), tangent }
     }
 
     fn sample_pt_deriv(&self, t: f64) -> (Point, Vec2) {
@@ -195,12 +334,140 @@ impl ParamCurveFit for SmoothRun<'_> {
         (seg.eval(u), seg.deriv(u) * scale)
     }
 
+    /// Exact per piece (kurbo's default quadrature over a range of many pieces with small
+    /// corners is off by more than the tolerance, and its fits then fail).
+    fn moment_integrals(&self, range: std::ops::Range<f64>) -> (f64, f64, f64) {
+        let (i0, u0) = self.locate(range.start, 1.0);
+        let (i1, u1) = self.locate(range.end, -1.0);
+        let m = if i0 == i1 {
+            piece_moments(&self.segs[i0], u0, u1)
+        } else {
+            let a = piece_moments(&self.segs[i0], u0, 1.0);
+            let b = piece_moments(&self.segs[i1], 0.0, u1);
+            let (lo, hi) = (self.moments[i0 + 1], self.moments[i1]);
+            std::array::from_fn(|k| a[k] + (hi[k] - lo[k]) + b[k])
+        };
+        (m[0], m[1], m[2])
+    }
+
     fn break_cusp(&self, _range: std::ops::Range<f64>) -> Option<f64> {
         // Runs are cut at corners and cusps before fitting.
         None
     }
 }
 
+/// Tangent turning a cubic may have beyond its source range's, rad. A cubic with a small loop
+/// (long crossed control arms) can stay within the tolerance of its source both ways, yet the
+/// loop winds the other way: such a cubic turns a full extra half turn at least.
+const EXTRA_TURN_RAD: f64 = 0.5;
+
+/// Absolute tangent turning of a cubic, rad, summed over 32 steps (a cusp shows as a half
+/// turn).
+fn cubic_turning(c: &CubicBez) -> f64 {
+    const N: usize = 32;
+    let d = c.deriv();
+    let mut prev = d.eval(0.0).to_vec2();
+    let mut total = 0.0;
+    for k in 1..=N {
+        let v = d.eval(k as f64 / N as f64).to_vec2();
+        if v.hypot2() > 0.0 {
+            if prev.hypot2() > 0.0 {
+                total += prev.cross(v).atan2(prev.dot(v)).abs();
+            }
+            prev = v;
+        }
+    }
+    total
+}
+
+/// A verified piece of output standing for a range of the run.
+enum Fitted {
+    Line(Point),
+    Cubic(CubicBez),
+}
+
+impl Fitted {
+    fn append_to(&self, path: &mut BezPath) {
+        match self {
+            Fitted::Line(p) => path.line_to(*p),
+            Fitted::Cubic(c) => path.curve_to(c.p1, c.p2, c.p3),
+        }
+    }
+}
+
+/// A verified cubic (or the line itself) for the run between parameters t0 and t1.
+fn fit_between(run: &SmoothRun, t0: f64, t1: f64, tol: f64) -> Option<Fitted> {
+    let (i0, _) = run.locate(t0, 1.0);
+    let (i1, _) = run.locate(t1, -1.0);
+    if i0 == i1 {
+        if let Seg::Line(..) = run.segs[i0] {
+            return Some(Fitted::Line(run.point(t1)));
+        }
+    }
+    // A cubic cannot follow more than about a half turn; skip hopeless (and slow) attempts.
+    if run.turning_between(t0, t1) > MAX_CUBIC_TURN_RAD {
+        return None;
+    }
+    let source_turning = run.turning_between(t0, t1);
+    let accept = |c: &CubicBez| {
+        cubic_turning(c) <= source_turning + EXTRA_TURN_RAD && run.cubic_within(c, t0, t1, tol)
+    };
+    if let Some((c, _)) = fit_to_cubic(run, t0..t1, tol).filter(|(c, _)| accept(c)) {
+        return Some(Fitted::Cubic(c));
+    }
+    // kurbo's candidates for a nearly straight range can double back on themselves (an arm
+    // pointing backwards); the cubic with arms of a third of the chord along the end tangents
+    // is the natural one there.
+    let (a, b) = (run.sample_pt_tangent(t0, 1.0), run.sample_pt_tangent(t1, -1.0));
+    let third = (b.p - a.p).hypot() / 3.0;
+    let unit = |v: Vec2| v / v.hypot().max(1e-300);
+    let c = CubicBez::new(a.p, a.p + unit(a.tangent) * third, b.p - unit(b.tangent) * third, b.p);
+    accept(&c).then_some(Fitted::Cubic(c))
+}
+
+/// Fits the whole run greedily: from each knot, the longest range (to a later knot, within
+/// [`SEARCH_SLACK`]) that one verified cubic covers, found by probing around the previous
+/// cubic's length, then doubling or bisecting. A piece that no cubic covers on its own is
+/// split by [`fit_range`].
+fn fit_run(run: &SmoothRun, tol: f64, path: &mut BezPath, report: &mut FitReport) {
+    let n = run.segs.len();
+    let mut start = 0;
+    let mut guess = n;
+    while start < n {
+        let mut good: Option<(usize, Fitted)> = None;
+        let mut bad = n + 1;
+        // Never probe below a few pieces first: one short cubic must not pin the rest.
+        let mut end = (start + guess.max(MIN_FIRST_PROBE)).min(n);
+        loop {
+            match fit_between(run, run.knots[start], run.knots[end], tol) {
+                Some(f) => good = Some((end, f)),
+                None => bad = end,
+            }
+            let reached = good.as_ref().map_or(start, |g| g.0);
+            let slack = ((reached - start) as f64 * SEARCH_SLACK) as usize;
+            if bad <= reached + 1 + slack {
+                break;
+            }
+            end =
+                if bad > n { (start + 2 * (reached - start)).min(n) } else { (reached + bad) / 2 };
+        }
+        match good {
+            Some((end, fitted)) => {
+                fitted.append_to(path);
+                guess = end - start;
+                start = end;
+            }
+            None => {
+                fit_range(run, run.knots[start], run.knots[start + 1], tol, 0, path, report);
+                guess = 1;
+                start += 1;
+            }
+        }
+    }
+}
+
+/// Recursive halving for a range no single cubic covers (within one piece: a long line never
+/// gets here, a sharp arc does).
 fn fit_range(
     run: &SmoothRun,
     t0: f64,
@@ -210,38 +477,18 @@ fn fit_range(
     path: &mut BezPath,
     report: &mut FitReport,
 ) {
-    let (i0, _) = run.locate(t0, 1.0);
-    let (i1, _) = run.locate(t1, -1.0);
-    if i0 == i1 {
-        if let Seg::Line(..) = run.segs[i0] {
-            path.line_to(run.point(t1));
-            return;
-        }
-    }
-    // A cubic cannot follow more than about a half turn; skip hopeless (and slow) attempts.
-    let hopeless = run.turning_between(t0, t1) > MAX_CUBIC_TURN_RAD;
-    if let Some((c, _)) = (!hopeless).then(|| fit_to_cubic(run, t0..t1, tol)).flatten() {
-        if run.cubic_within(&c, t0, t1, tol) {
-            path.curve_to(c.p1, c.p2, c.p3);
-            return;
-        }
+    if let Some(f) = fit_between(run, t0, t1, tol) {
+        f.append_to(path);
+        return;
     }
     if depth >= MAX_DEPTH {
         run.append_exact(t0, t1, path, tol * EXACT_ARC_FRACTION);
         report.exact_ranges += 1;
         return;
     }
-    // Split at the piece boundary nearest the middle when there is one: lines then come out
-    // whole and sharp arcs (a flat contact's tips) get their own cubics.
     let mid = 0.5 * (t0 + t1);
-    let split = run.knots[i0 + 1..=i1]
-        .iter()
-        .copied()
-        .filter(|&k| k > t0 && k < t1)
-        .min_by(|a, b| (a - mid).abs().total_cmp(&(b - mid).abs()))
-        .unwrap_or(mid);
-    fit_range(run, t0, split, tol, depth + 1, path, report);
-    fit_range(run, split, t1, tol, depth + 1, path, report);
+    fit_range(run, t0, mid, tol, depth + 1, path, report);
+    fit_range(run, mid, t1, tol, depth + 1, path, report);
 }
 
 /// Tangent turn between the end of `a` and the start of `b`, rad (pi for a reversal).
@@ -354,12 +601,16 @@ fn fit_local_chain(segs: &[Seg], head_on: &[bool], tol: f64, path: &mut BezPath)
                 j += 1;
             }
             if exact[i] {
+                let before = fitted.elements().len();
                 for seg in &rotated[i..j] {
                     seg.append_to(&mut fitted, exact_acc);
                 }
+                report.exact_segments += (fitted.elements().len() - before) as u64;
             } else {
-                let run = SmoothRun::new(&rotated[i..j]);
-                fit_range(&run, 0.0, 1.0, tol * FIT_FRACTION, 0, &mut fitted, &mut report);
+                let lengths: Vec<f64> =
+                    rotated[i..j].iter().map(|s| s.length().max(1e-300)).collect();
+                let run = SmoothRun::new(&rotated[i..j], &lengths, tol * FIT_FRACTION);
+                fit_run(&run, tol * FIT_FRACTION, &mut fitted, &mut report);
             }
             i = j;
         }

@@ -1,0 +1,125 @@
+//! Sweeps of real contact poses (cut from the stroke driver's output for
+//! fixtures/json/perfect_freehand_hey.json): exact and small.
+
+mod vector_support;
+
+use std::time::Instant;
+
+use vector_support::{check_exact, TOL};
+
+/// 2 bristles x 400 poses (stamps 1480-1879 of bristles 0 and 3): nearly round, smoothly
+/// turning contacts 0.24 mm apart, as the stroke driver makes them.
+fn real_poses() -> PosesFile {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/hey-2x400-poses.json");
+    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
+}
+
+#[test]
+fn real_poses_are_exact_and_small() {
+    let poses = real_poses();
+    let (mut segments, mut hulls) = (0, 0);
+    for b in &poses.strokes[0].bristles {
+        let (sweep, _) = check_exact(&format!("real bristle {}", b.id), b, TOL);
+        assert_eq!(sweep.hull_pieces, 399);
+        segments += sweep.curve_segments;
+        hulls += sweep.hull_pieces;
+    }
+    assert_eq!(poses.strokes[0].bristles.len(), 2);
+    let ratio = segments as f64 / hulls as f64;
+    println!("real poses: {segments} segments for {hulls} hulls, ratio {ratio:.3}");
+    assert!(ratio <= 0.15, "ratio {ratio}");
+}
+
+use bristle::stroke::PosesFile;
+use bristle::vector::envelope::run_chains;
+use bristle::vector::fit::{clean_chain, fit_clean_chain, head_on_marks};
+use bristle::vector::hull::{pair_hull, run_ellipses, PairHull};
+
+/// Diagnostics over a poses file named by BRISTLE_POSES (ignored: for profiling by hand): per
+/// run, the kinds of steps, the chains and their pieces, head-on marks, segments written and
+/// the time of each stage.
+#[test]
+#[ignore]
+fn diagnose_poses_file() {
+    let Ok(path) = std::env::var("BRISTLE_POSES") else {
+        println!("SKIP: set BRISTLE_POSES");
+        return;
+    };
+    let poses: PosesFile = serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+    for stroke in &poses.strokes {
+        for b in &stroke.bristles {
+            for run in &b.runs {
+                let e = run_ellipses(run);
+                let t0 = Instant::now();
+                let steps: Vec<PairHull> = e.windows(2).map(|w| pair_hull(&w[0], &w[1])).collect();
+                let t_pairs = t0.elapsed();
+                let regular =
+                    steps.iter().filter(|s| matches!(s, PairHull::Regular { .. })).count();
+                let contained =
+                    steps.iter().filter(|s| matches!(s, PairHull::Contained { .. })).count();
+                let t1 = Instant::now();
+                let chains = run_chains(&e);
+                let t_chains = t1.elapsed();
+                let fallbacks = chains.iter().filter(|c| c.hull_fallback).count();
+                let clean: Vec<_> = chains.iter().map(|c| clean_chain(&c.segs)).collect();
+                let t2 = Instant::now();
+                let marks = head_on_marks(&clean, TOL);
+                let t_marks = t2.elapsed();
+                let marked: usize = marks.iter().map(|m| m.iter().filter(|&&x| x).count()).sum();
+                let pieces: usize = clean.iter().map(|c| c.len()).sum();
+                let reversed: usize =
+                    clean.iter().flatten().filter(|s| s.is_reversed_arc()).count();
+                let t3 = Instant::now();
+                let mut path = kurbo::BezPath::new();
+                let (mut exact_ranges, mut exact_segments) = (0, 0);
+                for (c, m) in clean.iter().zip(&marks) {
+                    let r = fit_clean_chain(c, m, TOL, &mut path);
+                    exact_ranges += r.exact_ranges;
+                    exact_segments += r.exact_segments;
+                }
+                let t_fit = t3.elapsed();
+                println!(
+                    "b{} poses {} steps: regular {regular} contained {contained} general {} | \
+                     chains {} (hull fallbacks {fallbacks}) pieces {pieces} reversed arcs \
+                     {reversed} head-on marked {marked} | segments {} (exact {exact_segments}, \
+                     exact ranges {exact_ranges}) | pairs {t_pairs:?} chains {t_chains:?} marks \
+                     {t_marks:?} fit {t_fit:?}",
+                    b.id,
+                    e.len(),
+                    steps.len() - regular - contained,
+                    chains.len(),
+                    bristle::vector::segment_count(&path),
+                );
+            }
+        }
+    }
+}
+
+/// Where a dumped failing case's winding goes negative (ignored: for debugging by hand).
+#[test]
+#[ignore]
+fn diagnose_negative_winding() {
+    let Ok(path) = std::env::var("BRISTLE_CASE") else {
+        return;
+    };
+    let contacts: bristle::stroke::BristleContacts =
+        serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+    let sweep = bristle::vector::sweep_bristle(&contacts, 0.01).unwrap();
+    let flat = bristle::vector::check::Flat::new(&sweep.path, 0.0002);
+    let b = kurbo::Shape::bounding_box(&sweep.path);
+    let step = 0.0005;
+    let mut found = Vec::new();
+    let mut y = b.y0;
+    while y < b.y1 {
+        let mut x = b.x0;
+        while x < b.x1 {
+            if flat.winding_at(kurbo::Point::new(x, y)) < 0 {
+                found.push((x, y));
+            }
+            x += step;
+        }
+        y += step;
+    }
+    println!("negative at {} grid points, first {:?}", found.len(), found.first());
+    println!("{}", sweep.path.to_svg());
+}
