@@ -657,87 +657,136 @@ pub fn head_on_marks(chains: &[Vec<Seg>], tol: f64) -> Vec<Vec<bool>> {
     if exact_chain.iter().all(|&e| e) {
         return marks;
     }
-    // Short straight pieces along the chains: (start, end, chain, seg), the length along the
-    // chain at each piece's start, and each chain's length.
+    // Short straight pieces along the chains: (start, end), the length along the chain at each
+    // piece's start, and each chain's length; per chain piece (seg), its range of pieces, its
+    // box and its cone of directions (chord angle and half width).
     let step = 4.0 * tol;
-    let mut pieces: Vec<(Point, Point, usize, usize)> = Vec::new();
+    let near = tol;
+    let pad = 0.5 * near;
+    let mut pieces: Vec<(Point, Point)> = Vec::new();
     let mut along: Vec<f64> = Vec::new();
     let mut totals: Vec<f64> = Vec::with_capacity(chains.len());
+    struct SegInfo {
+        chain: usize,
+        seg: usize,
+        pieces: std::ops::Range<usize>,
+        rect: kurbo::Rect,
+        angle: f64,
+        half: f64,
+    }
+    let mut infos: Vec<SegInfo> = Vec::new();
     for (c, chain) in chains.iter().enumerate() {
         let mut total = 0.0;
         for (i, seg) in chain.iter().enumerate() {
             let k = ((seg.length() / step).ceil() as usize).clamp(1, 256);
+            let first = pieces.len();
             let mut prev = seg.start();
+            let mut rect = kurbo::Rect::from_points(prev, prev);
             for j in 1..=k {
                 let p = seg.eval(j as f64 / k as f64);
-                pieces.push((prev, p, c, i));
+                pieces.push((prev, p));
                 along.push(total);
                 total += (p - prev).hypot();
+                rect = rect.union_pt(p);
                 prev = p;
             }
+            let chord = seg.end() - seg.start();
+            let (angle, half) = match seg {
+                Seg::Line(..) => (chord.atan2(), 0.0),
+                // Every tangent of an arc, and so every piece's chord, is within the arc's
+                // turning of its chord direction.
+                Seg::Arc { .. } => (chord.atan2(), seg.turning()),
+            };
+            infos.push(SegInfo {
+                chain: c,
+                seg: i,
+                pieces: first..pieces.len(),
+                rect: rect.inflate(pad, pad),
+                angle,
+                half,
+            });
         }
         totals.push(total);
     }
-    let near = tol;
     // Closer than this along a chain, the two sides belong to one smooth turn (a contact's
     // tip) that a fit follows as a whole.
     let min_along = 8.0 * tol;
-    let cell = step.max(near);
-    let key = |p: Point| ((p.x / cell).floor() as i64, (p.y / cell).floor() as i64);
+    // Broad phase over chain pieces: a grid of cells a few steps wide; each pair is looked at
+    // in the cell holding the low corner of their boxes' overlap.
+    let cell = (16.0 * step).max(near);
+    let key = |x: f64, y: f64| ((x / cell).floor() as i64, (y / cell).floor() as i64);
     let mut grid: std::collections::HashMap<(i64, i64), Vec<u32>> =
         std::collections::HashMap::new();
-    let pad = 0.5 * near;
-    for (idx, &(a, b, _, _)) in pieces.iter().enumerate() {
-        // Pieces within `near` of each other have padded boxes sharing a cell.
-        let k0 = key(Point::new(a.x.min(b.x) - pad, a.y.min(b.y) - pad));
-        let k1 = key(Point::new(a.x.max(b.x) + pad, a.y.max(b.y) + pad));
+    for (idx, info) in infos.iter().enumerate() {
+        let k0 = key(info.rect.x0, info.rect.y0);
+        let k1 = key(info.rect.x1, info.rect.y1);
         for x in k0.0..=k1.0 {
             for y in k0.1..=k1.1 {
                 grid.entry((x, y)).or_default().push(idx as u32);
             }
         }
     }
-    // Largest reach per flagged piece (marking is a union, so cell order does not matter).
+    // Pieces this much closer than head-on are never opposite (cos 25.8 degrees = 0.9).
+    let opposite = std::f64::consts::PI - 0.9f64.acos();
     let mut zones: std::collections::HashMap<(usize, usize), f64> =
         std::collections::HashMap::new();
-    for members in grid.values() {
-        for (u, &pi) in members.iter().enumerate() {
-            let (a0, a1, ca, i) = pieces[pi as usize];
-            let da = a1 - a0;
-            // Each pair once: a fitted piece against any later piece, or against any earlier
-            // piece of an exactly written chain.
-            for (v, &pj) in members.iter().enumerate() {
-                let (b0, b1, cb, j) = pieces[pj as usize];
-                let wanted = if exact_chain[ca] { false } else { v > u || exact_chain[cb] };
-                if !wanted {
+    for (&cell_key, members) in &grid {
+        for (u, &sa) in members.iter().enumerate() {
+            let a = &infos[sa as usize];
+            for &sb in &members[u + 1..] {
+                let b = &infos[sb as usize];
+                if exact_chain[a.chain] && exact_chain[b.chain] {
                     continue;
                 }
-                let db = b1 - b0;
-                let (la, lb) = (da.hypot(), db.hypot());
-                if la == 0.0 || lb == 0.0 || da.dot(db) > -0.9 * la * lb {
+                let overlap = a.rect.intersect(b.rect);
+                if overlap.width() < 0.0 || overlap.height() < 0.0 {
                     continue;
                 }
-                if ca == cb {
-                    let n = chains[ca].len();
-                    let apart = (i + n - j) % n;
-                    let gap = (along[pi as usize] - along[pj as usize]).abs();
-                    let total = totals[ca];
-                    if apart <= 1 || apart >= n - 1 || gap.min(total - gap) < min_along {
+                if key(overlap.x0, overlap.y0) != cell_key {
+                    continue;
+                }
+                let spread = crate::vector::ellipse::wrap_pi(a.angle - b.angle).abs();
+                if a.half + b.half < 1.5 && spread + a.half + b.half < opposite {
+                    continue;
+                }
+                if a.chain == b.chain {
+                    let n = chains[a.chain].len();
+                    let apart = (a.seg + n - b.seg) % n;
+                    if apart <= 1 || apart >= n - 1 {
                         continue;
                     }
                 }
-                if segment_distance(a0, a1, b0, b1) > near {
-                    continue;
-                }
-                let sin = (da.cross(db) / (la * lb)).abs().max(0.02);
-                let reach = (tol / sin).min(50.0 * tol);
-                for k in [(ca, i), (cb, j)] {
-                    let r = zones.entry(k).or_insert(0.0);
-                    *r = r.max(reach);
+                for pi in a.pieces.clone() {
+                    for pj in b.pieces.clone() {
+                        let (a0, a1) = pieces[pi];
+                        let (b0, b1) = pieces[pj];
+                        let (da, db) = (a1 - a0, b1 - b0);
+                        let (la, lb) = (da.hypot(), db.hypot());
+                        if la == 0.0 || lb == 0.0 || da.dot(db) > -0.9 * la * lb {
+                            continue;
+                        }
+                        if a.chain == b.chain {
+                            let gap = (along[pi] - along[pj]).abs();
+                            let total = totals[a.chain];
+                            if gap.min(total - gap) < min_along {
+                                continue;
+                            }
+                        }
+                        if segment_distance(a0, a1, b0, b1) > near {
+                            continue;
+                        }
+                        let sin = (da.cross(db) / (la * lb)).abs().max(0.02);
+                        let reach = (tol / sin).min(50.0 * tol);
+                        for k in [(a.chain, a.seg), (b.chain, b.seg)] {
+                            let r = zones.entry(k).or_insert(0.0);
+                            *r = r.max(reach);
+                        }
+                    }
                 }
             }
         }
     }
+    // Marking is a union, so the order zones come in does not matter.
     for ((c, i), reach) in zones {
         mark_around(&chains[c], i, reach, &mut marks[c]);
     }
