@@ -24,7 +24,9 @@ use crate::vector::{hull_union_path, write_svg, StrokeSweeps};
 
 /// Arc length between tip probes in every bench run, mm.
 const TIP_PROBE_SPACING_MM: f64 = 0.5;
-/// Scanline and boundary-sample spacing of the error measurement, mm.
+/// Scanline and boundary-sample spacing of the error measurement, mm: distances resolve to
+/// about 0.01 mm, a fifth of the 0.05 mm error target, at a cost a bench can afford (a finer
+/// grid over a whole drawing of 64 bristles took minutes per comparison).
 const MEASURE_RESOLUTION: Resolution = Resolution { flatten_mm: 0.0005, row_mm: 0.0025 };
 
 /// A speed/accuracy knob.
@@ -85,12 +87,14 @@ pub fn knob_sweeps(defaults: &Settings, quick: bool) -> Vec<KnobSweep> {
             d.driver.physics_step_mm,
             0.0625,
         ),
+        // Stamps fall at least once per physics step, so spacings much above the physics step
+        // (0.25 mm, about half a default bristle diameter) change nothing: sweep below it.
         sweep(
             Knob::StampSpacing,
-            &[2.0, 1.0, 0.5, 0.25],
-            &[2.0, 1.0, 0.5],
+            &[1.0, 0.5, 0.25, 0.125],
+            &[1.0, 0.5, 0.25],
             d.driver.stamp_spacing,
-            0.125,
+            0.0625,
         ),
         sweep(
             Knob::Vertices,

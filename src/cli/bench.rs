@@ -18,12 +18,16 @@ const DEFAULT_INPUTS: [&str; 3] = [
     "fixtures/json/perfect_freehand_hey.json",
 ];
 
+/// The recording `--quick` benches when none is given.
+const QUICK_INPUT: &str = "fixtures/json/example.json";
+
 #[derive(clap::Args)]
 pub struct BenchArgs {
     /// Recordings to bench (default: the bundled perfect-freehand captures).
     #[arg(value_name = "INPUT")]
     pub inputs: Vec<String>,
-    /// Fewer settings per knob, one timing per setting, first recording only.
+    /// Fewer settings per knob, one timing per setting, one recording (the first given, else
+    /// fixtures/json/example.json).
     #[arg(long)]
     pub quick: bool,
     /// Folder for bench.csv, bench.json and bench.svg.
@@ -65,6 +69,11 @@ pub fn run(args: BenchArgs) -> Result<i32> {
         args.inputs.clone()
     };
     if args.quick {
+        // One short recording with real pressure (the perfect-freehand captures have none, so
+        // few bristles touch): under two minutes in release mode.
+        if args.inputs.is_empty() {
+            inputs = vec![QUICK_INPUT.to_string()];
+        }
         inputs.truncate(1);
     }
     let repeats = args.repeats.unwrap_or(if args.quick { 1 } else { 3 });

@@ -134,6 +134,9 @@ impl Flat {
     }
 }
 
+/// Grid rings searched around a query before the sorted band scan.
+const NEAR_RINGS: i64 = 4;
+
 /// Nearest-point queries over a point set.
 struct PointGrid {
     cell: f64,
@@ -142,11 +145,13 @@ struct PointGrid {
 }
 
 impl PointGrid {
-    fn new(points: Vec<Point>, cell: f64) -> PointGrid {
+    fn new(mut points: Vec<Point>, cell: f64) -> PointGrid {
         let mut cells: HashMap<(i64, i64), Vec<Point>> = HashMap::new();
         for &p in &points {
             cells.entry(Self::key(p, cell)).or_default().push(p);
         }
+        // Sorted by x for the far queries (see nearest_distance).
+        points.sort_by(|a, b| a.x.total_cmp(&b.x));
         PointGrid { cell, cells, points }
     }
 
@@ -160,7 +165,10 @@ impl PointGrid {
         }
         let (cx, cy) = Self::key(q, self.cell);
         let mut best = f64::INFINITY;
-        for ring in 0..64i64 {
+        // Near points from the grid rings; beyond a few rings, a band scan over the points sorted
+        // by x (regions far apart, e.g. a bristle touching in one run only, made ring searches
+        // of thousands of cells per point and a quadratic fallback).
+        for ring in 0..NEAR_RINGS {
             // Everything in rings beyond this one is at least (ring - 1) cells away... so stop
             // once the best found beats that.
             if best <= (ring - 1).max(0) as f64 * self.cell {
@@ -179,10 +187,23 @@ impl PointGrid {
                 }
             }
         }
-        if best.is_finite() {
+        if best <= (NEAR_RINGS - 1) as f64 * self.cell {
             return best;
         }
-        self.points.iter().map(|p| (*p - q).hypot()).fold(f64::INFINITY, f64::min)
+        let start = self.points.partition_point(|p| p.x < q.x);
+        for p in self.points[start..].iter() {
+            if p.x - q.x >= best {
+                break;
+            }
+            best = best.min((*p - q).hypot());
+        }
+        for p in self.points[..start].iter().rev() {
+            if q.x - p.x >= best {
+                break;
+            }
+            best = best.min((*p - q).hypot());
+        }
+        best
     }
 }
 
