@@ -1,0 +1,110 @@
+//! Issue 7's `bench` on a tiny recording (the real `--quick` run is measured by hand in release
+//! mode, see BENCHMARKS-bench.md): the CLI writes its table as CSV, JSON and an SVG plot, the
+//! fit tolerance's error falls as it is refined, and the Pareto front is well formed.
+
+mod common;
+
+use bristle::bench::{knob_sweeps, pareto_front, sweep_knob, Knob, KnobSweep, Settings};
+use bristle::brush::preset;
+use bristle::input::read_recording;
+use bristle::stroke::DriverSettings;
+use common::*;
+
+/// One 20 mm stroke at pressure 0.6, in the JSON recording format.
+const TINY: &str = r#"{"version": 1, "units": "mm", "strokes": [{"samples": [
+ {"t": 0.00, "x": 10, "y": 20, "pressure": 0.3},
+ {"t": 0.05, "x": 15, "y": 21, "pressure": 0.6},
+ {"t": 0.10, "x": 20, "y": 23, "pressure": 0.7},
+ {"t": 0.15, "x": 25, "y": 22, "pressure": 0.6},
+ {"t": 0.20, "x": 30, "y": 20, "pressure": 0.3}]}]}"#;
+
+fn defaults() -> Settings {
+    let mut brush = preset("round-point").unwrap();
+    brush.bristles = 16;
+    Settings { brush, driver: DriverSettings::default(), tolerance_mm: 0.01 }
+}
+
+#[test]
+fn tolerance_error_falls_as_it_is_refined() {
+    let rec = read_recording(TINY.as_bytes(), "tiny.json", None).unwrap();
+    let sweep = KnobSweep {
+        knob: Knob::Tolerance,
+        settings: vec![0.2, 0.05, 0.01],
+        default: 0.01,
+        reference: 0.0,
+    };
+    let rows = sweep_knob("tiny", &rec, &defaults(), &sweep, 1).unwrap();
+    for r in &rows {
+        println!(
+            "tolerance {}: hausdorff {:.4} mm, area error {:.5} mm, {} segments, {} bytes",
+            r.setting, r.hausdorff_mm, r.area_error_mm, r.curve_segments, r.output_bytes
+        );
+    }
+    assert_eq!(rows.len(), 3);
+    assert!(rows[2].is_default && !rows[0].is_default);
+    // Each fit is within twice its tolerance (plus the bench's 0.01 mm measuring resolution).
+    for r in &rows {
+        assert!(r.hausdorff_mm <= 2.0 * r.setting + 0.01, "{r:?}");
+    }
+    assert!(rows[0].hausdorff_mm > rows[2].hausdorff_mm, "{rows:?}");
+    assert!(rows[0].area_error_mm >= rows[2].area_error_mm, "{rows:?}");
+    // A looser fit writes fewer segments.
+    assert!(rows[0].curve_segments < rows[2].curve_segments, "{rows:?}");
+    let refs: Vec<_> = rows.iter().collect();
+    let front = pareto_front(&refs);
+    assert!(!front.is_empty() && front.len() <= 3);
+}
+
+#[test]
+fn quick_sweeps_keep_three_settings_coarse_to_fine_around_the_default() {
+    let d = defaults();
+    let sweeps = knob_sweeps(&d, true);
+    assert_eq!(sweeps.len(), Knob::ALL.len());
+    for s in &sweeps {
+        assert_eq!(s.settings.len(), 3, "{s:?}");
+        assert!(s.settings.iter().any(|&v| v == s.default), "default not swept: {s:?}");
+        // Coarse to fine: settings fall, except the bristle count which rises.
+        let rising = s.knob == Knob::Bristles || s.knob == Knob::Vertices;
+        for w in s.settings.windows(2) {
+            assert!(if rising { w[1] > w[0] } else { w[1] < w[0] }, "{s:?}");
+        }
+    }
+}
+
+#[test]
+fn bench_cli_writes_csv_json_and_plot() {
+    let dir = scratch_dir("e2e_bench_cli");
+    let input = dir.join("tiny.json");
+    std::fs::write(&input, TINY).unwrap();
+    let out = dir.join("out");
+    let result = bristle(&[
+        "bench",
+        input.to_str().unwrap(),
+        "--quick",
+        "--knobs",
+        "tolerance_mm",
+        "--bristles",
+        "8",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(result.status.success(), "{}", String::from_utf8_lossy(&result.stderr));
+    let csv = std::fs::read_to_string(out.join("bench.csv")).unwrap();
+    let lines: Vec<&str> = csv.lines().collect();
+    assert_eq!(lines.len(), 4, "{csv}");
+    assert!(lines[0].starts_with("input,knob,setting,is_default,wall_s"));
+    assert_eq!(lines.iter().filter(|l| l.contains(",true,")).count(), 1, "{csv}");
+    let json: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(out.join("bench.json")).unwrap()).unwrap();
+    let rows = json["rows"].as_array().unwrap();
+    assert_eq!(rows.len(), 3);
+    assert!(rows.iter().all(|r| r["knob"] == "tolerance" && r["wall_s"].as_f64().unwrap() > 0.0));
+    let svg = std::fs::read(out.join("bench.svg")).unwrap();
+    let tree = usvg::Tree::from_data(&svg, &usvg::Options::default()).expect("plot parses");
+    assert!(tree.size().width() > 100.0);
+    let text = String::from_utf8(svg).unwrap();
+    assert_eq!(text.matches("<circle").count(), 4, "3 points and the default's ring");
+    // The table goes to standard output.
+    let stdout = String::from_utf8_lossy(&result.stdout);
+    assert!(stdout.contains("tolerance_mm") && stdout.contains("0.01*"), "{stdout}");
+}
