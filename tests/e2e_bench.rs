@@ -62,7 +62,7 @@ fn quick_sweeps_keep_three_settings_coarse_to_fine_around_the_default() {
     assert_eq!(sweeps.len(), Knob::ALL.len());
     for s in &sweeps {
         assert_eq!(s.settings.len(), 3, "{s:?}");
-        assert!(s.settings.iter().any(|&v| v == s.default), "default not swept: {s:?}");
+        assert!(s.settings.contains(&s.default), "default not swept: {s:?}");
         // Coarse to fine: settings fall, except the bristle count which rises.
         let rising = s.knob == Knob::Bristles || s.knob == Knob::Vertices;
         for w in s.settings.windows(2) {
