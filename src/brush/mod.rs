@@ -147,6 +147,30 @@ pub struct Brush {
     pub density_kg_m3: f64,
     /// Pressure to ferrule height.
     pub pressure: PressureMapping,
+    /// The cross-section outline at the ferrule (brush frame, z = 0), mm.
+    pub outline_mm: Vec<[f64; 2]>,
+    /// Extents over all bristles, computed once (poses are built per stamp).
+    extents: Extents,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Extents {
+    reach_along_axis_mm: f64,
+    reach_radius_mm: f64,
+    max_diameter_mm: f64,
+}
+
+impl Extents {
+    fn of(bristles: &[BristleSpec]) -> Extents {
+        let fold = |f: &dyn Fn(&BristleSpec) -> f64| bristles.iter().map(f).fold(0.0, f64::max);
+        Extents {
+            reach_along_axis_mm: fold(&|b| b.rest_tip_mm()[2]),
+            reach_radius_mm: fold(&|b| {
+                b.root_mm[0].hypot(b.root_mm[1]) + b.rest_length_mm + b.diameter_mm
+            }),
+            max_diameter_mm: fold(&|b| b.diameter_mm),
+        }
+    }
 }
 
 impl Brush {
@@ -186,33 +210,32 @@ impl Brush {
                     direction: direction.to_array(),
                 }
             })
-            .collect();
+            .collect::<Vec<BristleSpec>>();
         Ok(Brush {
+            extents: Extents::of(&bristles),
             params: params.clone(),
             bristles,
             youngs_modulus_pa: youngs_modulus_pa(params.stiffness),
             density_kg_m3: NYLON_DENSITY_KG_M3,
             pressure: PressureMapping::new(params),
+            outline_mm: outline,
         })
     }
 
     /// Largest distance of a rest tip below the ferrule along the handle, mm.
     pub fn reach_along_axis_mm(&self) -> f64 {
-        self.bristles.iter().map(|b| b.rest_tip_mm()[2]).fold(0.0, f64::max)
+        self.extents.reach_along_axis_mm
     }
 
     /// Radius of a ball around the ferrule centre holding every bristle whatever its shape
     /// (bristles are inextensible), mm.
     pub fn reach_radius_mm(&self) -> f64 {
-        self.bristles
-            .iter()
-            .map(|b| b.root_mm[0].hypot(b.root_mm[1]) + b.rest_length_mm + b.diameter_mm)
-            .fold(0.0, f64::max)
+        self.extents.reach_radius_mm
     }
 
     /// Largest bristle diameter, mm.
     pub fn max_bristle_diameter_mm(&self) -> f64 {
-        self.bristles.iter().map(|b| b.diameter_mm).fold(0.0, f64::max)
+        self.extents.max_diameter_mm
     }
 
     /// Paint colour as 8-bit RGB.

@@ -10,19 +10,24 @@
 //! Height: the ferrule sits on the pen axis through the stylus point, so that the longest
 //! bristle's rest tip would be pushed `depth` past the stylus point along the axis:
 //!
-//! `depth(p) = D(stiffness) * L * c(p) - 1.05 r`, with `D(s) = 0.6 - 0.45 s`,
+//! `depth(p) = D(stiffness) * L * c(p) - 1.05 r`, with `D(s) = 0.8 - 0.5 s`,
 //!
 //! `L` the brush's reach along its axis, `c` the user pressure curve (identity by default)
 //! and `r` the bristle radius (the contact band's height: the lightest touch just clears it,
 //! so contact grows from nothing as pressure rises). A soft brush
-//! (stiffness 0) is pushed down 60 % of its length at full pressure, nylon (0.5) 37.5 %, a
-//! stiff one (1) 15 %: stiff bristles deform less for the same pressure. Pressure 0 is a
-//! hover: the ferrule is lifted until no bristle can reach the canvas.
+//! (stiffness 0) is pushed down 80 % of its length at full pressure, nylon (0.5) 55 %, a
+//! stiff one (1) 30 %: stiff bristles deform less for the same pressure. Pressure 0 is a
+//! hover: the ferrule is lifted until no bristle can reach the canvas; between 0 and
+//! [`HOVER_PRESSURE`] it moves smoothly between the two.
 
 use glam::{DQuat, DVec3};
 
 use super::{profile_value, Brush, BrushParams};
 use crate::path::PathPose;
+
+/// Below this stylus pressure the ferrule rises smoothly to the hover height (reached at 0),
+/// so lifting the pen is a motion the driver can follow, not a jump.
+pub const HOVER_PRESSURE: f64 = 0.02;
 
 /// Height of the lightest touch above the canvas, in bristle radii.
 const LIFT_RADII: f64 = 1.05;
@@ -60,7 +65,7 @@ impl PressureMapping {
 
 /// `D(stiffness)`: how far full pressure pushes the ferrule down, as a fraction of the reach.
 pub fn max_depth_fraction(stiffness: f64) -> f64 {
-    0.6 - 0.45 * stiffness.clamp(0.0, 1.0)
+    0.8 - 0.5 * stiffness.clamp(0.0, 1.0)
 }
 
 /// The ferrule in document space: position (mm) and the rotation taking brush-frame vectors
@@ -120,14 +125,27 @@ impl Brush {
         let up_axis = -(orientation * DVec3::Z);
         let stylus = DVec3::new(pose.position_mm[0], pose.position_mm[1], 0.0);
         let reach = self.reach_along_axis_mm();
-        if pose.pressure <= 0.0 {
-            let mut position = stylus + up_axis * (reach + self.max_bristle_diameter_mm());
-            // Hover: lift until no bristle can reach the canvas whatever its shape.
-            position.z = position.z.max(self.reach_radius_mm() + self.max_bristle_diameter_mm());
-            return FerrulePose { position_mm: position, orientation };
+        // The ferrule itself never goes into the canvas (a pen held almost flat): its lowest
+        // rim point stays a bristle radius above it.
+        let rim_drop = self
+            .outline_mm
+            .iter()
+            .map(|p| (orientation * DVec3::new(p[0], p[1], 0.0)).z)
+            .fold(0.0, f64::min);
+        let clearance = self.max_bristle_diameter_mm() / 2.0 - rim_drop;
+        let touching = |pressure: f64| {
+            let mut p = stylus + up_axis * (reach - self.press_depth_mm(pressure));
+            p.z = p.z.max(clearance);
+            p
+        };
+        if pose.pressure >= HOVER_PRESSURE {
+            return FerrulePose { position_mm: touching(pose.pressure), orientation };
         }
-        let distance = reach - self.press_depth_mm(pose.pressure);
-        FerrulePose { position_mm: stylus + up_axis * distance, orientation }
+        let mut hover = stylus + up_axis * (reach + self.max_bristle_diameter_mm());
+        // Lifted until no bristle can reach the canvas whatever its shape.
+        hover.z = hover.z.max(self.reach_radius_mm() + self.max_bristle_diameter_mm());
+        let w = if pose.pressure > 0.0 { pose.pressure / HOVER_PRESSURE } else { 0.0 };
+        FerrulePose { position_mm: hover.lerp(touching(HOVER_PRESSURE), w), orientation }
     }
 }
 
@@ -182,8 +200,8 @@ mod tests {
         let stiff = Brush::build(&stiff).unwrap();
         let reach = soft.reach_along_axis_mm();
         let d = 1.05 * soft.max_bristle_diameter_mm() / 2.0;
-        assert!((soft.press_depth_mm(1.0) - (0.6 * reach - d)).abs() < 1e-12);
-        assert!((stiff.press_depth_mm(1.0) - (0.15 * reach - d)).abs() < 1e-12);
+        assert!((soft.press_depth_mm(1.0) - (0.8 * reach - d)).abs() < 1e-12);
+        assert!((stiff.press_depth_mm(1.0) - (0.3 * reach - d)).abs() < 1e-12);
         let mut last = f64::NEG_INFINITY;
         for k in 0..=10 {
             let depth = soft.press_depth_mm(k as f64 / 10.0);

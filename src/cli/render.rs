@@ -156,8 +156,8 @@ struct Targets {
     poses: Option<String>,
 }
 
-/// One batch input, where it went, how it ended, and its wall time (s).
-type FileResult = (String, Targets, Result<(Stats, usize)>, f64);
+/// A batch input, its targets, its result (counters and stroke count) and its wall time, s.
+type FileOutcome = (String, Targets, Result<(Stats, usize)>, f64);
 
 #[derive(Serialize)]
 struct FileSummary {
@@ -200,7 +200,7 @@ pub fn run(args: RenderArgs) -> Result<i32> {
     let targets = batch_targets(&inputs, &dir, format)?;
 
     let progress = progress_bar(targets.len());
-    let results: Vec<FileResult> = targets
+    let results: Vec<FileOutcome> = targets
         .into_par_iter()
         .map(|(input, targets)| {
             let start = Instant::now();
@@ -431,7 +431,11 @@ fn render_one(input: &str, targets: &Targets, job: &Job) -> Result<(Stats, usize
 
     if let Some(path) = &targets.poses {
         let file = PosesFile { strokes: contacts.iter().map(|c| (*c).clone()).collect() };
-        write_json(path, &file)?;
+        // Compact: a poses file holds one object per bristle per stamp.
+        let mut bytes = serde_json::to_vec(&file)
+            .map_err(|e| BristleError::internal(format!("cannot serialize poses: {e}")))?;
+        bytes.push(b'\n');
+        write_atomic(path, &bytes)?;
     }
 
     let vector = targets.output.as_ref().filter(|(_, f)| !f.is_raster());

@@ -21,10 +21,28 @@ pub const SLEEP_ACCELERATION_M_S2: f64 = 1e-4;
 /// Jacobian blocks and residual of one bending term at the positions last evaluated.
 #[derive(Debug, Clone, Copy, Default)]
 struct BendTerm {
-    /// d kb / d x for vertices t, t+1, t+2.
-    jac: [DMat3; 3],
+    /// d kb / d e for the incoming and outgoing edge: d kb / d x is (-d_e0, d_e0 - d_e1, d_e1)
+    /// for vertices t, t+1, t+2.
+    d_e0: DMat3,
+    d_e1: DMat3,
     /// kb - kb_rest.
     residual: DVec3,
+}
+
+/// `k a^T b` from column dot products (no transposed copies; symmetric when `a` is `b`).
+#[inline]
+fn gram(a: &DMat3, b: &DMat3, k: f64) -> DMat3 {
+    let col = |c: DVec3| DVec3::new(a.x_axis.dot(c), a.y_axis.dot(c), a.z_axis.dot(c)) * k;
+    DMat3::from_cols(col(b.x_axis), col(b.y_axis), col(b.z_axis))
+}
+
+impl BendTerm {
+    /// (A0^T w, A1^T w), without forming transposes.
+    #[inline]
+    fn transpose_mul(&self, w: DVec3) -> (DVec3, DVec3) {
+        let t = |m: &DMat3| DVec3::new(m.x_axis.dot(w), m.y_axis.dot(w), m.z_axis.dot(w));
+        (t(&self.d_e0), t(&self.d_e1))
+    }
 }
 
 /// A torsion-free discrete elastic rod with two kinematic root particles.
@@ -41,6 +59,8 @@ pub struct Rod {
     /// Voronoi length D per bending term, m.
     voronoi: Vec<f64>,
     kb_rest: Vec<DVec3>,
+    /// Shortest free edge, m.
+    min_rest_len: f64,
     root_target: [DVec3; 2],
     asleep: bool,
     /// Steps whose Newton projection did not converge and used follow-the-leader.
@@ -61,10 +81,19 @@ pub struct Rod {
     rhs: Vec<DVec3>,
     projector: Projector,
     x_start: Vec<DVec3>,
+    v_start: Vec<DVec3>,
+    /// Factor on every implicit kick (below 1 only while a closed step is redone).
+    kick_scale: f64,
     x_drift: Vec<DVec3>,
     scratch: Vec<DVec3>,
     accel: Vec<DVec3>,
     accel_scratch: Vec<DVec3>,
+    /// `accel` holds the projected accelerations for the current positions and these loads
+    /// (gravity, tip force); cleared whenever the bending terms are evaluated again.
+    accel_valid: bool,
+    /// Per vertex: time of free flight before touching the canvas in this step, s.
+    free_flight: Vec<f64>,
+    accel_loads: (DVec3, DVec3),
     contact: Vec<bool>,
 }
 
@@ -177,6 +206,7 @@ impl Rod {
             stiffness,
             voronoi,
             kb_rest: vec![DVec3::ZERO; terms],
+            min_rest_len: seg,
             asleep: false,
             projection_fallbacks: 0,
             last_env: None,
@@ -190,10 +220,15 @@ impl Rod {
             rhs: vec![DVec3::ZERO; free],
             projector: Projector::new(n - 1),
             x_start: x.clone(),
+            v_start: vec![DVec3::ZERO; n],
+            kick_scale: 1.0,
             x_drift: x.clone(),
             scratch: vec![DVec3::ZERO; n],
             accel: vec![DVec3::ZERO; n],
             accel_scratch: vec![DVec3::ZERO; n],
+            accel_valid: false,
+            free_flight: vec![0.0; n],
+            accel_loads: (DVec3::ZERO, DVec3::ZERO),
             contact: vec![false; n],
             x,
         })
@@ -304,22 +339,22 @@ impl Rod {
 
     /// Bending Jacobians, residuals and elastic forces at the current positions.
     fn evaluate_bending(&mut self) {
+        self.accel_valid = false;
         for f in &mut self.elastic_force {
             *f = DVec3::ZERO;
         }
         for t in 0..self.terms.len() {
             let x = &self.x;
             let term = match curvature(x[t + 1] - x[t], x[t + 2] - x[t + 1]) {
-                Some(c) => BendTerm {
-                    jac: [-c.d_e0, c.d_e0 - c.d_e1, c.d_e1],
-                    residual: c.kb - self.kb_rest[t],
-                },
+                Some(c) => {
+                    BendTerm { d_e0: c.d_e0, d_e1: c.d_e1, residual: c.kb - self.kb_rest[t] }
+                }
                 None => BendTerm::default(),
             };
-            let k = self.stiffness[t];
-            for (p, j) in term.jac.iter().enumerate() {
-                self.elastic_force[t + p] -= j.transpose() * (term.residual * k);
-            }
+            let (g0, g1) = term.transpose_mul(term.residual * self.stiffness[t]);
+            self.elastic_force[t] += g0;
+            self.elastic_force[t + 1] -= g0 - g1;
+            self.elastic_force[t + 2] -= g1;
             self.terms[t] = term;
         }
         // Axial springs of the true stiffness EA/l: they keep the implicit velocity nearly
@@ -346,24 +381,31 @@ impl Rod {
             self.system.diag[a - 2] = DMat3::from_diagonal(DVec3::splat(self.mass[a] * mass_scale));
         }
         for (t, term) in self.terms.iter().enumerate() {
+            // k J^T J from three products of the edge Jacobians A0 = d_e0, A1 = d_e1, with
+            // J = (-A0, A0 - A1, A1) over vertices t, t+1, t+2.
             let k = self.stiffness[t] * hh * h;
-            for p in 0..3 {
-                let va = t + p;
-                if va < 2 {
+            let a0 = term.d_e0;
+            let a1 = term.d_e1;
+            let p = gram(&a0, &a0, k);
+            let q = gram(&a1, &a0, k); // A1^T A0
+            let r = gram(&a1, &a1, k);
+            let blocks = [
+                (0, 0, p),
+                (1, 0, q - p),
+                (1, 1, p - q - q.transpose() + r),
+                (2, 0, -q),
+                (2, 1, q - r),
+                (2, 2, r),
+            ];
+            for (pa, pb, block) in blocks {
+                let (va, vb) = (t + pa, t + pb);
+                if vb < 2 {
                     continue;
                 }
-                let jp_t = term.jac[p].transpose() * k;
-                for q in 0..=p {
-                    let vb = t + q;
-                    if vb < 2 {
-                        continue;
-                    }
-                    let block = jp_t * term.jac[q];
-                    match p - q {
-                        0 => self.system.diag[va - 2] += block,
-                        1 => self.system.sub1[va - 2] += block,
-                        _ => self.system.sub2[va - 2] += block,
-                    }
+                match pa - pb {
+                    0 => self.system.diag[va - 2] += block,
+                    1 => self.system.sub1[va - 2] += block,
+                    _ => self.system.sub2[va - 2] += block,
                 }
             }
         }
@@ -402,12 +444,12 @@ impl Rod {
             *s = DVec3::ZERO;
         }
         for (t, term) in self.terms.iter().enumerate() {
-            let w =
-                term.jac[0] * self.v[t] + term.jac[1] * self.v[t + 1] + term.jac[2] * self.v[t + 2];
-            let kw = w * self.stiffness[t];
-            for p in 0..3 {
-                self.scratch[t + p] += term.jac[p].transpose() * kw;
-            }
+            let w = term.d_e0 * (self.v[t + 1] - self.v[t])
+                + term.d_e1 * (self.v[t + 2] - self.v[t + 1]);
+            let (g0, g1) = term.transpose_mul(w * self.stiffness[t]);
+            self.scratch[t] -= g0;
+            self.scratch[t + 1] += g0 - g1;
+            self.scratch[t + 2] += g1;
         }
         for j in 1..self.edge_dir.len() {
             let d = self.edge_dir[j];
@@ -418,19 +460,26 @@ impl Rod {
         // Accelerations the constraints let through (the rest the edges carry as tension):
         // without this the explicit update would be thrown far off the constraints by loads
         // along the rod, and a rod at equilibrium would keep a velocity of order h f / m.
-        self.accel[0] = DVec3::ZERO;
-        self.accel[1] = DVec3::ZERO;
-        for a in 2..n {
-            let mut f = self.elastic_force[a] + env.gravity_m_s2 * self.mass[a];
-            if a == n - 1 {
-                f += env.tip_force_n;
+        // They depend on positions and loads only: the second kick's are reused by the next
+        // step's first kick.
+        let loads = (env.gravity_m_s2, env.tip_force_n);
+        if !(self.accel_valid && self.accel_loads == loads) {
+            self.accel[0] = DVec3::ZERO;
+            self.accel[1] = DVec3::ZERO;
+            for a in 2..n {
+                let mut f = self.elastic_force[a] + env.gravity_m_s2 * self.mass[a];
+                if a == n - 1 {
+                    f += env.tip_force_n;
+                }
+                self.accel[a] = f * self.inv_mass[a];
             }
-            self.accel[a] = f * self.inv_mass[a];
-        }
-        let chain = Chain { rest_len: &self.rest_len, inv_mass: &self.inv_mass };
-        self.accel_scratch.copy_from_slice(&self.accel);
-        if self.projector.project_accelerations(&chain, &self.x, &mut self.accel_scratch, &self.v) {
-            std::mem::swap(&mut self.accel, &mut self.accel_scratch);
+            let chain = Chain { rest_len: &self.rest_len, inv_mass: &self.inv_mass };
+            self.accel_scratch.copy_from_slice(&self.accel);
+            if self.projector.project_accelerations(&chain, &self.x, &mut self.accel_scratch) {
+                std::mem::swap(&mut self.accel, &mut self.accel_scratch);
+            }
+            self.accel_valid = true;
+            self.accel_loads = loads;
         }
         let v_clamp = self.v[1];
         for a in 2..n {
@@ -440,8 +489,14 @@ impl Rod {
             self.rhs[a - 2] = r;
         }
         self.system.solve(&mut self.rhs);
+        // Trust region: one kick may not move a vertex by more than the shortest edge over the
+        // step. Only unresolvable steps hit it (kinks the linearisation cannot follow, where the
+        // Newton-like kick would otherwise overshoot and feed on itself).
+        let largest = self.rhs.iter().map(|dv| dv.length_squared()).fold(0.0, f64::max).sqrt();
+        let reach = self.min_rest_len / h;
+        let scale = self.kick_scale * if largest > reach { reach / largest } else { 1.0 };
         for a in 2..n {
-            let dv = self.rhs[a - 2];
+            let dv = self.rhs[a - 2] * scale;
             if dv.is_finite() {
                 self.v[a] += dv;
             }
@@ -462,48 +517,126 @@ impl Rod {
             self.asleep = false;
         }
         self.last_env = Some(env);
-        let n = self.x.len();
         let h = h_s;
-        let hh = 0.5 * h;
         self.x_start.copy_from_slice(&self.x);
         for r in 0..2 {
             self.v[r] = (self.root_target[r] - self.x[r]) / h;
         }
 
-        // With the roots and the canvas still, nothing can add energy: remember it so the step
-        // can be kept from creating any (projection of very large violations could).
+        // With the roots and the canvas still nothing can add energy, so a step that would
+        // (a kick overshooting in a strongly nonlinear, badly resolved step) is redone with a
+        // shorter kick; kinetic energy is trimmed when that suffices; as a last resort the rod
+        // stays where it was, at rest.
+        // The start must satisfy the constraints: lifting a rod out of the canvas or
+        // restoring a stretched edge rightly costs energy.
         let closed = self.v[0] == DVec3::ZERO
             && self.v[1] == DVec3::ZERO
             && env.canvas.is_none_or(|c| c.velocity_m_s == DVec3::ZERO)
-            && env.plasticity.is_none();
-        let kinetic_start = self.kinetic_energy_j();
+            && env.plasticity.is_none()
+            && self.feasible(&env);
+        if !closed {
+            self.advance(&env, h);
+        } else {
+            self.v_start.copy_from_slice(&self.v);
+            let kinetic_start = self.kinetic_energy_j();
+            let bending_start = self.bending_energy_j();
+            let potential_start = self.potential_energy_j(&env);
+            let start = kinetic_start + bending_start + potential_start;
+            let mass: f64 = self.mass.iter().sum();
+            let length: f64 = self.rest_len[1..].iter().sum();
+            let tolerance = 1e-9
+                * (kinetic_start
+                    + bending_start
+                    + (mass * env.gravity_m_s2.length() + env.tip_force_n.length()) * length)
+                + 1e-300;
+            for attempt in 0..4 {
+                self.kick_scale = 0.25f64.powi(attempt);
+                self.advance(&env, h);
+                let kinetic = self.kinetic_energy_j();
+                let positional = self.stored_energy(&env);
+                if kinetic + positional <= start + tolerance {
+                    break;
+                }
+                if positional <= start + tolerance && kinetic > 0.0 {
+                    let scale = ((start - positional).max(0.0) / kinetic).sqrt();
+                    for v in &mut self.v[2..] {
+                        *v *= scale;
+                    }
+                    break;
+                }
+                self.x.copy_from_slice(&self.x_start);
+                self.v.copy_from_slice(&self.v_start);
+                self.factored_for = None;
+                if attempt == 3 {
+                    for v in &mut self.v[2..] {
+                        *v = DVec3::ZERO;
+                    }
+                }
+            }
+            self.kick_scale = 1.0;
+        }
+        if let Some(p) = env.plasticity {
+            self.yield_rest_shape(&p, h);
+        }
+        self.guard_finite();
 
+        let in_contact = self.contact[2..].iter().filter(|&&c| c).count() as u32;
+        if in_contact == 0 {
+            self.asleep = self.settled(&env);
+            if self.asleep {
+                for v in &mut self.v[2..] {
+                    *v = DVec3::ZERO;
+                }
+            }
+        }
+        StepReport { skipped_asleep: false, vertices_in_contact: in_contact }
+    }
+
+    /// Steps a) to h) and the end-of-step velocity filters (see `step`).
+    fn advance(&mut self, env: &Environment, h: f64) {
+        let env = *env;
+        let n = self.x.len();
+        let hh = 0.5 * h;
         // a) implicit half step.
         self.implicit_half_step(&env, hh, h);
-        let energy_start = if closed { kinetic_start + self.stored_energy(&env) } else { 0.0 };
 
-        // b-e) collision impulses with continuous detection, explicit position update.
+        // b-d) collision impulses with continuous detection.
         let plane = env.canvas.map(|c| Plane { point: c.point_m, normal: c.normal });
-        for flag in &mut self.contact {
-            *flag = false;
-        }
+        let mut any_contact = false;
         for i in 2..n {
             let v = self.v[i];
+            self.contact[i] = false;
+            self.free_flight[i] = 0.0;
             if let (Some(c), Some(p)) = (env.canvas, plane) {
                 let d = p.distance(self.x[i]);
                 let vn = c.normal.dot(v - c.velocity_m_s);
                 if vn < 0.0 && d + h * vn < 0.0 {
                     // In contact from the crossing time on: free flight until then, then the
                     // post-collision velocity.
-                    let t_cross = if d > 0.0 { (d / -vn).min(h) } else { 0.0 };
-                    let after = collide(v, c.velocity_m_s, c.normal, c.friction);
-                    self.x[i] += v * t_cross + after * (h - t_cross);
-                    self.v[i] = after;
+                    self.free_flight[i] = if d > 0.0 { (d / -vn).min(h) } else { 0.0 };
+                    self.scratch[i] = v;
+                    self.v[i] = collide(v, c.velocity_m_s, c.normal, c.friction);
                     self.contact[i] = true;
-                    continue;
+                    any_contact = true;
                 }
             }
-            self.x[i] += v * h;
+        }
+        // The impulses act on the chain, not on single vertices: pass them on through the
+        // edges (velocity projection, contacts sliding in the plane), so that the position
+        // update below barely stretches an edge and the projection has little left to do.
+        if any_contact {
+            let normal = env.canvas.map_or(DVec3::ZERO, |c| c.normal);
+            let chain = Chain { rest_len: &self.rest_len, inv_mass: &self.inv_mass };
+            self.projector.project_velocities(&chain, &self.x, &mut self.v, &self.contact, normal);
+        }
+        // e) explicit position update.
+        for i in 2..n {
+            let t = self.free_flight[i];
+            if t > 0.0 {
+                self.x[i] += self.scratch[i] * t + self.v[i] * (h - t);
+            } else {
+                self.x[i] += self.v[i] * h;
+            }
         }
         self.x[0] = self.root_target[0];
         self.x[1] = self.root_target[1];
@@ -544,44 +677,25 @@ impl Rod {
         }
         let normal = env.canvas.map_or(DVec3::ZERO, |c| c.normal);
         let chain = Chain { rest_len: &self.rest_len, inv_mass: &self.inv_mass };
-        self.scratch.copy_from_slice(&self.v);
-        if !self.projector.project_velocities(
-            &chain,
-            &self.x,
-            &mut self.scratch,
-            &self.contact,
-            normal,
-        ) || !self.scratch.iter().all(|v| v.is_finite())
-        {
-            self.scratch.copy_from_slice(&self.v);
-        }
-        self.v.copy_from_slice(&self.scratch);
+        // On failure the velocities are left as they are (the guard below catches non-finite).
+        self.projector.project_velocities(&chain, &self.x, &mut self.v, &self.contact, normal);
+    }
 
-        if closed {
-            let kinetic = self.kinetic_energy_j();
-            let excess = kinetic + self.stored_energy(&env) - energy_start;
-            if excess > 0.0 && kinetic > 0.0 {
-                let scale = ((kinetic - excess).max(0.0) / kinetic).sqrt();
-                for v in &mut self.v[2..] {
-                    *v *= scale;
-                }
-            }
+    /// Whether the current positions satisfy the constraints (edge strain, canvas).
+    fn feasible(&self, env: &Environment) -> bool {
+        if self.max_edge_strain() > 1e-6 {
+            return false;
         }
-        if let Some(p) = env.plasticity {
-            self.yield_rest_shape(&p, h);
-        }
-        self.guard_finite();
+        env.canvas.is_none_or(|c| self.x[2..].iter().all(|x| c.normal.dot(*x - c.point_m) > -1e-9))
+    }
 
-        let in_contact = self.contact[2..].iter().filter(|&&c| c).count() as u32;
-        if in_contact == 0 {
-            self.asleep = self.settled(&env);
-            if self.asleep {
-                for v in &mut self.v[2..] {
-                    *v = DVec3::ZERO;
-                }
-            }
+    /// Potential energy of gravity and the tip force, J (origin of the rod frame as reference).
+    fn potential_energy_j(&self, env: &Environment) -> f64 {
+        let mut e = -env.tip_force_n.dot(self.x[self.x.len() - 1]);
+        for i in 2..self.x.len() {
+            e -= self.mass[i] * env.gravity_m_s2.dot(self.x[i]);
         }
-        StepReport { skipped_asleep: false, vertices_in_contact: in_contact }
+        e
     }
 
     /// Bending energy (from the last evaluated terms) plus the potential of gravity and the tip

@@ -23,6 +23,8 @@
 use super::canvas::{Canvas, Sample, Samples, TILE};
 use super::stamp::{mask_coverage, rasterize_stamp, stamp_bounds, stamps_from_contacts};
 use super::stamp::{Stamp, StampMask};
+use rayon::prelude::*;
+
 use crate::error::{BristleError, Result};
 use crate::stats::Stats;
 use crate::stroke::StrokeContacts;
@@ -103,6 +105,9 @@ pub const PICKUP_RATE_PER_MM: f32 = 2.0;
 pub const SMEAR_RATE_PER_MM: f32 = 1.0;
 /// Most paint one pickup-buffer pixel holds, coats (a full coat of one pixel is 1).
 pub const PICKUP_CAPACITY_COATS: f32 = 16.0;
+/// Stamps rasterized ahead of compositing at a time.
+const PIPELINE_CHUNK: usize = 16;
+
 /// Longest travel between stamps that still counts for pickup and smearing, mm.
 const MAX_STEP_MM: f64 = 0.25;
 
@@ -247,7 +252,8 @@ impl StrokePainter {
     }
 
     /// Applies one stamp's mask with the brush anchored at canvas pixel `anchor`, after the
-    /// brush travelled `step_px` since the previous stamp.
+    /// brush travelled `step_px` since the previous stamp. The mask must have been rasterized
+    /// with the canvas bounds as clip (others are skipped).
     pub fn composite(
         &mut self,
         canvas: &mut Canvas,
@@ -257,6 +263,17 @@ impl StrokePainter {
         stats: &mut Stats,
     ) {
         self.stamps += 1;
+        let [w, h] = canvas.spec.size_px.map(|v| v as i64);
+        let inside = mask.x0 >= 0
+            && mask.y0 >= 0
+            && mask.x0 + mask.w as i64 <= w
+            && mask.y0 + mask.h as i64 <= h
+            && mask.samples.len() == mask.w * mask.h
+            && mask.row_spans.len() == mask.h;
+        if !inside || mask.w == 0 {
+            // Not rasterized with this canvas as the clip: nothing of it can be painted.
+            return;
+        }
         let pickup_on = self.paint.wetness > 0.0 && any_painted(canvas, mask);
         let step_mm = (step_px / canvas.spec.px_per_mm()).clamp(0.0, MAX_STEP_MM) as f32;
         let k = Coeffs {
@@ -549,14 +566,17 @@ fn flush<S: Sample, const N: usize>(px: &mut [S], t: &mut FlushTarget, layer: &S
     }
 }
 
+/// Brush anchor of a stamp (canvas px) and the travel since the previous stamp (px).
+pub type Anchor = ([f64; 2], f64);
+
 /// Brush anchors per stamp (canvas px) and the travel since the previous stamp (px).
 ///
 /// The brush position is not part of the contact contract, so it is tracked from the poses:
 /// the anchor moves by the mean displacement of the bristles in contact at both stamps
 /// (bristles touching down or lifting off do not jerk it); a stamp sharing no bristle with
 /// the previous one restarts at its area-weighted centroid.
-pub fn brush_anchors(stamps: &[Stamp]) -> Vec<([f64; 2], f64)> {
-    let mut out: Vec<([f64; 2], f64)> = Vec::with_capacity(stamps.len());
+pub fn brush_anchors(stamps: &[Stamp]) -> Vec<Anchor> {
+    let mut out: Vec<Anchor> = Vec::with_capacity(stamps.len());
     let mut prev: Option<&Stamp> = None;
     for s in stamps {
         let centroid = {
@@ -604,6 +624,18 @@ fn round_px(p: [f64; 2]) -> [i64; 2] {
 }
 
 impl Canvas {
+    /// Paints strokes in order (later ones pick up earlier ones), all with `paint`.
+    pub fn paint_strokes(
+        &mut self,
+        strokes: &[StrokeContacts],
+        paint: &PaintSettings,
+        stats: &mut Stats,
+    ) {
+        for stroke in strokes {
+            self.paint_stroke(stroke, paint, stats);
+        }
+    }
+
     /// Paints one stroke: its poses regrouped into stamps (in stamp order), each rasterized
     /// within its bounds and composited with the paint model. Strokes painted one after
     /// another interact: a later stroke picks up the paint of earlier ones.
@@ -620,7 +652,7 @@ impl Canvas {
         let anchors = brush_anchors(&stamps);
         let mut extent = [i64::MAX, i64::MAX, i64::MIN, i64::MIN];
         for (s, (anchor, _)) in stamps.iter().zip(&anchors) {
-            let b = stamp_bounds(&s.ellipses, clip);
+            let b = stamp_bounds(&s.shapes, clip);
             if b[0] >= b[2] || b[1] >= b[3] {
                 continue;
             }
@@ -637,10 +669,38 @@ impl Canvas {
             return StrokeReport::default();
         }
         let mut painter = StrokePainter::new(self, paint, extent);
-        let mut mask = StampMask::default();
-        for (s, (anchor, step)) in stamps.iter().zip(&anchors) {
-            rasterize_stamp(&s.ellipses, clip, &mut mask);
-            painter.composite(self, &mask, round_px(*anchor), *step, stats);
+        // Pipelined: the next chunk of stamps is rasterized (in parallel, each mask a pure
+        // function of its stamp) while the current one is composited in stamp order, so the
+        // result is the same on any number of threads.
+        let rasterize = |chunk: &[Stamp], masks: &mut Vec<StampMask>| {
+            masks.resize_with(chunk.len(), StampMask::default);
+            masks.par_iter_mut().zip(chunk).for_each(|(m, s)| rasterize_stamp(&s.shapes, clip, m));
+        };
+        let chunks: Vec<(&[Stamp], &[Anchor])> =
+            stamps.chunks(PIPELINE_CHUNK).zip(anchors.chunks(PIPELINE_CHUNK)).collect();
+        let (mut current, mut next) = (Vec::new(), Vec::new());
+        if let Some(first) = chunks.first() {
+            rasterize(first.0, &mut current);
+        }
+        for k in 0..chunks.len() {
+            let upcoming = chunks.get(k + 1).map(|c| c.0);
+            let canvas = &mut *self;
+            let painter = &mut painter;
+            let done = &current;
+            let ahead = &mut next;
+            rayon::join(
+                || {
+                    for (mask, (anchor, step)) in done.iter().zip(chunks[k].1) {
+                        painter.composite(canvas, mask, round_px(*anchor), *step, stats);
+                    }
+                },
+                || {
+                    if let Some(chunk) = upcoming {
+                        rasterize(chunk, ahead);
+                    }
+                },
+            );
+            std::mem::swap(&mut current, &mut next);
         }
         painter.finish(self)
     }

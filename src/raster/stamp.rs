@@ -11,6 +11,9 @@
 
 use crate::stroke::{ContactPose, StrokeContacts};
 
+/// Largest half axis of a contact ellipse accepted, mm.
+pub const MAX_CONTACT_RADIUS_MM: f64 = 50.0;
+
 /// A contact ellipse in canvas pixels: pixel `(i, j)` is the unit square `[i, i+1] x [j, j+1]`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct EllipsePx {
@@ -22,8 +25,12 @@ pub struct EllipsePx {
 
 impl EllipsePx {
     /// The pose in pixels of a canvas whose top-left corner is at `origin_mm`, at `px_per_mm`.
-    /// `None` for poses that are not finite or have no area.
+    /// `None` for poses that are not finite, have no area, or are larger than any bristle
+    /// contact can be ([`MAX_CONTACT_RADIUS_MM`]; they would only cost memory).
     pub fn from_pose(pose: &ContactPose, origin_mm: [f64; 2], px_per_mm: f64) -> Option<Self> {
+        if pose.radii_mm.iter().any(|&r| r > MAX_CONTACT_RADIUS_MM) {
+            return None;
+        }
         let e = EllipsePx {
             center: [
                 (pose.center_mm[0] - origin_mm[0]) * px_per_mm,
@@ -62,6 +69,8 @@ struct Geometry {
     /// `1 / (a b)^2`.
     inv_ab2: f64,
     qa: f64,
+    /// `1 / A`.
+    inv_qa: f64,
     qb: f64,
     /// Half extents along x and y, px.
     ex: f64,
@@ -73,9 +82,11 @@ impl Geometry {
         let [a, b] = e.radii;
         let (sin, cos) = e.angle_rad.sin_cos();
         let (ia2, ib2) = (1.0 / (a * a), 1.0 / (b * b));
+        let qa = cos * cos * ia2 + sin * sin * ib2;
         Geometry {
             inv_ab2: ia2 * ib2,
-            qa: cos * cos * ia2 + sin * sin * ib2,
+            qa,
+            inv_qa: 1.0 / qa,
             qb: 2.0 * cos * sin * (ia2 - ib2),
             ex: (a * a * cos * cos + b * b * sin * sin).sqrt(),
             ey: (a * a * sin * sin + b * b * cos * cos).sqrt(),
@@ -93,8 +104,7 @@ impl Geometry {
         }
         let root = disc.sqrt();
         let mid = -0.5 * self.qb * dy;
-        let inv = 1.0 / self.qa;
-        Some(((mid - root) * inv, (mid + root) * inv))
+        Some(((mid - root) * self.inv_qa, (mid + root) * self.inv_qa))
     }
 }
 
@@ -176,71 +186,94 @@ pub fn rasterize_stamp(ellipses: &[EllipsePx], clip: [i64; 4], mask: &mut StampM
     }
 }
 
-/// Sample bits of one sub-scanline over pixel `x` for the span `[l, r]` (canvas px).
-#[inline]
-fn row_bits(l: f64, r: f64, x: f64) -> u64 {
-    const N: f64 = SUBSAMPLES as f64;
-    // Sample i of the pixel sits at x + (i + 0.5) / N.
-    let lo = ((l - x) * N - 0.5).ceil().max(0.0);
-    let hi = ((r - x) * N - 0.5).floor().min(N - 1.0);
-    if lo > hi {
-        return 0;
-    }
-    let (lo, hi) = (lo as u32, hi as u32);
-    ((0xFFu32 << lo) & (0xFFu32 >> (7 - hi))) as u64
+/// `v.ceil() as i64` without a libm call (the baseline x86-64 target has no rounding
+/// instruction); saturates like `as`.
+#[inline(always)]
+fn ceil_i64(v: f64) -> i64 {
+    let t = v as i64;
+    t.saturating_add(((t as f64) < v) as i64)
+}
+
+/// `v.floor() as i64`, see [`ceil_i64`].
+#[inline(always)]
+fn floor_i64(v: f64) -> i64 {
+    let t = v as i64;
+    t.saturating_sub(((t as f64) > v) as i64)
+}
+
+/// Sample bits of one sub-scanline over a pixel whose samples inside the span are those
+/// with indices `lo..=hi` (relative to the pixel's first sample; any range). Branch-free.
+#[inline(always)]
+fn row_bits(lo: i64, hi: i64) -> u64 {
+    let n = SUBSAMPLES as i64;
+    let lo = lo.clamp(0, n);
+    let end = (hi + 1).clamp(lo, n);
+    ((1u64 << end) - (1u64 << lo)) & 0xFF
 }
 
 fn rasterize_ellipse(e: &EllipsePx, mask: &mut StampMask) {
     const N: usize = SUBSAMPLES;
+    const NF: f64 = SUBSAMPLES as f64;
     let g = Geometry::new(e);
     let [cx, cy] = e.center;
     let row_lo = ((cy - g.ey).floor() as i64).max(mask.y0);
     let row_hi = ((cy + g.ey).ceil() as i64).min(mask.y0 + mask.h as i64);
     let (mx0, mx1) = (mask.x0, mask.x0 + mask.w as i64);
-    // Sample points sit 1/16 px inside the pixel's edges.
-    let inset = 0.5 / N as f64;
-    let mut spans = [None::<(f64, f64)>; N];
+    // Per sub-scanline, the global indices (canvas px * 8) of the first and last sample
+    // inside the span; sample j sits at (j + 0.5) / 8.
+    let (mut first, mut last) = ([0i64; N], [0i64; N]);
     for y in row_lo..row_hi {
-        let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
-        let (mut full_lo, mut full_hi) = (f64::NEG_INFINITY, f64::INFINITY);
-        for (s, span) in spans.iter_mut().enumerate() {
-            let dy = y as f64 + (s as f64 + 0.5) / N as f64 - cy;
-            *span = g.span(dy).map(|(l, r)| (cx + l, cx + r));
-            match *span {
-                Some((l, r)) => {
-                    lo = lo.min(l);
-                    hi = hi.max(r);
-                    full_lo = full_lo.max(l);
-                    full_hi = full_hi.min(r);
-                }
-                None => (full_lo, full_hi) = (f64::INFINITY, f64::NEG_INFINITY),
+        let (mut lo, mut hi) = (i64::MAX, i64::MIN);
+        let (mut full_lo, mut full_hi) = (i64::MIN, i64::MAX);
+        for s in 0..N {
+            let dy = y as f64 + (s as f64 + 0.5) / NF - cy;
+            let (f, l) = match g.span(dy) {
+                Some((l, r)) => (ceil_i64((cx + l) * NF - 0.5), floor_i64((cx + r) * NF - 0.5)),
+                None => (i64::MAX / 4, i64::MIN / 4),
+            };
+            (first[s], last[s]) = (f, l);
+            if f <= l {
+                lo = lo.min(f);
+                hi = hi.max(l);
             }
+            full_lo = full_lo.max(f);
+            full_hi = full_hi.min(l);
         }
         if lo > hi {
             continue;
         }
-        let x_lo = ((lo - inset).floor() as i64).max(mx0);
-        let x_hi = ((hi - inset).floor() as i64 + 1).min(mx1);
+        let x_lo = lo.div_euclid(N as i64).max(mx0);
+        let x_hi = (hi.div_euclid(N as i64) + 1).min(mx1);
         if x_lo >= x_hi {
             continue;
         }
-        // Pixels whose samples are all inside every sub-scanline's span.
-        let in_lo = ((full_lo - inset).ceil() as i64).clamp(x_lo, x_hi);
-        let in_hi = (((full_hi - 1.0 + inset).floor() as i64) + 1).clamp(in_lo, x_hi);
+        // Pixels whose 64 samples are all inside.
+        let (in_lo, in_hi) = if full_lo <= full_hi {
+            let in_lo = (-((-full_lo).div_euclid(N as i64))).clamp(x_lo, x_hi);
+            let in_hi = ((full_hi - (N as i64 - 1)).div_euclid(N as i64) + 1).clamp(in_lo, x_hi);
+            (in_lo, in_hi)
+        } else {
+            (x_hi, x_hi)
+        };
         let row = (y - mask.y0) as usize;
         let cells = &mut mask.samples[row * mask.w..(row + 1) * mask.w];
-        let edge = |x: i64| -> u64 {
-            let xf = x as f64;
-            spans.iter().enumerate().fold(0u64, |bits, (s, span)| match span {
-                Some((l, r)) => bits | row_bits(*l, *r, xf) << (8 * s),
-                None => bits,
-            })
-        };
-        for x in (x_lo..in_lo).chain(in_hi..x_hi) {
-            cells[(x - mx0) as usize] |= edge(x);
-        }
         for cell in &mut cells[(in_lo - mx0) as usize..(in_hi - mx0) as usize] {
             *cell = u64::MAX;
+        }
+        // Outside the whole pixels, each sub-scanline sets its bits over its own span only.
+        for s in 0..N {
+            let (f, l) = (first[s], last[s]);
+            if f > l {
+                continue;
+            }
+            let (pf, pl) = (f.div_euclid(N as i64), l.div_euclid(N as i64) + 1);
+            let shift = 8 * s;
+            for range in [pf.max(x_lo)..pl.min(in_lo), pf.max(in_hi)..pl.min(x_hi)] {
+                for x in range {
+                    let base = x * N as i64;
+                    cells[(x - mx0) as usize] |= row_bits(f - base, l - base) << shift;
+                }
+            }
         }
         let span = &mut mask.row_spans[row];
         span.0 = span.0.min((x_lo - mx0) as u32);
@@ -248,40 +281,97 @@ fn rasterize_ellipse(e: &EllipsePx, mask: &mut StampMask) {
     }
 }
 
-/// One stamp of a stroke: its index and the contacting bristles' ellipses (with bristle ids),
-/// in bristle order.
+/// One stamp of a stroke: its index, the contacting bristles' pose ellipses (with bristle
+/// ids, in bristle order), and the shapes to rasterize: the poses plus, for each bristle also
+/// in contact at the previous stamp, ellipses interpolated between its two poses.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Stamp {
     pub index: u32,
     pub bristle_ids: Vec<u32>,
     pub ellipses: Vec<EllipsePx>,
+    pub shapes: Vec<EllipsePx>,
+}
+
+/// Most interpolated ellipses between two poses of one bristle.
+const MAX_IN_BETWEEN: usize = 64;
+
+/// Ellipses interpolated between consecutive poses `p` and `q` of one bristle (both
+/// excluded), spaced so that consecutive ones are at most a half axis apart along and
+/// across the axis (and where rotation moves the tips): their union with the poses fills the
+/// area the bristle swept between the two stamps, as the vector sweep's hull does, however
+/// far apart the stamps are (up to [`MAX_IN_BETWEEN`] steps).
+pub fn in_between(p: &EllipsePx, q: &EllipsePx, out: &mut Vec<EllipsePx>) {
+    // Steps finer than the sample spacing (1/8 px) add nothing the samples can see.
+    const MIN_HALF: f64 = 1.0 / 8.0;
+    let (dx, dy) = (q.center[0] - p.center[0], q.center[1] - p.center[1]);
+    let half_turn = std::f64::consts::PI;
+    let mut turn = q.angle_rad - p.angle_rad;
+    turn -= half_turn * (turn / half_turn).round();
+    let (sin, cos) = p.angle_rad.sin_cos();
+    let along = (dx * cos + dy * sin).abs();
+    let across = (dy * cos - dx * sin).abs();
+    let a = p.radii[0].min(q.radii[0]).max(MIN_HALF);
+    let b = p.radii[1].min(q.radii[1]).max(MIN_HALF);
+    let tip = p.radii[0].max(q.radii[0]) * turn.abs();
+    let steps = (along / a).max(across / b).max(tip / b).ceil();
+    let n = if steps.is_finite() { (steps as usize).min(MAX_IN_BETWEEN) } else { 0 };
+    for j in 1..n {
+        let t = j as f64 / n as f64;
+        let lerp = |u: f64, v: f64| u + t * (v - u);
+        out.push(EllipsePx {
+            center: [lerp(p.center[0], q.center[0]), lerp(p.center[1], q.center[1])],
+            radii: [lerp(p.radii[0], q.radii[0]), lerp(p.radii[1], q.radii[1])],
+            angle_rad: p.angle_rad + t * turn,
+        });
+    }
 }
 
 /// Regroups a stroke's per-bristle contact runs into stamps, in stamp order, converting to
-/// canvas pixels. Poses that are not finite or have no area are dropped.
+/// canvas pixels, with the in-between shapes of [`in_between`] for consecutive poses of a run
+/// (stamp indices one apart). Poses that are not finite or have no area are dropped.
 pub fn stamps_from_contacts(
     contacts: &StrokeContacts,
     origin_mm: [f64; 2],
     px_per_mm: f64,
 ) -> Vec<Stamp> {
-    let mut all: Vec<(u32, usize, u32, EllipsePx)> = Vec::new();
+    type Entry = (u32, usize, u32, EllipsePx, Vec<EllipsePx>);
+    let mut all: Vec<Entry> = Vec::new();
     for (order, bristle) in contacts.bristles.iter().enumerate() {
-        for pose in bristle.runs.iter().flatten() {
-            if let Some(e) = EllipsePx::from_pose(pose, origin_mm, px_per_mm) {
-                all.push((pose.stamp, order, bristle.id, e));
+        for run in &bristle.runs {
+            let mut prev: Option<(u32, EllipsePx)> = None;
+            for pose in run {
+                let Some(e) = EllipsePx::from_pose(pose, origin_mm, px_per_mm) else {
+                    prev = None;
+                    continue;
+                };
+                let mut extra = Vec::new();
+                if let Some((stamp, p)) = prev {
+                    if stamp.checked_add(1) == Some(pose.stamp) {
+                        in_between(&p, &e, &mut extra);
+                    }
+                }
+                all.push((pose.stamp, order, bristle.id, e, extra));
+                prev = Some((pose.stamp, e));
             }
         }
     }
     // Stable on (stamp, bristle order): deterministic whatever the input order of runs.
-    all.sort_by_key(|&(stamp, order, _, _)| (stamp, order));
+    all.sort_by_key(|&(stamp, order, _, _, _)| (stamp, order));
     let mut stamps: Vec<Stamp> = Vec::new();
-    for (stamp, _, id, e) in all {
-        match stamps.last_mut() {
-            Some(s) if s.index == stamp => {
-                s.bristle_ids.push(id);
-                s.ellipses.push(e);
-            }
-            _ => stamps.push(Stamp { index: stamp, bristle_ids: vec![id], ellipses: vec![e] }),
+    for (stamp, _, id, e, extra) in all {
+        if stamps.last().map(|s| s.index) != Some(stamp) {
+            stamps.push(Stamp {
+                index: stamp,
+                bristle_ids: Vec::new(),
+                ellipses: Vec::new(),
+                shapes: Vec::new(),
+            });
+        }
+        if let Some(s) = stamps.last_mut() {
+            s.bristle_ids.push(id);
+            s.ellipses.push(e);
+            s.shapes.push(e);
+            s.shapes.extend(extra);
         }
     }
     stamps
@@ -336,12 +426,21 @@ mod tests {
     }
 
     #[test]
+    fn fast_rounding_matches_std() {
+        for v in [-2.5, -2.0, -0.3, 0.0, 0.3, 1.0, 7.999, 1e300, -1e300] {
+            assert_eq!(ceil_i64(v), v.ceil() as i64, "{v}");
+            assert_eq!(floor_i64(v), v.floor() as i64, "{v}");
+        }
+    }
+
+    #[test]
     fn sample_bits_of_a_span() {
-        assert_eq!(row_bits(0.0, 1.0, 0.0), 0xFF);
-        assert_eq!(row_bits(0.5, 1.0, 0.0), 0xF0);
-        assert_eq!(row_bits(0.3, 0.32, 0.0), 0b100);
-        assert_eq!(row_bits(0.01, 0.02, 0.0), 0);
-        assert_eq!(row_bits(-5.0, 0.07, 0.0), 1);
+        assert_eq!(row_bits(0, 7), 0xFF);
+        assert_eq!(row_bits(4, 9), 0xF0);
+        assert_eq!(row_bits(2, 2), 0b100);
+        assert_eq!(row_bits(3, 2), 0);
+        assert_eq!(row_bits(-40, 0), 1);
+        assert_eq!(row_bits(8, 20), 0);
     }
 
     #[test]
@@ -365,6 +464,28 @@ mod tests {
         let single = m.area();
         rasterize_stamp(&[e, e], [-100, -100, 100, 100], &mut m);
         assert_eq!(m.area(), single);
+    }
+
+    #[test]
+    fn in_betweens_fill_the_gap_between_far_poses() {
+        let p = EllipsePx { center: [0.0, 0.0], radii: [4.0, 1.0], angle_rad: 0.0 };
+        // Sideways by 10 px: steps of at most 1 px (the minor half axis) across.
+        let q = EllipsePx { center: [0.0, 10.0], ..p };
+        let mut out = Vec::new();
+        in_between(&p, &q, &mut out);
+        assert_eq!(out.len(), 9);
+        let mut m = StampMask::default();
+        let mut all = vec![p, q];
+        all.extend(&out);
+        rasterize_stamp(&all, [-50, -50, 50, 50], &mut m);
+        // The band between the two poses is covered.
+        for y in 0..10 {
+            assert_eq!(m.at(0, y), 1.0, "y {y}");
+        }
+        // Along the axis by 3 px: the ellipses overlap already.
+        out.clear();
+        in_between(&p, &EllipsePx { center: [3.0, 0.0], ..p }, &mut out);
+        assert!(out.is_empty());
     }
 
     #[test]

@@ -9,14 +9,18 @@
 //! At a stamp, each bristle's shape is linearly interpolated between the two physics states
 //! around it (brush frame) and placed with the ferrule pose of the smooth path at the stamp.
 //!
-//! Skips: a sleeping bristle is not stepped unless the canvas comes within its reach or
-//! gravity turns in the brush frame; when the ferrule is out of every bristle's reach, every
-//! bristle sleeps and gravity has not turned, the whole brush step is skipped; a bristle whose
-//! root is further above the canvas than its length is not tested for contact.
+//! Each stroke starts from a brush at rest, lowered onto the first pose (pre-roll). Physics
+//! steps are split so the ferrule moves and turns at most `physics_step_mm` per step.
 //!
-//! Bristles are independent, so each physics step runs them in parallel (rayon, for brushes
-//! of at least `parallel_min_bristles`); each bristle's work is sequential in time and
-//! results stay in bristle order, so output is identical on any number of threads.
+//! Skips: a sleeping (or motionless, out-of-reach) bristle is not stepped until the canvas
+//! comes within its reach or gravity turns in the brush frame; a step every bristle skips is a
+//! resting brush and counts as no physics step; a bristle whose root is further above the
+//! canvas than its length is not tested for contact.
+//!
+//! Bristles are independent: the stroke's plan (steps, stamps, probes) is built once, then
+//! each bristle runs it on its own, in parallel with rayon for brushes of at least
+//! `parallel_min_bristles`. Each bristle's work is sequential in time and results stay in
+//! bristle order, so output is identical on any number of threads.
 
 use glam::DVec3;
 use rayon::prelude::*;
@@ -71,6 +75,10 @@ struct BristleState {
     probe_tips: Vec<[f64; 3]>,
     last_stamp_mm: Option<Vec<DVec3>>,
     own_motion_mm: Vec<f64>,
+    /// Scratch: the shape at a stamp, document space, mm.
+    shape_mm: Vec<DVec3>,
+    /// Plan entries (first, last) this bristle skipped at rest.
+    skipped_runs: Vec<(usize, usize)>,
     counters: Counters,
 }
 
@@ -93,75 +101,89 @@ pub fn simulate_stroke(
     let settings = sanitized(settings);
     let mut bristles: Vec<BristleState> =
         brush.bristles.iter().map(|b| BristleState::new(brush, b, &settings)).collect();
-    let instants = schedule(path, &settings);
+    let instants = schedule(brush, path, &settings);
     let poses: Vec<FerrulePose> = instants.iter().map(|p| brush.ferrule_pose(p)).collect();
-    let parallel = bristles.len() >= settings.parallel_min_bristles;
     let record_motion = settings.record_motion;
 
-    // Pre-roll: lower the brush from just above the canvas to the first pose, so bristles
-    // meet the canvas gradually instead of starting inside it.
+    // The whole stroke's plan, shared by all bristles: the pre-roll (the brush lowered from
+    // just above the canvas to the first pose, so bristles meet the canvas gradually), stamp
+    // 0 at the start, then every physics interval with its stamps and probes.
+    let mut plan: Vec<Planned> = Vec::new();
     let mut previous: Option<FerrulePose> = None;
     for (pose, h_s) in pre_roll(brush, &poses[0], &settings) {
         let input = step_input(&previous.unwrap_or(pose), &pose, h_s, &settings);
         previous = Some(pose);
-        if brush_rests(&bristles, &input) {
-            stats.resting_brush_steps_skipped += bristles.len() as u64;
-            continue;
-        }
-        stats.physics_steps += 1;
-        for_each_bristle(&mut bristles, parallel, |b| {
-            b.step(&input);
-            b.previous_mm.clone_from(&b.current_mm);
-        });
+        plan.push(Planned { input: Some(input), stamps: Vec::new(), probes: Vec::new() });
     }
-
-    // Stamp 0 at the start, then stamps and probes inside every physics interval.
     let stamp_ds = settings.stamp_spacing * brush.max_bristle_diameter_mm();
     let probe_ds = settings.tip_probe_spacing_mm;
-    let mut stamp_count: u32 = 0;
+    let mut stamp_count: u32 = 1;
     let mut probe_s: Vec<f64> = Vec::new();
-    let first = Sample { alpha: 1.0, pose: poses[0], t_s: instants[0].t_s, index: 0 };
-    let first_probe = (probe_ds > 0.0).then(|| Sample { index: 0, ..first_copy(&first) });
-    if first_probe.is_some() {
+    let first = || Sample { alpha: 1.0, pose: poses[0], t_s: instants[0].t_s, index: 0 };
+    if probe_ds > 0.0 {
         probe_s.push(0.0);
     }
-    for_each_bristle(&mut bristles, parallel, |b| {
-        b.record(std::slice::from_ref(&first), first_probe.as_slice(), record_motion)
-    });
-    stamp_count += 1;
-
+    let first_probes = if probe_ds > 0.0 { vec![first()] } else { Vec::new() };
+    plan.push(Planned { input: None, stamps: vec![first()], probes: first_probes });
     for k in 1..instants.len() {
         let (a, b) = (&instants[k - 1], &instants[k]);
         let h_s = (b.t_s - a.t_s).clamp(settings.min_step_s, settings.max_step_s);
-        let input = step_input(&poses[k - 1], &poses[k], h_s, &settings);
-        let stamps = interval_stamps(brush, path, a, b, stamp_ds, &mut stamp_count);
-        let probes = interval_probes(brush, path, a, b, probe_ds, &mut probe_s);
-        let rests = brush_rests(&bristles, &input);
-        if rests {
-            stats.resting_brush_steps_skipped += bristles.len() as u64;
-        } else {
-            stats.physics_steps += 1;
-        }
-        for_each_bristle(&mut bristles, parallel, |bristle| {
-            if !rests {
-                bristle.step(&input);
-            }
-            bristle.record(&stamps, &probes, record_motion);
-            bristle.previous_mm.clone_from(&bristle.current_mm);
+        plan.push(Planned {
+            input: Some(step_input(&poses[k - 1], &poses[k], h_s, &settings)),
+            stamps: interval_stamps(brush, path, a, b, stamp_ds, &mut stamp_count),
+            probes: interval_probes(brush, path, a, b, probe_ds, &mut probe_s),
         });
     }
 
+    // Bristles are independent: each runs the whole plan on its own (one parallel task per
+    // bristle, sequential in time), so results do not depend on the number of threads.
+    let run = |b: &mut BristleState| {
+        for (index, planned) in plan.iter().enumerate() {
+            if let Some(input) = &planned.input {
+                b.step(input, index);
+            }
+            b.record(&planned.stamps, &planned.probes, record_motion);
+            b.previous_mm.clone_from(&b.current_mm);
+        }
+    };
+    if bristles.len() >= settings.parallel_min_bristles {
+        bristles.par_iter_mut().for_each(run);
+    } else {
+        bristles.iter_mut().for_each(run);
+    }
+
+    // A step that every bristle skipped is a resting brush: no physics at all.
+    let physics_plans = plan.iter().filter(|p| p.input.is_some()).count() as u64;
+    let mut skipping = vec![0i64; plan.len() + 1];
+    for b in &bristles {
+        for &(first, last) in &b.skipped_runs {
+            skipping[first] += 1;
+            skipping[last + 1] -= 1;
+        }
+    }
+    let n = bristles.len() as i64;
+    let mut resting_steps = 0u64;
+    let mut count = 0i64;
+    for (index, delta) in skipping.iter().take(plan.len()).enumerate() {
+        count += delta;
+        if count == n && plan[index].input.is_some() {
+            resting_steps += 1;
+        }
+    }
+    stats.physics_steps += physics_plans - resting_steps;
+    stats.resting_brush_steps_skipped += resting_steps * n as u64;
     stats.stamps += u64::from(stamp_count);
     let mut tip_probes: Vec<TipProbe> =
         probe_s.iter().map(|&s_mm| TipProbe { s_mm, tips_mm: Vec::new() }).collect();
     let mut out = Vec::with_capacity(bristles.len());
     let mut own_motion_mm = Vec::new();
+    let mut sleeping_skipped = 0u64;
     for b in bristles {
         if record_motion {
             own_motion_mm.push(b.own_motion_mm);
         }
         stats.bristle_steps += b.counters.bristle_steps;
-        stats.sleeping_bristle_steps_skipped += b.counters.sleeping_skipped;
+        sleeping_skipped += b.counters.sleeping_skipped;
         stats.contact_tests_skipped += b.counters.contact_tests_skipped;
         stats.contacts += b.counters.contacts;
         for (probe, tip) in tip_probes.iter_mut().zip(&b.probe_tips) {
@@ -169,6 +191,8 @@ pub fn simulate_stroke(
         }
         out.push(BristleContacts { id: b.spec.id, diameter_mm: b.spec.diameter_mm, runs: b.runs });
     }
+    // Skips of a resting brush are counted there, not as sleeping bristles.
+    stats.sleeping_bristle_steps_skipped += sleeping_skipped - resting_steps * n as u64;
     StrokeSimulation {
         contacts: StrokeContacts { bristles: out, stamp_count },
         tip_probes,
@@ -176,20 +200,12 @@ pub fn simulate_stroke(
     }
 }
 
-fn first_copy(s: &Sample) -> Sample {
-    Sample { alpha: s.alpha, pose: s.pose, t_s: s.t_s, index: s.index }
-}
-
-fn for_each_bristle(
-    bristles: &mut [BristleState],
-    parallel: bool,
-    f: impl Fn(&mut BristleState) + Sync + Send,
-) {
-    if parallel {
-        bristles.par_iter_mut().with_min_len(4).for_each(f);
-    } else {
-        bristles.iter_mut().for_each(f);
-    }
+/// One entry of a stroke's plan: a physics step (none for the first stamp) and the stamps
+/// and tip probes that follow it.
+struct Planned {
+    input: Option<StepInput>,
+    stamps: Vec<Sample>,
+    probes: Vec<Sample>,
 }
 
 /// Settings with every knob in a range the driver can work with (no NaN, no zero spacing).
@@ -225,7 +241,7 @@ fn sanitized(s: &DriverSettings) -> DriverSettings {
 
 /// Path poses of the physics instants: the start, then whichever of `physics_step_mm` of arc
 /// length or `max_physics_interval_s` of time comes first, up to the end.
-fn schedule(path: &BrushPath, settings: &DriverSettings) -> Vec<PathPose> {
+fn schedule(brush: &Brush, path: &BrushPath, settings: &DriverSettings) -> Vec<PathPose> {
     let (t0, t_end) = path.time_range_s();
     let length = path.length_mm();
     let step = settings.physics_step_mm;
@@ -253,10 +269,46 @@ fn schedule(path: &BrushPath, settings: &DriverSettings) -> Vec<PathPose> {
         if next.s_mm <= current.s_mm && next.t_s <= current.t_s {
             break;
         }
+        let next = limit_pose_change(brush, path, &current, next, step);
         out.push(next);
         current = next;
     }
     out
+}
+
+/// Brings `next` back toward `current` (halving the time or arc length between them) until
+/// the ferrule moves at most `step_mm` (height changes from pressure included) and turns by
+/// at most `step_mm` at the reach of the brush, so a quick twist, tilt or press is split into
+/// small steps too.
+fn limit_pose_change(
+    brush: &Brush,
+    path: &BrushPath,
+    current: &PathPose,
+    mut next: PathPose,
+    step_mm: f64,
+) -> PathPose {
+    let from = brush.ferrule_pose(current);
+    let lever_mm = brush.reach_radius_mm().max(1e-3);
+    for _ in 0..40 {
+        let to = brush.ferrule_pose(&next);
+        let moved = (to.position_mm - from.position_mm).length();
+        let turned = from.orientation.angle_between(to.orientation) * lever_mm;
+        if moved.max(turned) <= step_mm * 1.000_001 {
+            break;
+        }
+        let candidate = if next.t_s - current.t_s > 1e-7 {
+            path.pose_at_time(0.5 * (current.t_s + next.t_s))
+        } else if next.s_mm - current.s_mm > 1e-7 {
+            path.pose_at_length(0.5 * (current.s_mm + next.s_mm))
+        } else {
+            break;
+        };
+        if candidate.t_s <= current.t_s && candidate.s_mm <= current.s_mm {
+            break;
+        }
+        next = candidate;
+    }
+    next
 }
 
 /// Stamps of the interval from `a` to `b`: by arc length, at least one (at `b`).
@@ -345,18 +397,19 @@ fn pre_roll(
 
 fn step_input(from: &FerrulePose, to: &FerrulePose, h_s: f64, s: &DriverSettings) -> StepInput {
     let gravity_brush = to.direction_to_brush(DVec3::new(0.0, 0.0, -s.gravity_m_s2));
-    // The canvas is fixed in document space and the brush moves: in the brush frame the
-    // canvas plane starts the step where it is at `from` and moves with the velocity of the
-    // canvas point under the ferrule, normal motion (pressure, tilt) included. So the rod's
-    // continuous collision sees the canvas arrive instead of finding vertices already below it.
-    let foot = DVec3::new(from.position_mm.x, from.position_mm.y, 0.0);
-    let foot_start = from.point_to_brush(foot);
+    // The canvas is fixed in document space and the brush moves. The rod's plane is where the
+    // canvas is at the end of the step (the solver puts every vertex that ends below it back
+    // onto it); its velocity, for friction, is that of the canvas point under the ferrule in
+    // the brush frame, along the plane (normal motion is already in the plane's position).
+    let foot = DVec3::new(to.position_mm.x, to.position_mm.y, 0.0);
     let foot_end = to.point_to_brush(foot);
+    let normal = to.direction_to_brush(DVec3::Z);
+    let slide = (foot_end - from.point_to_brush(foot)) * MM / h_s;
     let canvas = CanvasPlane {
-        point_m: foot_start * MM,
-        normal: from.direction_to_brush(DVec3::Z),
+        point_m: foot_end * MM,
+        normal,
         friction: s.friction,
-        velocity_m_s: (foot_end - foot_start) * MM / h_s,
+        velocity_m_s: slide - normal * normal.dot(slide),
     };
     let base = Environment {
         gravity_m_s2: gravity_brush,
@@ -371,14 +424,6 @@ fn step_input(from: &FerrulePose, to: &FerrulePose, h_s: f64, s: &DriverSettings
         env_in_air: base,
         gravity_brush,
     }
-}
-
-/// True when the whole brush step can be skipped: no bristle can reach the canvas, all
-/// sleep, and gravity has not turned since they were last stepped.
-fn brush_rests(bristles: &[BristleState], input: &StepInput) -> bool {
-    bristles.iter().all(|b| {
-        b.resting() && !b.can_reach_during(input) && !b.gravity_turned(input.gravity_brush)
-    })
 }
 
 impl BristleState {
@@ -412,6 +457,8 @@ impl BristleState {
             probe_tips: Vec::new(),
             last_stamp_mm: None,
             own_motion_mm: Vec::new(),
+            shape_mm: Vec::new(),
+            skipped_runs: Vec::new(),
             counters: Counters::default(),
         }
     }
@@ -435,21 +482,30 @@ impl BristleState {
         (g - self.gravity_brush).length() > 1e-9 * g.length().max(1.0)
     }
 
-    fn step(&mut self, input: &StepInput) {
+    fn note_skip(&mut self, index: usize) {
+        self.counters.sleeping_skipped += 1;
+        match self.skipped_runs.last_mut() {
+            Some(run) if run.1 + 1 == index => run.1 = index,
+            _ => self.skipped_runs.push((index, index)),
+        }
+    }
+
+    /// Steps the rod unless it rests (plan entry `index`, for the resting-brush count).
+    fn step(&mut self, input: &StepInput, index: usize) {
         let reach = self.can_reach_during(input);
         if self.resting() {
             if reach || self.gravity_turned(input.gravity_brush) {
                 self.rod.wake();
                 self.at_rest = false;
             } else {
-                self.counters.sleeping_skipped += 1;
+                self.note_skip(index);
                 return;
             }
         }
-        let env = if reach { &input.env_with_canvas } else { &input.env_in_air };
-        let report = self.rod.step(env, input.h_s);
+        let env = if reach { input.env_with_canvas } else { input.env_in_air };
+        let report = self.rod.step(&env, input.h_s);
         if report.skipped_asleep {
-            self.counters.sleeping_skipped += 1;
+            self.note_skip(index);
             return;
         }
         self.counters.bristle_steps += 1;
@@ -488,7 +544,7 @@ impl BristleState {
     }
 
     fn record(&mut self, stamps: &[Sample], probes: &[Sample], motion: bool) {
-        let mut shape = Vec::with_capacity(self.current_mm.len());
+        let mut shape = std::mem::take(&mut self.shape_mm);
         for stamp in stamps {
             if motion {
                 self.note_motion(stamp.alpha);
@@ -528,5 +584,6 @@ impl BristleState {
             let tip = shape.last().copied().unwrap_or_default();
             self.probe_tips.push(tip.to_array());
         }
+        self.shape_mm = shape;
     }
 }

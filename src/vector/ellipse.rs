@@ -47,7 +47,7 @@ impl Ellipse {
     }
 
     /// `sqrt(a^2 (u.n)^2 + b^2 (v.n)^2)`: the support of the centred ellipse.
-    fn radial_support(&self, n: Vec2) -> f64 {
+    pub fn radial_support(&self, n: Vec2) -> f64 {
         let nu = self.u.dot(n);
         let nv = self.v().dot(n);
         (self.a * self.a * nu * nu + self.b * self.b * nv * nv).sqrt()
@@ -58,9 +58,14 @@ impl Ellipse {
         self.center.to_vec2().dot(n) + self.radial_support(n)
     }
 
-    /// The boundary point whose outward normal is `n` (unit).
+    /// The boundary point whose outward normal is `n` (unit):
+    /// `c + (a^2 (u.n) u + b^2 (v.n) v) / sqrt(a^2 (u.n)^2 + b^2 (v.n)^2)`.
     pub fn support_point(&self, n: Vec2) -> Point {
-        self.point_at(self.phi_of_normal(n))
+        let v = self.v();
+        let (nu, nv) = (self.u.dot(n), v.dot(n));
+        let (a2, b2) = (self.a * self.a, self.b * self.b);
+        let s = (a2 * nu * nu + b2 * nv * nv).sqrt();
+        self.center + (self.u * (a2 * nu) + v * (b2 * nv)) / s
     }
 
     /// Ellipse parameter `phi` (point `c + a cos(phi) u + b sin(phi) v`) of the boundary point
@@ -174,6 +179,16 @@ impl Seg {
             Seg::Line(..) => Seg::Line(self.eval(t0), self.eval(t1)),
             Seg::Arc { e, phi0, dphi } => {
                 Seg::Arc { e, phi0: phi0 + dphi * t0, dphi: dphi * (t1 - t0) }
+            }
+        }
+    }
+
+    /// The piece moved by `d`.
+    pub fn translated(&self, d: Vec2) -> Seg {
+        match *self {
+            Seg::Line(p0, p1) => Seg::Line(p0 + d, p1 + d),
+            Seg::Arc { e, phi0, dphi } => {
+                Seg::Arc { e: Ellipse { center: e.center + d, ..e }, phi0, dphi }
             }
         }
     }

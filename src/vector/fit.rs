@@ -9,8 +9,8 @@
 //! instead, so the output never strays more than the tolerance from the exact chain.
 
 use kurbo::{
-    fit_to_cubic, BezPath, CubicBez, CurveFitSample, ParamCurve, ParamCurveFit, ParamCurveNearest,
-    Point, Vec2,
+    fit_to_cubic, BezPath, CubicBez, CurveFitSample, ParamCurve, ParamCurveDeriv, ParamCurveFit,
+    PathEl, Point, Vec2,
 };
 
 use super::ellipse::{append_chain, Seg};
@@ -142,10 +142,38 @@ impl<'a> SmoothRun<'a> {
         (1..CHECK_SAMPLES).all(|k| {
             let f = k as f64 / CHECK_SAMPLES as f64;
             let p = self.point(t0 + (t1 - t0) * f);
-            c.nearest(p, 1e-7).distance_sq <= tol * tol
+            cubic_distance(c, p) <= tol
                 && self.distance_to(c.eval(f), t0 + (t1 - t0) * f, t0, t1) <= tol
         })
     }
+}
+
+/// Distance from `q` to the cubic: 16 samples, then Gauss-Newton from the nearest. (kurbo's
+/// `nearest` loses its way on nearly straight cubics, which our straight stretches fit to.) A
+/// local minimum can only overstate the distance.
+fn cubic_distance(c: &CubicBez, q: Point) -> f64 {
+    const N: usize = 16;
+    let dist2 = |t: f64| (c.eval(t) - q).hypot2();
+    let (mut best_t, mut best) = (0.0, dist2(0.0));
+    for k in 1..=N {
+        let t = k as f64 / N as f64;
+        let d = dist2(t);
+        if d < best {
+            (best_t, best) = (t, d);
+        }
+    }
+    let deriv = c.deriv();
+    let mut t = best_t;
+    for _ in 0..4 {
+        let d = deriv.eval(t).to_vec2();
+        let dd = d.hypot2();
+        if dd == 0.0 {
+            break;
+        }
+        t = (t - (c.eval(t) - q).dot(d) / dd).clamp(0.0, 1.0);
+        best = best.min(dist2(t));
+    }
+    best.sqrt()
 }
 
 /// Half-width of the search window for the nearest source point, as a fraction of the range.
@@ -242,8 +270,37 @@ const EXACT_ARC_FRACTION: f64 = 0.01;
 /// `d` would move the wedge tip by about `sqrt(2 R d)` (R the curvature radius): pieces within
 /// that distance of a cusp are written exactly.
 pub fn fit_chain(chain: &[Seg], tol: f64, path: &mut BezPath) -> FitReport {
+    let segs = clean_chain(chain);
+    let marks = head_on_marks(std::slice::from_ref(&segs), tol);
+    fit_clean_chain(&segs, &marks[0], tol, path)
+}
+
+/// [`fit_chain`] for a chain from [`clean_chain`] with its [`head_on_marks`].
+pub fn fit_clean_chain(segs: &[Seg], head_on: &[bool], tol: f64, path: &mut BezPath) -> FitReport {
+    let Some(first) = segs.first() else {
+        return FitReport::default();
+    };
+    // Fit near the origin: kurbo's moment integrals lose digits far from it.
+    let origin = first.start().to_vec2();
+    let local: Vec<Seg> = segs.iter().map(|s| s.translated(-origin)).collect();
+    let mut out = BezPath::new();
+    let report = fit_local_chain(&local, head_on, tol, &mut out);
+    path.extend(out.iter().map(|el| translate_el(el, origin)));
+    report
+}
+
+fn translate_el(el: PathEl, d: Vec2) -> PathEl {
+    match el {
+        PathEl::MoveTo(p) => PathEl::MoveTo(p + d),
+        PathEl::LineTo(p) => PathEl::LineTo(p + d),
+        PathEl::QuadTo(p1, p2) => PathEl::QuadTo(p1 + d, p2 + d),
+        PathEl::CurveTo(p1, p2, p3) => PathEl::CurveTo(p1 + d, p2 + d, p3 + d),
+        PathEl::ClosePath => PathEl::ClosePath,
+    }
+}
+
+fn fit_local_chain(segs: &[Seg], head_on: &[bool], tol: f64, path: &mut BezPath) -> FitReport {
     let mut report = FitReport::default();
-    let segs: Vec<Seg> = chain.iter().copied().filter(|s| s.length() > 1e-12).collect();
     if segs.is_empty() {
         return report;
     }
@@ -268,7 +325,6 @@ pub fn fit_chain(chain: &[Seg], tol: f64, path: &mut BezPath) -> FitReport {
     let first = cuts.first().copied().unwrap_or(0);
     let rotated: Vec<Seg> = segs[first..].iter().chain(&segs[..first]).copied().collect();
     let turns: Vec<f64> = (0..n).map(|i| turn_before((i + first) % n)).collect();
-    let exact = exact_near_cusps(&rotated, &turns, tol);
     let mut bounds: Vec<usize> = cuts.iter().map(|&c| (c + n - first) % n).collect();
     if bounds.is_empty() {
         bounds.push(0);
@@ -282,6 +338,10 @@ pub fn fit_chain(chain: &[Seg], tol: f64, path: &mut BezPath) -> FitReport {
     if n > 1 && raw_count <= SMALL_CHAIN_SEGMENTS {
         path.extend(raw);
         return report;
+    }
+    let mut exact = exact_near_cusps(&rotated, &turns, tol);
+    for (k, e) in exact.iter_mut().enumerate() {
+        *e |= head_on[(k + first) % n];
     }
     let mut fitted = BezPath::new();
     fitted.move_to(rotated[0].start());
@@ -308,6 +368,166 @@ pub fn fit_chain(chain: &[Seg], tol: f64, path: &mut BezPath) -> FitReport {
     let chosen = if raw_count < segment_count(&fitted) { raw } else { fitted };
     path.extend(chosen);
     report
+}
+
+/// Whether [`fit_clean_chain`] writes `segs` as they are (a lone ellipse, or a chain whose
+/// exact form is at most [`SMALL_CHAIN_SEGMENTS`] long).
+fn written_exactly(segs: &[Seg], tol: f64) -> bool {
+    match segs {
+        [] | [Seg::Arc { .. }] => true,
+        _ if segs.len() as u64 <= SMALL_CHAIN_SEGMENTS => {
+            let mut raw = BezPath::new();
+            append_chain(segs, &mut raw, tol * EXACT_ARC_FRACTION);
+            segment_count(&raw) <= SMALL_CHAIN_SEGMENTS
+        }
+        _ => false,
+    }
+}
+
+/// Drops pieces too short to carry a direction; chains go through this before marking and
+/// fitting so that piece indices agree.
+pub fn clean_chain(chain: &[Seg]) -> Vec<Seg> {
+    chain.iter().copied().filter(|s| s.length() > 1e-12).collect()
+}
+
+/// Pieces to write exactly because a bristle's boundary meets itself head-on there: pieces of
+/// the bristle's (cleaned) chains within a tolerance of each other, directions within 25
+/// degrees of opposite, and (within one chain) not neighbours and more than eight tolerances
+/// apart along it. There the filled region has a thin wedge or gap between two boundary
+/// curves, and a fit error `d` moves its tip by `d / sin a` for an angle `a` between them:
+/// both sides are written exactly over that reach (at most 50 tolerances) around the
+/// encounter. Chains of one bristle are taken together because abutting pieces (split joins,
+/// overlapping runs) meet across chains too.
+pub fn head_on_marks(chains: &[Vec<Seg>], tol: f64) -> Vec<Vec<bool>> {
+    let mut marks: Vec<Vec<bool>> = chains.iter().map(|c| vec![false; c.len()]).collect();
+    // Chains written exactly anyway still count as the other side of an encounter, but two of
+    // them need no check against each other.
+    let exact_chain: Vec<bool> = chains.iter().map(|c| written_exactly(c, tol)).collect();
+    if exact_chain.iter().all(|&e| e) {
+        return marks;
+    }
+    // Short straight pieces along the chains: (start, end, chain, seg), the length along the
+    // chain at each piece's start, and each chain's length.
+    let step = 4.0 * tol;
+    let mut pieces: Vec<(Point, Point, usize, usize)> = Vec::new();
+    let mut along: Vec<f64> = Vec::new();
+    let mut totals: Vec<f64> = Vec::with_capacity(chains.len());
+    for (c, chain) in chains.iter().enumerate() {
+        let mut total = 0.0;
+        for (i, seg) in chain.iter().enumerate() {
+            let k = ((seg.length() / step).ceil() as usize).clamp(1, 256);
+            let mut prev = seg.start();
+            for j in 1..=k {
+                let p = seg.eval(j as f64 / k as f64);
+                pieces.push((prev, p, c, i));
+                along.push(total);
+                total += (p - prev).hypot();
+                prev = p;
+            }
+        }
+        totals.push(total);
+    }
+    let near = tol;
+    // Closer than this along a chain, the two sides belong to one smooth turn (a contact's
+    // tip) that a fit follows as a whole.
+    let min_along = 8.0 * tol;
+    let cell = step.max(near);
+    let key = |p: Point| ((p.x / cell).floor() as i64, (p.y / cell).floor() as i64);
+    let mut grid: std::collections::HashMap<(i64, i64), Vec<u32>> =
+        std::collections::HashMap::new();
+    let pad = 0.5 * near;
+    for (idx, &(a, b, _, _)) in pieces.iter().enumerate() {
+        // Pieces within `near` of each other have padded boxes sharing a cell.
+        let k0 = key(Point::new(a.x.min(b.x) - pad, a.y.min(b.y) - pad));
+        let k1 = key(Point::new(a.x.max(b.x) + pad, a.y.max(b.y) + pad));
+        for x in k0.0..=k1.0 {
+            for y in k0.1..=k1.1 {
+                grid.entry((x, y)).or_default().push(idx as u32);
+            }
+        }
+    }
+    // Largest reach per flagged piece (marking is a union, so cell order does not matter).
+    let mut zones: std::collections::HashMap<(usize, usize), f64> =
+        std::collections::HashMap::new();
+    for members in grid.values() {
+        for (u, &pi) in members.iter().enumerate() {
+            let (a0, a1, ca, i) = pieces[pi as usize];
+            let da = a1 - a0;
+            // Each pair once: a fitted piece against any later piece, or against any earlier
+            // piece of an exactly written chain.
+            for (v, &pj) in members.iter().enumerate() {
+                let (b0, b1, cb, j) = pieces[pj as usize];
+                let wanted = if exact_chain[ca] { false } else { v > u || exact_chain[cb] };
+                if !wanted {
+                    continue;
+                }
+                let db = b1 - b0;
+                let (la, lb) = (da.hypot(), db.hypot());
+                if la == 0.0 || lb == 0.0 || da.dot(db) > -0.9 * la * lb {
+                    continue;
+                }
+                if ca == cb {
+                    let n = chains[ca].len();
+                    let apart = (i + n - j) % n;
+                    let gap = (along[pi as usize] - along[pj as usize]).abs();
+                    let total = totals[ca];
+                    if apart <= 1 || apart >= n - 1 || gap.min(total - gap) < min_along {
+                        continue;
+                    }
+                }
+                if segment_distance(a0, a1, b0, b1) > near {
+                    continue;
+                }
+                let sin = (da.cross(db) / (la * lb)).abs().max(0.02);
+                let reach = (tol / sin).min(50.0 * tol);
+                for k in [(ca, i), (cb, j)] {
+                    let r = zones.entry(k).or_insert(0.0);
+                    *r = r.max(reach);
+                }
+            }
+        }
+    }
+    for ((c, i), reach) in zones {
+        mark_around(&chains[c], i, reach, &mut marks[c]);
+    }
+    marks
+}
+
+/// Marks piece `i` and its neighbours both ways until `reach` mm of chain is covered.
+fn mark_around(segs: &[Seg], i: usize, reach: f64, exact: &mut [bool]) {
+    let n = segs.len();
+    exact[i] = true;
+    for dir in [1, n - 1] {
+        let mut covered = 0.0;
+        let mut k = i;
+        for _ in 0..n {
+            k = (k + dir) % n;
+            if covered >= reach {
+                break;
+            }
+            exact[k] = true;
+            covered += segs[k].length();
+        }
+    }
+}
+
+/// Distance between segments a0-a1 and b0-b1 (0 when they cross).
+fn segment_distance(a0: Point, a1: Point, b0: Point, b1: Point) -> f64 {
+    let (da, db) = (a1 - a0, b1 - b0);
+    let denom = da.cross(db);
+    if denom != 0.0 {
+        let s = (b0 - a0).cross(db) / denom;
+        let t = (b0 - a0).cross(da) / denom;
+        if (0.0..=1.0).contains(&s) && (0.0..=1.0).contains(&t) {
+            return 0.0;
+        }
+    }
+    let to_seg = |p: Point, q0: Point, q1: Point| {
+        let d = q1 - q0;
+        let t = if d.hypot2() > 0.0 { ((p - q0).dot(d) / d.hypot2()).clamp(0.0, 1.0) } else { 0.0 };
+        (p - (q0 + d * t)).hypot()
+    };
+    to_seg(a0, b0, b1).min(to_seg(a1, b0, b1)).min(to_seg(b0, a0, a1)).min(to_seg(b1, a0, a1))
 }
 
 /// Which pieces to write exactly: backward arcs, and pieces within `sqrt(2 R tol)` of a cusp
