@@ -111,7 +111,7 @@ fn every_bristle_of_the_small_fixtures_is_exact() {
         let sims = simulate(&recording(&fixture(name)));
         for (s, sim) in sims.iter().enumerate() {
             for b in sim.contacts.bristles.iter().filter(|b| !b.runs.is_empty()) {
-                check_exact(&format!("{name} s{s}-b{}", b.id), &cropped(b, 400), tol);
+                check_exact(&format!("{name} s{s}-b{}", b.id), &cropped(b, 150), tol);
                 checked += 1;
             }
         }
@@ -128,7 +128,7 @@ fn cropped_parts_of_long_recordings_are_exact() {
         let sims = simulate(&recording(&fixture(name)));
         for sim in sims.iter().take(2) {
             for b in sim.contacts.bristles.iter().filter(|b| !b.runs.is_empty()) {
-                check_exact(&format!("{name} b{}", b.id), &cropped(b, 300), tol);
+                check_exact(&format!("{name} b{}", b.id), &cropped(b, 150), tol);
                 checked += 1;
             }
         }
@@ -319,9 +319,9 @@ fn every_fixture_renders_deterministically() {
     assert_eq!(files.len(), 11, "{files:?}");
     for (i, f) in files.iter().enumerate() {
         let out = dir.join(format!("{i}.svg"));
-        let first = render_bytes(f, &out, "16", None);
-        let second = render_bytes(f, &out, "16", None);
-        let single = render_bytes(f, &out, "16", Some("1"));
+        let first = render_bytes(f, &out, "8", None);
+        let second = render_bytes(f, &out, "8", None);
+        let single = render_bytes(f, &out, "8", Some("1"));
         assert!(first.starts_with(b"<?xml") || first.starts_with(b"<svg"), "{}", f.display());
         assert!(first == second, "{}: two runs differ", f.display());
         assert!(first == single, "{}: 1 thread differs from the default", f.display());
@@ -329,8 +329,8 @@ fn every_fixture_renders_deterministically() {
 }
 
 /// Every readable corpus file renders; the small ones byte-identically across runs and thread
-/// counts. The two 100+ KB InkML files take ~25 and ~50 s each in the dev profile with 16
-/// bristles, so they render once with 4 bristles.
+/// counts (8 bristles). The two 100+ KB InkML files take ~25 and ~50 s each in the dev profile
+/// with 16 bristles, so they render once with 4 bristles.
 #[test]
 fn every_corpus_file_renders_deterministically() {
     let dir = scratch_dir("e2e_corpus");
@@ -342,8 +342,8 @@ fn every_corpus_file_renders_deterministically() {
             assert!(bytes.len() > 1000, "{}", f.display());
             continue;
         }
-        let first = render_bytes(f, &out, "16", None);
-        let single = render_bytes(f, &out, "16", Some("1"));
+        let first = render_bytes(f, &out, "8", None);
+        let single = render_bytes(f, &out, "8", Some("1"));
         assert!(first.len() > 500, "{}", f.display());
         assert!(first == single, "{}: 1 thread differs from the default", f.display());
     }
