@@ -2,7 +2,7 @@
 //! Reproduce: `cargo bench --bench rod_step`.
 
 use bristle::physics::{CanvasPlane, Environment, Material, Rod};
-use criterion::{criterion_group, criterion_main, Criterion};
+use criterion::{criterion_group, Criterion};
 use glam::DVec3;
 use std::time::{Duration, Instant};
 
@@ -53,4 +53,20 @@ fn rod_step(c: &mut Criterion) {
 }
 
 criterion_group!(benches, rod_step);
-criterion_main!(benches);
+
+/// `ROD_STEP_COUNT=N` runs N steps of the benchmark scene and exits, without criterion: a small
+/// driver for `valgrind --tool=callgrind` (instructions per step, independent of machine load).
+fn main() {
+    if let Some(steps) = std::env::var("ROD_STEP_COUNT").ok().and_then(|s| s.parse::<u64>().ok()) {
+        let (mut rod, env) = bristle_in_contact();
+        let mut contacts = 0u64;
+        for _ in 0..steps {
+            contacts +=
+                u64::from(std::hint::black_box(&mut rod).step(&env, 1e-3).vertices_in_contact);
+        }
+        println!("{steps} steps, {contacts} vertex contacts, tip {:?}", rod.positions().last());
+        return;
+    }
+    benches();
+    Criterion::default().configure_from_args().final_summary();
+}

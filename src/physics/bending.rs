@@ -36,8 +36,12 @@ fn outer(a: DVec3, b: DVec3) -> DMat3 {
 /// has (numerically) zero length.
 #[inline]
 pub fn curvature(e0: DVec3, e1: DVec3) -> Option<Curvature> {
-    let l0 = e0.length();
-    let l1 = e1.length();
+    curvature_of_edges(e0, e0.length(), e1, e1.length())
+}
+
+/// `curvature` with the edge lengths `l0 = |e0|`, `l1 = |e1|` already known.
+#[inline]
+pub fn curvature_of_edges(e0: DVec3, l0: f64, e1: DVec3, l1: f64) -> Option<Curvature> {
     let ll = l0 * l1;
     if ll.is_nan() || ll <= 1e-300 {
         return None;

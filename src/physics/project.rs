@@ -92,16 +92,20 @@ impl Projector {
     /// Fills the tridiagonal matrix grad C W grad C^T at positions `x` (rhs untouched).
     fn assemble(&mut self, chain: &Chain, x: &[DVec3], contact: &[bool], normal: DVec3) {
         let m = self.diag.len();
+        let (diag, off) = (&mut self.diag[..m], &mut self.off[..m]);
+        let x = &x[..m + 2];
+        // W_j e_c of constraint c (edge j = c + 1) is also the W_{j+1} e_next of constraint c - 1.
+        let mut e_prev = DVec3::ZERO;
         for c in 0..m {
             let j = c + 1;
             let e = x[j + 1] - x[j];
-            let d =
-                e.dot(chain.w(j, contact, normal, e)) + e.dot(chain.w(j + 1, contact, normal, e));
-            self.diag[c] = 4.0 * d;
-            if c + 1 < m {
-                let e_next = x[j + 2] - x[j + 1];
-                self.off[c] = -4.0 * e.dot(chain.w(j + 1, contact, normal, e_next));
+            let w_start = chain.w(j, contact, normal, e);
+            if c > 0 {
+                off[c - 1] = -4.0 * e_prev.dot(w_start);
             }
+            let d = e.dot(w_start) + e.dot(chain.w(j + 1, contact, normal, e));
+            diag[c] = 4.0 * d;
+            e_prev = e;
         }
     }
 
@@ -111,25 +115,26 @@ impl Projector {
     fn solve(&mut self) -> bool {
         self.solves += 1;
         let m = self.diag.len();
+        let (diag, off, rhs) = (&mut self.diag[..m], &self.off[..m], &mut self.rhs[..m]);
         // Forward elimination; `diag` keeps the reciprocal pivots.
         for c in 0..m {
-            let left = if c > 0 { self.off[c - 1].abs() } else { 0.0 };
-            let right = if c + 1 < m { self.off[c].abs() } else { 0.0 };
-            let scale = self.diag[c].abs() + left + right;
+            let left = if c > 0 { off[c - 1].abs() } else { 0.0 };
+            let right = if c + 1 < m { off[c].abs() } else { 0.0 };
+            let scale = diag[c].abs() + left + right;
             if c > 0 {
-                let f = self.off[c - 1] * self.diag[c - 1];
-                self.diag[c] -= f * self.off[c - 1];
-                self.rhs[c] -= f * self.rhs[c - 1];
+                let f = off[c - 1] * diag[c - 1];
+                diag[c] -= f * off[c - 1];
+                rhs[c] -= f * rhs[c - 1];
             }
-            let pivot = self.diag[c];
+            let pivot = diag[c];
             if pivot.is_nan() || pivot <= 1e-10 * scale {
                 return false;
             }
-            self.diag[c] = 1.0 / pivot;
+            diag[c] = 1.0 / pivot;
         }
         for c in (0..m).rev() {
-            let next = if c + 1 < m { self.off[c] * self.rhs[c + 1] } else { 0.0 };
-            self.rhs[c] = (self.rhs[c] - next) * self.diag[c];
+            let next = if c + 1 < m { off[c] * rhs[c + 1] } else { 0.0 };
+            rhs[c] = (rhs[c] - next) * diag[c];
         }
         true
     }

@@ -6,7 +6,7 @@
 
 use glam::{DMat3, DVec3};
 
-use super::bending::curvature;
+use super::bending::{curvature, curvature_of_edges};
 use super::project::{follow_the_leader, Chain, Plane, Projector};
 use super::solver::BlockPentadiagonal;
 use super::{Environment, Material, StepReport};
@@ -34,6 +34,19 @@ struct BendTerm {
 fn gram(a: &DMat3, b: &DMat3, k: f64) -> DMat3 {
     let col = |c: DVec3| DVec3::new(a.x_axis.dot(c), a.y_axis.dot(c), a.z_axis.dot(c)) * k;
     DMat3::from_cols(col(b.x_axis), col(b.y_axis), col(b.z_axis))
+}
+
+/// `k a^T a`: `gram(a, a, k)` with the lower triangle mirrored (the same bits: each entry is
+/// the same dot product).
+#[inline]
+fn gram_symmetric(a: &DMat3, k: f64) -> DMat3 {
+    let (x, y, z) = (a.x_axis, a.y_axis, a.z_axis);
+    let (xy, xz, yz) = (x.dot(y) * k, x.dot(z) * k, y.dot(z) * k);
+    DMat3::from_cols(
+        DVec3::new(x.dot(x) * k, xy, xz),
+        DVec3::new(xy, y.dot(y) * k, yz),
+        DVec3::new(xz, yz, z.dot(z) * k),
+    )
 }
 
 impl BendTerm {
@@ -72,6 +85,9 @@ pub struct Rod {
     terms: Vec<BendTerm>,
     /// Unit direction of each edge at the positions last evaluated.
     edge_dir: Vec<DVec3>,
+    /// Edge vectors x[j+1] - x[j] and their lengths at the positions last evaluated, m.
+    edges: Vec<DVec3>,
+    edge_len: Vec<f64>,
     /// Axial stiffness EA / l of each edge, N/m.
     axial_stiffness: Vec<f64>,
     /// The axial stiffness used in the current factorisation (capped for conditioning).
@@ -213,6 +229,8 @@ impl Rod {
             factored_for: None,
             terms: vec![BendTerm::default(); terms],
             edge_dir: vec![DVec3::ZERO; n - 1],
+            edges: vec![DVec3::ZERO; n - 1],
+            edge_len: vec![0.0; n - 1],
             axial_stiffness,
             axial_k: vec![0.0; n - 1],
             elastic_force: vec![DVec3::ZERO; n],
@@ -343,36 +361,50 @@ impl Rod {
         for f in &mut self.elastic_force {
             *f = DVec3::ZERO;
         }
-        for t in 0..self.terms.len() {
-            let x = &self.x;
-            let term = match curvature(x[t + 1] - x[t], x[t + 2] - x[t + 1]) {
-                Some(c) => {
-                    BendTerm { d_e0: c.d_e0, d_e1: c.d_e1, residual: c.kb - self.kb_rest[t] }
-                }
-                None => BendTerm::default(),
-            };
-            let (g0, g1) = term.transpose_mul(term.residual * self.stiffness[t]);
-            self.elastic_force[t] += g0;
-            self.elastic_force[t + 1] -= g0 - g1;
-            self.elastic_force[t + 2] -= g1;
-            self.terms[t] = term;
+        // Each edge vector and length once (the bending terms on either side and the axial
+        // spring all use them).
+        let n = self.x.len();
+        let x = &self.x[..n];
+        let edges = &mut self.edges[..n - 1];
+        let edge_len = &mut self.edge_len[..n - 1];
+        for j in 0..n - 1 {
+            let e = x[j + 1] - x[j];
+            edges[j] = e;
+            edge_len[j] = e.length();
+        }
+        let force = &mut self.elastic_force[..n];
+        let terms = &mut self.terms[..n - 2];
+        let (kb_rest, stiffness) = (&self.kb_rest[..n - 2], &self.stiffness[..n - 2]);
+        for t in 0..n - 2 {
+            let term =
+                match curvature_of_edges(edges[t], edge_len[t], edges[t + 1], edge_len[t + 1]) {
+                    Some(c) => BendTerm { d_e0: c.d_e0, d_e1: c.d_e1, residual: c.kb - kb_rest[t] },
+                    None => BendTerm::default(),
+                };
+            let (g0, g1) = term.transpose_mul(term.residual * stiffness[t]);
+            force[t] += g0;
+            force[t + 1] -= g0 - g1;
+            force[t + 2] -= g1;
+            terms[t] = term;
         }
         // Axial springs of the true stiffness EA/l: they keep the implicit velocity nearly
         // inextensible (so the explicit position update stays close to the constraints); the
         // projection then makes the lengths exact, so their force is tiny.
-        for j in 1..self.edge_dir.len() {
-            let e = self.x[j + 1] - self.x[j];
-            let len = e.length();
+        let edge_dir = &mut self.edge_dir[..n - 1];
+        let (axial, rest_len) = (&self.axial_stiffness[..n - 1], &self.rest_len[..n - 1]);
+        for j in 1..n - 1 {
+            let (e, len) = (edges[j], edge_len[j]);
             let dir = if len > 0.0 { e / len } else { DVec3::ZERO };
-            self.edge_dir[j] = dir;
-            let f = dir * (self.axial_stiffness[j] * (len - self.rest_len[j]));
-            self.elastic_force[j] += f;
-            self.elastic_force[j + 1] -= f;
+            edge_dir[j] = dir;
+            let f = dir * (axial[j] * (len - rest_len[j]));
+            force[j] += f;
+            force[j + 1] -= f;
         }
     }
 
     /// Assembles and factors M (1 + hh c) + hh h H over the free vertices (H: Gauss-Newton
     /// bending Hessian sum k J^T J plus the axial springs).
+    #[inline(never)]
     fn factor_system(&mut self, hh: f64, h: f64, damping: f64) {
         let n = self.x.len();
         self.system.clear();
@@ -380,34 +412,30 @@ impl Rod {
         for a in 2..n {
             self.system.diag[a - 2] = DMat3::from_diagonal(DVec3::splat(self.mass[a] * mass_scale));
         }
-        for (t, term) in self.terms.iter().enumerate() {
+        let free = n - 2;
+        let diag = &mut self.system.diag[..free];
+        let sub1 = &mut self.system.sub1[..free];
+        let sub2 = &mut self.system.sub2[..free];
+        let stiffness = &self.stiffness[..free];
+        for (t, term) in self.terms[..free].iter().enumerate() {
             // k J^T J from three products of the edge Jacobians A0 = d_e0, A1 = d_e1, with
-            // J = (-A0, A0 - A1, A1) over vertices t, t+1, t+2.
-            let k = self.stiffness[t] * hh * h;
+            // J = (-A0, A0 - A1, A1) over vertices t, t+1, t+2 (free blocks t-2, t-1, t).
+            let k = stiffness[t] * hh * h;
             let a0 = term.d_e0;
             let a1 = term.d_e1;
-            let p = gram(&a0, &a0, k);
+            let p = gram_symmetric(&a0, k);
             let q = gram(&a1, &a0, k); // A1^T A0
-            let r = gram(&a1, &a1, k);
-            let blocks = [
-                (0, 0, p),
-                (1, 0, q - p),
-                (1, 1, p - q - q.transpose() + r),
-                (2, 0, -q),
-                (2, 1, q - r),
-                (2, 2, r),
-            ];
-            for (pa, pb, block) in blocks {
-                let (va, vb) = (t + pa, t + pb);
-                if vb < 2 {
-                    continue;
-                }
-                match pa - pb {
-                    0 => self.system.diag[va - 2] += block,
-                    1 => self.system.sub1[va - 2] += block,
-                    _ => self.system.sub2[va - 2] += block,
-                }
+            let r = gram_symmetric(&a1, k);
+            if t >= 2 {
+                diag[t - 2] += p;
+                sub1[t - 1] += q - p;
+                sub2[t] += -q;
             }
+            if t >= 1 {
+                diag[t - 1] += p - q - q.transpose() + r;
+                sub1[t] += q - r;
+            }
+            diag[t] += r;
         }
         for j in 1..self.edge_dir.len() {
             // Capped so that hh h k / m stays below 1e8: enough to suppress stretching, and
@@ -440,22 +468,24 @@ impl Rod {
         }
         let n = self.x.len();
         // scratch = H v over all vertices (roots move with their prescribed velocity).
-        for s in &mut self.scratch {
-            *s = DVec3::ZERO;
+        let v = &self.v[..n];
+        let hv = &mut self.scratch[..n];
+        hv.fill(DVec3::ZERO);
+        let (terms, stiffness) = (&self.terms[..n - 2], &self.stiffness[..n - 2]);
+        for t in 0..n - 2 {
+            let term = &terms[t];
+            let w = term.d_e0 * (v[t + 1] - v[t]) + term.d_e1 * (v[t + 2] - v[t + 1]);
+            let (g0, g1) = term.transpose_mul(w * stiffness[t]);
+            hv[t] -= g0;
+            hv[t + 1] += g0 - g1;
+            hv[t + 2] += g1;
         }
-        for (t, term) in self.terms.iter().enumerate() {
-            let w = term.d_e0 * (self.v[t + 1] - self.v[t])
-                + term.d_e1 * (self.v[t + 2] - self.v[t + 1]);
-            let (g0, g1) = term.transpose_mul(w * self.stiffness[t]);
-            self.scratch[t] -= g0;
-            self.scratch[t + 1] += g0 - g1;
-            self.scratch[t + 2] += g1;
-        }
-        for j in 1..self.edge_dir.len() {
-            let d = self.edge_dir[j];
-            let w = d * (self.axial_k[j] * d.dot(self.v[j + 1] - self.v[j]));
-            self.scratch[j + 1] += w;
-            self.scratch[j] -= w;
+        let (edge_dir, axial_k) = (&self.edge_dir[..n - 1], &self.axial_k[..n - 1]);
+        for j in 1..n - 1 {
+            let d = edge_dir[j];
+            let w = d * (axial_k[j] * d.dot(v[j + 1] - v[j]));
+            hv[j + 1] += w;
+            hv[j] -= w;
         }
         // Accelerations the constraints let through (the rest the edges carry as tension):
         // without this the explicit update would be thrown far off the constraints by loads
@@ -482,11 +512,12 @@ impl Rod {
             self.accel_loads = loads;
         }
         let v_clamp = self.v[1];
-        for a in 2..n {
-            let m = self.mass[a];
-            let f = self.accel[a] * m - (self.v[a] - v_clamp) * (c * m);
-            let r = (f - self.scratch[a] * h) * hh;
-            self.rhs[a - 2] = r;
+        let (accel, mass, v, hv) =
+            (&self.accel[..n], &self.mass[..n], &self.v[..n], &self.scratch[..n]);
+        for (a, r) in (2..n).zip(&mut self.rhs) {
+            let m = mass[a];
+            let f = accel[a] * m - (v[a] - v_clamp) * (c * m);
+            *r = (f - hv[a] * h) * hh;
         }
         self.system.solve(&mut self.rhs);
         // Trust region: one kick may not move a vertex by more than the shortest edge over the
@@ -495,10 +526,10 @@ impl Rod {
         let largest = self.rhs.iter().map(|dv| dv.length_squared()).fold(0.0, f64::max).sqrt();
         let reach = self.min_rest_len / h;
         let scale = self.kick_scale * if largest > reach { reach / largest } else { 1.0 };
-        for a in 2..n {
-            let dv = self.rhs[a - 2] * scale;
+        for (v, dv) in self.v[2..].iter_mut().zip(&self.rhs) {
+            let dv = *dv * scale;
             if dv.is_finite() {
-                self.v[a] += dv;
+                *v += dv;
             }
         }
     }
@@ -734,7 +765,10 @@ impl Rod {
     /// Last line of defence for the "never NaN" promise: a step that produced a non-finite
     /// value is undone (free vertices back where they were, at rest, re-projected).
     fn guard_finite(&mut self) {
-        if self.x.iter().all(|x| x.is_finite()) && self.v.iter().all(|v| v.is_finite()) {
+        // One sum instead of a test per component: it is finite exactly when every component
+        // is (or, harmlessly, when finite values so large that they overflow it appear).
+        let sum: f64 = self.x.iter().chain(&self.v).map(|p| p.x + p.y + p.z).sum();
+        if sum.is_finite() {
             return;
         }
         let roots = [self.x[0], self.x[1]];

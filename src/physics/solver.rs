@@ -35,59 +35,86 @@ impl BlockPentadiagonal {
     /// Block L D L^T in place: afterwards `sub1`/`sub2` hold L's blocks and `diag` holds D.
     /// `floor[i]` is a scalar the exact D_i dominates (the lumped mass: the matrix is M plus a
     /// PSD part); a D_i that round-off made singular is replaced by its diagonal, floored.
+    #[inline(never)]
     pub fn factor(&mut self, floor: impl Fn(usize) -> f64) {
         let n = self.diag.len();
+        // Equal lengths up front let the compiler drop the bounds checks in the loop.
+        let diag = &mut self.diag[..n];
+        let sub1 = &mut self.sub1[..n];
+        let sub2 = &mut self.sub2[..n];
+        let d_inv = &mut self.d_inv[..n];
         for i in 0..n {
-            let mut d = self.diag[i];
+            let mut d = diag[i];
             if i >= 2 {
                 // L(i, i-2) = A(i, i-2) D(i-2)^-1
-                let a2 = self.sub2[i];
-                let l2 = a2 * self.d_inv[i - 2];
-                self.sub2[i] = l2;
+                let a2 = sub2[i];
+                let l2 = a2 * d_inv[i - 2];
+                sub2[i] = l2;
                 // A(i, i-1) - L(i, i-2) D(i-2) L(i-1, i-2)^T, with L(i,i-2) D(i-2) = A(i,i-2).
-                let l_prev = self.sub1[i - 1];
-                self.sub1[i] -= a2 * l_prev.transpose();
+                let l_prev = sub1[i - 1];
+                sub1[i] -= a2 * l_prev.transpose();
                 d -= l2 * a2.transpose();
             }
             if i >= 1 {
-                let a1 = self.sub1[i];
-                let l1 = a1 * self.d_inv[i - 1];
-                self.sub1[i] = l1;
+                let a1 = sub1[i];
+                let l1 = a1 * d_inv[i - 1];
+                sub1[i] = l1;
                 d -= l1 * a1.transpose();
             }
-            let mut inv = d.inverse();
-            if !(d.determinant() > 0.0 && inv.is_finite()) {
+            // glam's inverse and determinant, sharing the cofactors (same bits, half the work).
+            let c0 = d.y_axis.cross(d.z_axis);
+            let c1 = d.z_axis.cross(d.x_axis);
+            let c2 = d.x_axis.cross(d.y_axis);
+            let det = d.z_axis.dot(c2);
+            let r = DVec3::splat(det.recip());
+            let mut inv = DMat3::from_cols(c0 * r, c1 * r, c2 * r).transpose();
+            if !(det > 0.0 && inv.is_finite()) {
                 let f = floor(i);
-                let diag = DVec3::new(d.x_axis.x.max(f), d.y_axis.y.max(f), d.z_axis.z.max(f));
-                d = DMat3::from_diagonal(diag);
-                inv = DMat3::from_diagonal(diag.recip());
+                let dd = DVec3::new(d.x_axis.x.max(f), d.y_axis.y.max(f), d.z_axis.z.max(f));
+                d = DMat3::from_diagonal(dd);
+                inv = DMat3::from_diagonal(dd.recip());
             }
-            self.diag[i] = d;
-            self.d_inv[i] = inv;
+            diag[i] = d;
+            d_inv[i] = inv;
         }
     }
 
     /// Solves A x = b in place using the factorisation.
+    #[inline(never)]
     pub fn solve(&self, b: &mut [DVec3]) {
         let n = b.len();
+        let (sub1, sub2, d_inv) = (&self.sub1[..n], &self.sub2[..n], &self.d_inv[..n]);
+        if n == 0 {
+            return;
+        }
+        let (mut b2, mut b1) = (DVec3::ZERO, b[0]);
         for i in 1..n {
-            let mut y = b[i] - self.sub1[i] * b[i - 1];
+            let mut y = b[i] - sub1[i] * b1;
             if i >= 2 {
-                y -= self.sub2[i] * b[i - 2];
+                y -= sub2[i] * b2;
             }
             b[i] = y;
+            (b2, b1) = (b1, y);
         }
-        for (x, d_inv) in b.iter_mut().zip(&self.d_inv) {
+        for (x, d_inv) in b.iter_mut().zip(d_inv) {
             *x = *d_inv * *x;
         }
-        for i in (0..n.saturating_sub(1)).rev() {
-            let mut x = b[i] - self.sub1[i + 1].transpose() * b[i + 1];
+        let (mut x2, mut x1) = (DVec3::ZERO, b[n - 1]);
+        for i in (0..n - 1).rev() {
+            let mut x = b[i] - mul_transpose(&sub1[i + 1], x1);
             if i + 2 < n {
-                x -= self.sub2[i + 2].transpose() * b[i + 2];
+                x -= mul_transpose(&sub2[i + 2], x2);
             }
             b[i] = x;
+            (x2, x1) = (x1, x);
         }
     }
+}
+
+/// `m^T v` without forming the transpose (the same products and sums as glam's).
+#[inline]
+fn mul_transpose(m: &DMat3, v: DVec3) -> DVec3 {
+    DVec3::new(m.x_axis.dot(v), m.y_axis.dot(v), m.z_axis.dot(v))
 }
 
 #[cfg(test)]
