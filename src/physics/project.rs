@@ -91,9 +91,18 @@ impl Projector {
 
     /// Fills the tridiagonal matrix grad C W grad C^T at positions `x` (rhs untouched).
     fn assemble(&mut self, chain: &Chain, x: &[DVec3], contact: &[bool], normal: DVec3) {
-        let m = self.diag.len();
+        // The common 6-vertex bristle (4 constraints) gets its own unrolled copy.
+        match self.diag.len() {
+            4 => self.assemble_n(4, chain, x, contact, normal),
+            m => self.assemble_n(m, chain, x, contact, normal),
+        }
+    }
+
+    #[inline(always)]
+    fn assemble_n(&mut self, m: usize, chain: &Chain, x: &[DVec3], contact: &[bool], normal: DVec3) {
         let (diag, off) = (&mut self.diag[..m], &mut self.off[..m]);
-        let x = &x[..m + 2];
+        let (x, contact) = (&x[..m + 2], &contact[..m + 2]);
+        let chain = Chain { rest_len: &chain.rest_len[..m + 1], inv_mass: &chain.inv_mass[..m + 2] };
         // W_j e_c of constraint c (edge j = c + 1) is also the W_{j+1} e_next of constraint c - 1.
         let mut e_prev = DVec3::ZERO;
         for c in 0..m {
@@ -114,7 +123,14 @@ impl Projector {
     /// vertices that cannot leave it).
     fn solve(&mut self) -> bool {
         self.solves += 1;
-        let m = self.diag.len();
+        match self.diag.len() {
+            4 => self.solve_n(4),
+            m => self.solve_n(m),
+        }
+    }
+
+    #[inline(always)]
+    fn solve_n(&mut self, m: usize) -> bool {
         let (diag, off, rhs) = (&mut self.diag[..m], &self.off[..m], &mut self.rhs[..m]);
         // Forward elimination; `diag` keeps the reciprocal pivots.
         for c in 0..m {

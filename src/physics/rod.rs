@@ -357,13 +357,19 @@ impl Rod {
 
     /// Bending Jacobians, residuals and elastic forces at the current positions.
     fn evaluate_bending(&mut self) {
-        self.accel_valid = false;
-        for f in &mut self.elastic_force {
-            *f = DVec3::ZERO;
+        // The common 6-vertex bristle gets its own unrolled copy (same arithmetic, same bits).
+        match self.x.len() {
+            6 => self.evaluate_bending_n(6),
+            n => self.evaluate_bending_n(n),
         }
+    }
+
+    #[inline(always)]
+    fn evaluate_bending_n(&mut self, n: usize) {
+        self.accel_valid = false;
+        self.elastic_force[..n].fill(DVec3::ZERO);
         // Each edge vector and length once (the bending terms on either side and the axial
         // spring all use them).
-        let n = self.x.len();
         let x = &self.x[..n];
         let edges = &mut self.edges[..n - 1];
         let edge_len = &mut self.edge_len[..n - 1];
@@ -404,9 +410,15 @@ impl Rod {
 
     /// Assembles and factors M (1 + hh c) + hh h H over the free vertices (H: Gauss-Newton
     /// bending Hessian sum k J^T J plus the axial springs).
-    #[inline(never)]
     fn factor_system(&mut self, hh: f64, h: f64, damping: f64) {
-        let n = self.x.len();
+        match self.x.len() {
+            6 => self.factor_system_n(6, hh, h, damping),
+            n => self.factor_system_n(n, hh, h, damping),
+        }
+    }
+
+    #[inline(always)]
+    fn factor_system_n(&mut self, n: usize, hh: f64, h: f64, damping: f64) {
         self.system.clear();
         let mass_scale = 1.0 + hh * damping;
         for a in 2..n {
@@ -466,7 +478,16 @@ impl Rod {
             self.evaluate_bending();
             self.factor_system(hh, h, c);
         }
-        let n = self.x.len();
+        match self.x.len() {
+            6 => self.kick_n(6, env, hh, h),
+            n => self.kick_n(n, env, hh, h),
+        }
+    }
+
+    /// The kick of `implicit_half_step` with the system factored, for `n` vertices.
+    #[inline(always)]
+    fn kick_n(&mut self, n: usize, env: &Environment, hh: f64, h: f64) {
+        let c = env.damping_per_s;
         // scratch = H v over all vertices (roots move with their prescribed velocity).
         let v = &self.v[..n];
         let hv = &mut self.scratch[..n];
@@ -523,10 +544,10 @@ impl Rod {
         // Trust region: one kick may not move a vertex by more than the shortest edge over the
         // step. Only unresolvable steps hit it (kinks the linearisation cannot follow, where the
         // Newton-like kick would otherwise overshoot and feed on itself).
-        let largest = self.rhs.iter().map(|dv| dv.length_squared()).fold(0.0, f64::max).sqrt();
+        let largest = self.rhs[..n - 2].iter().map(|dv| dv.length_squared()).fold(0.0, f64::max).sqrt();
         let reach = self.min_rest_len / h;
         let scale = self.kick_scale * if largest > reach { reach / largest } else { 1.0 };
-        for (v, dv) in self.v[2..].iter_mut().zip(&self.rhs) {
+        for (v, dv) in self.v[2..n].iter_mut().zip(&self.rhs[..n - 2]) {
             let dv = *dv * scale;
             if dv.is_finite() {
                 *v += dv;

@@ -35,9 +35,16 @@ impl BlockPentadiagonal {
     /// Block L D L^T in place: afterwards `sub1`/`sub2` hold L's blocks and `diag` holds D.
     /// `floor[i]` is a scalar the exact D_i dominates (the lumped mass: the matrix is M plus a
     /// PSD part); a D_i that round-off made singular is replaced by its diagonal, floored.
-    #[inline(never)]
     pub fn factor(&mut self, floor: impl Fn(usize) -> f64) {
-        let n = self.diag.len();
+        // The common bristle (4 free vertices) gets its own unrolled copy: same arithmetic.
+        match self.diag.len() {
+            4 => self.factor_n(4, floor),
+            n => self.factor_n(n, floor),
+        }
+    }
+
+    #[inline(always)]
+    fn factor_n(&mut self, n: usize, floor: impl Fn(usize) -> f64) {
         // Equal lengths up front let the compiler drop the bounds checks in the loop.
         let diag = &mut self.diag[..n];
         let sub1 = &mut self.sub1[..n];
@@ -80,8 +87,15 @@ impl BlockPentadiagonal {
     }
 
     /// Solves A x = b in place using the factorisation.
-    #[inline(never)]
     pub fn solve(&self, b: &mut [DVec3]) {
+        match b.len() {
+            4 => self.solve_n(&mut b[..4]),
+            _ => self.solve_n(b),
+        }
+    }
+
+    #[inline(always)]
+    fn solve_n(&self, b: &mut [DVec3]) {
         let n = b.len();
         let (sub1, sub2, d_inv) = (&self.sub1[..n], &self.sub2[..n], &self.d_inv[..n]);
         if n == 0 {
