@@ -99,10 +99,18 @@ impl Projector {
     }
 
     #[inline(always)]
-    fn assemble_n(&mut self, m: usize, chain: &Chain, x: &[DVec3], contact: &[bool], normal: DVec3) {
+    fn assemble_n(
+        &mut self,
+        m: usize,
+        chain: &Chain,
+        x: &[DVec3],
+        contact: &[bool],
+        normal: DVec3,
+    ) {
         let (diag, off) = (&mut self.diag[..m], &mut self.off[..m]);
         let (x, contact) = (&x[..m + 2], &contact[..m + 2]);
-        let chain = Chain { rest_len: &chain.rest_len[..m + 1], inv_mass: &chain.inv_mass[..m + 2] };
+        let chain =
+            Chain { rest_len: &chain.rest_len[..m + 1], inv_mass: &chain.inv_mass[..m + 2] };
         // W_j e_c of constraint c (edge j = c + 1) is also the W_{j+1} e_next of constraint c - 1.
         let mut e_prev = DVec3::ZERO;
         for c in 0..m {
@@ -156,8 +164,13 @@ impl Projector {
     }
 
     /// Moves vertices by -W grad C^T lambda (lambda in `rhs`).
+    #[inline(always)]
     fn apply(&self, chain: &Chain, x: &[DVec3], y: &mut [DVec3], contact: &[bool], n: DVec3) {
-        for (c, &lambda) in self.rhs.iter().enumerate() {
+        let m = x.len() - 2;
+        let (x, y, contact, rhs) =
+            (&x[..m + 2], &mut y[..m + 2], &contact[..m + 2], &self.rhs[..m]);
+        let chain = Chain { rest_len: chain.rest_len, inv_mass: &chain.inv_mass[..m + 2] };
+        for (c, &lambda) in rhs.iter().enumerate() {
             let j = c + 1;
             let g = (x[j + 1] - x[j]) * (2.0 * lambda);
             y[j] += chain.w(j, contact, n, g);
@@ -174,8 +187,25 @@ impl Projector {
         contact: &mut [bool],
         plane: Option<Plane>,
     ) -> bool {
+        match x.len() {
+            6 => self.project_positions_n(6, chain, x, contact, plane),
+            n => self.project_positions_n(n, chain, x, contact, plane),
+        }
+    }
+
+    #[inline(always)]
+    fn project_positions_n(
+        &mut self,
+        n: usize,
+        chain: &Chain,
+        x: &mut [DVec3],
+        contact: &mut [bool],
+        plane: Option<Plane>,
+    ) -> bool {
         let normal = plane.map_or(DVec3::ZERO, |p| p.normal);
-        let n = x.len();
+        let (x, contact) = (&mut x[..n], &mut contact[..n]);
+        let chain = Chain { rest_len: &chain.rest_len[..n - 1], inv_mass: &chain.inv_mass[..n] };
+        let chain = &chain;
         if let Some(p) = plane {
             // Contacts slide on the plane; anything that started below it goes onto it.
             for i in 0..n {
@@ -189,7 +219,7 @@ impl Projector {
             let mut converged = false;
             for _ in 0..MAX_ITERATIONS {
                 let mut worst: f64 = 0.0;
-                for (c, r) in self.rhs.iter_mut().enumerate() {
+                for (c, r) in self.rhs[..n - 2].iter_mut().enumerate() {
                     let j = c + 1;
                     let l2 = chain.rest_len[j] * chain.rest_len[j];
                     let cj = (x[j + 1] - x[j]).length_squared() - l2;
@@ -230,11 +260,15 @@ impl Projector {
 
     /// `apply` with gradients taken before any vertex moves: walk constraints from the tip,
     /// keeping the old position of the shared vertex.
+    #[inline(always)]
     fn apply_in_place(&self, chain: &Chain, x: &mut [DVec3], contact: &[bool], n: DVec3) {
-        let m = self.rhs.len();
+        let m = x.len() - 2;
         if m == 0 {
             return;
         }
+        let (x, contact) = (&mut x[..m + 2], &contact[..m + 2]);
+        let chain = Chain { rest_len: chain.rest_len, inv_mass: &chain.inv_mass[..m + 2] };
+        let chain = &chain;
         // Old position of vertex j+1 (already moved by constraint c+1) is needed by constraint c.
         let mut old_next = x[m + 1];
         for c in (0..m).rev() {
@@ -252,9 +286,24 @@ impl Projector {
     /// taken explicitly here it feeds back on itself once a step turns an edge by a lot.
     /// False if degenerate.
     pub fn project_accelerations(&mut self, chain: &Chain, x: &[DVec3], a: &mut [DVec3]) -> bool {
-        for (c, r) in self.rhs.iter_mut().enumerate() {
+        match x.len() {
+            6 => self.project_accelerations_n(6, chain, x, a),
+            n => self.project_accelerations_n(n, chain, x, a),
+        }
+    }
+
+    #[inline(always)]
+    fn project_accelerations_n(
+        &mut self,
+        n: usize,
+        chain: &Chain,
+        x: &[DVec3],
+        a: &mut [DVec3],
+    ) -> bool {
+        let (x, a, rhs) = (&x[..n], &mut a[..n], &mut self.rhs[..n - 2]);
+        for c in 0..n - 2 {
             let j = c + 1;
-            *r = 2.0 * (x[j + 1] - x[j]).dot(a[j + 1] - a[j]);
+            rhs[c] = 2.0 * (x[j + 1] - x[j]).dot(a[j + 1] - a[j]);
         }
         if !self.solve_free(chain, x) {
             return false;
@@ -264,6 +313,7 @@ impl Projector {
     }
 
     /// Solves the unfiltered system at `x` for `rhs`, factoring only when `x` changed.
+    #[inline(always)]
     fn solve_free(&mut self, chain: &Chain, x: &[DVec3]) -> bool {
         if !(self.free_valid && self.free_x == x) {
             self.assemble_free(chain, x);
@@ -291,13 +341,15 @@ impl Projector {
             return false;
         }
         self.solves += 1;
-        let m = self.rhs.len();
+        let m = x.len() - 2;
+        let rhs = &mut self.rhs[..m];
+        let (mult, off, inv) = (&self.free_mult[..m], &self.free_off[..m], &self.free_inv[..m]);
         for c in 1..m {
-            self.rhs[c] -= self.free_mult[c] * self.rhs[c - 1];
+            rhs[c] -= mult[c] * rhs[c - 1];
         }
         for c in (0..m).rev() {
-            let next = if c + 1 < m { self.free_off[c] * self.rhs[c + 1] } else { 0.0 };
-            self.rhs[c] = (self.rhs[c] - next) * self.free_inv[c];
+            let next = if c + 1 < m { off[c] * rhs[c + 1] } else { 0.0 };
+            rhs[c] = (rhs[c] - next) * inv[c];
         }
         true
     }
@@ -317,12 +369,16 @@ impl Projector {
     }
 
     /// `apply` without contact filtering.
+    #[inline(always)]
     fn apply_free(&self, chain: &Chain, x: &[DVec3], y: &mut [DVec3]) {
-        for (c, &lambda) in self.rhs.iter().enumerate() {
+        let m = x.len() - 2;
+        let (x, y, rhs, inv_mass) =
+            (&x[..m + 2], &mut y[..m + 2], &self.rhs[..m], &chain.inv_mass[..m + 2]);
+        for (c, &lambda) in rhs.iter().enumerate() {
             let j = c + 1;
             let g = (x[j + 1] - x[j]) * (2.0 * lambda);
-            y[j] += g * chain.inv_mass[j];
-            y[j + 1] -= g * chain.inv_mass[j + 1];
+            y[j] += g * inv_mass[j];
+            y[j + 1] -= g * inv_mass[j + 1];
         }
     }
 
@@ -336,9 +392,28 @@ impl Projector {
         contact: &[bool],
         normal: DVec3,
     ) -> bool {
-        for (c, r) in self.rhs.iter_mut().enumerate() {
+        // The common 6-vertex bristle gets its own unrolled copy (same arithmetic).
+        match x.len() {
+            6 => self.project_velocities_n(6, chain, x, v, contact, normal),
+            n => self.project_velocities_n(n, chain, x, v, contact, normal),
+        }
+    }
+
+    #[inline(always)]
+    fn project_velocities_n(
+        &mut self,
+        n: usize,
+        chain: &Chain,
+        x: &[DVec3],
+        v: &mut [DVec3],
+        contact: &[bool],
+        normal: DVec3,
+    ) -> bool {
+        let (x, v, contact) = (&x[..n], &mut v[..n], &contact[..n]);
+        let rhs = &mut self.rhs[..n - 2];
+        for c in 0..n - 2 {
             let j = c + 1;
-            *r = 2.0 * (x[j + 1] - x[j]).dot(v[j + 1] - v[j]);
+            rhs[c] = 2.0 * (x[j + 1] - x[j]).dot(v[j + 1] - v[j]);
         }
         if normal == DVec3::ZERO || !contact.iter().any(|&c| c) {
             if !self.solve_free(chain, x) {

@@ -544,7 +544,8 @@ impl Rod {
         // Trust region: one kick may not move a vertex by more than the shortest edge over the
         // step. Only unresolvable steps hit it (kinks the linearisation cannot follow, where the
         // Newton-like kick would otherwise overshoot and feed on itself).
-        let largest = self.rhs[..n - 2].iter().map(|dv| dv.length_squared()).fold(0.0, f64::max).sqrt();
+        let largest =
+            self.rhs[..n - 2].iter().map(|dv| dv.length_squared()).fold(0.0, f64::max).sqrt();
         let reach = self.min_rest_len / h;
         let scale = self.kick_scale * if largest > reach { reach / largest } else { 1.0 };
         for (v, dv) in self.v[2..n].iter_mut().zip(&self.rhs[..n - 2]) {
@@ -646,8 +647,16 @@ impl Rod {
 
     /// Steps a) to h) and the end-of-step velocity filters (see `step`).
     fn advance(&mut self, env: &Environment, h: f64) {
+        // The common 6-vertex bristle gets its own unrolled copy (same arithmetic, same bits).
+        match self.x.len() {
+            6 => self.advance_n(6, env, h),
+            n => self.advance_n(n, env, h),
+        }
+    }
+
+    #[inline(always)]
+    fn advance_n(&mut self, n: usize, env: &Environment, h: f64) {
         let env = *env;
-        let n = self.x.len();
         let hh = 0.5 * h;
         // a) implicit half step.
         self.implicit_half_step(&env, hh, h);
@@ -695,7 +704,7 @@ impl Rod {
         self.factored_for = None;
 
         // f) projection for inextensibility and non-penetration.
-        self.x_drift.copy_from_slice(&self.x);
+        self.x_drift[..n].copy_from_slice(&self.x[..n]);
         let chain = Chain { rest_len: &self.rest_len, inv_mass: &self.inv_mass };
         if !self.projector.project_positions(&chain, &mut self.x, &mut self.contact, plane) {
             self.x.copy_from_slice(&self.x_drift);
