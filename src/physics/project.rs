@@ -301,9 +301,9 @@ impl Projector {
         a: &mut [DVec3],
     ) -> bool {
         let (x, a, rhs) = (&x[..n], &mut a[..n], &mut self.rhs[..n - 2]);
-        for c in 0..n - 2 {
+        for (c, r) in rhs.iter_mut().enumerate() {
             let j = c + 1;
-            rhs[c] = 2.0 * (x[j + 1] - x[j]).dot(a[j + 1] - a[j]);
+            *r = 2.0 * (x[j + 1] - x[j]).dot(a[j + 1] - a[j]);
         }
         if !self.solve_free(chain, x) {
             return false;
@@ -411,9 +411,9 @@ impl Projector {
     ) -> bool {
         let (x, v, contact) = (&x[..n], &mut v[..n], &contact[..n]);
         let rhs = &mut self.rhs[..n - 2];
-        for c in 0..n - 2 {
+        for (c, r) in rhs.iter_mut().enumerate() {
             let j = c + 1;
-            rhs[c] = 2.0 * (x[j + 1] - x[j]).dot(v[j + 1] - v[j]);
+            *r = 2.0 * (x[j + 1] - x[j]).dot(v[j + 1] - v[j]);
         }
         if normal == DVec3::ZERO || !contact.iter().any(|&c| c) {
             if !self.solve_free(chain, x) {
