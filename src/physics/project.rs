@@ -91,17 +91,38 @@ impl Projector {
 
     /// Fills the tridiagonal matrix grad C W grad C^T at positions `x` (rhs untouched).
     fn assemble(&mut self, chain: &Chain, x: &[DVec3], contact: &[bool], normal: DVec3) {
-        let m = self.diag.len();
+        // The common 6-vertex bristle (4 constraints) gets its own unrolled copy.
+        match self.diag.len() {
+            4 => self.assemble_n(4, chain, x, contact, normal),
+            m => self.assemble_n(m, chain, x, contact, normal),
+        }
+    }
+
+    #[inline(always)]
+    fn assemble_n(
+        &mut self,
+        m: usize,
+        chain: &Chain,
+        x: &[DVec3],
+        contact: &[bool],
+        normal: DVec3,
+    ) {
+        let (diag, off) = (&mut self.diag[..m], &mut self.off[..m]);
+        let (x, contact) = (&x[..m + 2], &contact[..m + 2]);
+        let chain =
+            Chain { rest_len: &chain.rest_len[..m + 1], inv_mass: &chain.inv_mass[..m + 2] };
+        // W_j e_c of constraint c (edge j = c + 1) is also the W_{j+1} e_next of constraint c - 1.
+        let mut e_prev = DVec3::ZERO;
         for c in 0..m {
             let j = c + 1;
             let e = x[j + 1] - x[j];
-            let d =
-                e.dot(chain.w(j, contact, normal, e)) + e.dot(chain.w(j + 1, contact, normal, e));
-            self.diag[c] = 4.0 * d;
-            if c + 1 < m {
-                let e_next = x[j + 2] - x[j + 1];
-                self.off[c] = -4.0 * e.dot(chain.w(j + 1, contact, normal, e_next));
+            let w_start = chain.w(j, contact, normal, e);
+            if c > 0 {
+                off[c - 1] = -4.0 * e_prev.dot(w_start);
             }
+            let d = e.dot(w_start) + e.dot(chain.w(j + 1, contact, normal, e));
+            diag[c] = 4.0 * d;
+            e_prev = e;
         }
     }
 
@@ -110,33 +131,46 @@ impl Projector {
     /// vertices that cannot leave it).
     fn solve(&mut self) -> bool {
         self.solves += 1;
-        let m = self.diag.len();
+        match self.diag.len() {
+            4 => self.solve_n(4),
+            m => self.solve_n(m),
+        }
+    }
+
+    #[inline(always)]
+    fn solve_n(&mut self, m: usize) -> bool {
+        let (diag, off, rhs) = (&mut self.diag[..m], &self.off[..m], &mut self.rhs[..m]);
         // Forward elimination; `diag` keeps the reciprocal pivots.
         for c in 0..m {
-            let left = if c > 0 { self.off[c - 1].abs() } else { 0.0 };
-            let right = if c + 1 < m { self.off[c].abs() } else { 0.0 };
-            let scale = self.diag[c].abs() + left + right;
+            let left = if c > 0 { off[c - 1].abs() } else { 0.0 };
+            let right = if c + 1 < m { off[c].abs() } else { 0.0 };
+            let scale = diag[c].abs() + left + right;
             if c > 0 {
-                let f = self.off[c - 1] * self.diag[c - 1];
-                self.diag[c] -= f * self.off[c - 1];
-                self.rhs[c] -= f * self.rhs[c - 1];
+                let f = off[c - 1] * diag[c - 1];
+                diag[c] -= f * off[c - 1];
+                rhs[c] -= f * rhs[c - 1];
             }
-            let pivot = self.diag[c];
+            let pivot = diag[c];
             if pivot.is_nan() || pivot <= 1e-10 * scale {
                 return false;
             }
-            self.diag[c] = 1.0 / pivot;
+            diag[c] = 1.0 / pivot;
         }
         for c in (0..m).rev() {
-            let next = if c + 1 < m { self.off[c] * self.rhs[c + 1] } else { 0.0 };
-            self.rhs[c] = (self.rhs[c] - next) * self.diag[c];
+            let next = if c + 1 < m { off[c] * rhs[c + 1] } else { 0.0 };
+            rhs[c] = (rhs[c] - next) * diag[c];
         }
         true
     }
 
     /// Moves vertices by -W grad C^T lambda (lambda in `rhs`).
+    #[inline(always)]
     fn apply(&self, chain: &Chain, x: &[DVec3], y: &mut [DVec3], contact: &[bool], n: DVec3) {
-        for (c, &lambda) in self.rhs.iter().enumerate() {
+        let m = x.len() - 2;
+        let (x, y, contact, rhs) =
+            (&x[..m + 2], &mut y[..m + 2], &contact[..m + 2], &self.rhs[..m]);
+        let chain = Chain { rest_len: chain.rest_len, inv_mass: &chain.inv_mass[..m + 2] };
+        for (c, &lambda) in rhs.iter().enumerate() {
             let j = c + 1;
             let g = (x[j + 1] - x[j]) * (2.0 * lambda);
             y[j] += chain.w(j, contact, n, g);
@@ -153,8 +187,25 @@ impl Projector {
         contact: &mut [bool],
         plane: Option<Plane>,
     ) -> bool {
+        match x.len() {
+            6 => self.project_positions_n(6, chain, x, contact, plane),
+            n => self.project_positions_n(n, chain, x, contact, plane),
+        }
+    }
+
+    #[inline(always)]
+    fn project_positions_n(
+        &mut self,
+        n: usize,
+        chain: &Chain,
+        x: &mut [DVec3],
+        contact: &mut [bool],
+        plane: Option<Plane>,
+    ) -> bool {
         let normal = plane.map_or(DVec3::ZERO, |p| p.normal);
-        let n = x.len();
+        let (x, contact) = (&mut x[..n], &mut contact[..n]);
+        let chain = Chain { rest_len: &chain.rest_len[..n - 1], inv_mass: &chain.inv_mass[..n] };
+        let chain = &chain;
         if let Some(p) = plane {
             // Contacts slide on the plane; anything that started below it goes onto it.
             for i in 0..n {
@@ -168,7 +219,7 @@ impl Projector {
             let mut converged = false;
             for _ in 0..MAX_ITERATIONS {
                 let mut worst: f64 = 0.0;
-                for (c, r) in self.rhs.iter_mut().enumerate() {
+                for (c, r) in self.rhs[..n - 2].iter_mut().enumerate() {
                     let j = c + 1;
                     let l2 = chain.rest_len[j] * chain.rest_len[j];
                     let cj = (x[j + 1] - x[j]).length_squared() - l2;
@@ -209,11 +260,15 @@ impl Projector {
 
     /// `apply` with gradients taken before any vertex moves: walk constraints from the tip,
     /// keeping the old position of the shared vertex.
+    #[inline(always)]
     fn apply_in_place(&self, chain: &Chain, x: &mut [DVec3], contact: &[bool], n: DVec3) {
-        let m = self.rhs.len();
+        let m = x.len() - 2;
         if m == 0 {
             return;
         }
+        let (x, contact) = (&mut x[..m + 2], &contact[..m + 2]);
+        let chain = Chain { rest_len: chain.rest_len, inv_mass: &chain.inv_mass[..m + 2] };
+        let chain = &chain;
         // Old position of vertex j+1 (already moved by constraint c+1) is needed by constraint c.
         let mut old_next = x[m + 1];
         for c in (0..m).rev() {
@@ -231,7 +286,22 @@ impl Projector {
     /// taken explicitly here it feeds back on itself once a step turns an edge by a lot.
     /// False if degenerate.
     pub fn project_accelerations(&mut self, chain: &Chain, x: &[DVec3], a: &mut [DVec3]) -> bool {
-        for (c, r) in self.rhs.iter_mut().enumerate() {
+        match x.len() {
+            6 => self.project_accelerations_n(6, chain, x, a),
+            n => self.project_accelerations_n(n, chain, x, a),
+        }
+    }
+
+    #[inline(always)]
+    fn project_accelerations_n(
+        &mut self,
+        n: usize,
+        chain: &Chain,
+        x: &[DVec3],
+        a: &mut [DVec3],
+    ) -> bool {
+        let (x, a, rhs) = (&x[..n], &mut a[..n], &mut self.rhs[..n - 2]);
+        for (c, r) in rhs.iter_mut().enumerate() {
             let j = c + 1;
             *r = 2.0 * (x[j + 1] - x[j]).dot(a[j + 1] - a[j]);
         }
@@ -243,6 +313,7 @@ impl Projector {
     }
 
     /// Solves the unfiltered system at `x` for `rhs`, factoring only when `x` changed.
+    #[inline(always)]
     fn solve_free(&mut self, chain: &Chain, x: &[DVec3]) -> bool {
         if !(self.free_valid && self.free_x == x) {
             self.assemble_free(chain, x);
@@ -270,13 +341,15 @@ impl Projector {
             return false;
         }
         self.solves += 1;
-        let m = self.rhs.len();
+        let m = x.len() - 2;
+        let rhs = &mut self.rhs[..m];
+        let (mult, off, inv) = (&self.free_mult[..m], &self.free_off[..m], &self.free_inv[..m]);
         for c in 1..m {
-            self.rhs[c] -= self.free_mult[c] * self.rhs[c - 1];
+            rhs[c] -= mult[c] * rhs[c - 1];
         }
         for c in (0..m).rev() {
-            let next = if c + 1 < m { self.free_off[c] * self.rhs[c + 1] } else { 0.0 };
-            self.rhs[c] = (self.rhs[c] - next) * self.free_inv[c];
+            let next = if c + 1 < m { off[c] * rhs[c + 1] } else { 0.0 };
+            rhs[c] = (rhs[c] - next) * inv[c];
         }
         true
     }
@@ -296,12 +369,16 @@ impl Projector {
     }
 
     /// `apply` without contact filtering.
+    #[inline(always)]
     fn apply_free(&self, chain: &Chain, x: &[DVec3], y: &mut [DVec3]) {
-        for (c, &lambda) in self.rhs.iter().enumerate() {
+        let m = x.len() - 2;
+        let (x, y, rhs, inv_mass) =
+            (&x[..m + 2], &mut y[..m + 2], &self.rhs[..m], &chain.inv_mass[..m + 2]);
+        for (c, &lambda) in rhs.iter().enumerate() {
             let j = c + 1;
             let g = (x[j + 1] - x[j]) * (2.0 * lambda);
-            y[j] += g * chain.inv_mass[j];
-            y[j + 1] -= g * chain.inv_mass[j + 1];
+            y[j] += g * inv_mass[j];
+            y[j + 1] -= g * inv_mass[j + 1];
         }
     }
 
@@ -315,7 +392,26 @@ impl Projector {
         contact: &[bool],
         normal: DVec3,
     ) -> bool {
-        for (c, r) in self.rhs.iter_mut().enumerate() {
+        // The common 6-vertex bristle gets its own unrolled copy (same arithmetic).
+        match x.len() {
+            6 => self.project_velocities_n(6, chain, x, v, contact, normal),
+            n => self.project_velocities_n(n, chain, x, v, contact, normal),
+        }
+    }
+
+    #[inline(always)]
+    fn project_velocities_n(
+        &mut self,
+        n: usize,
+        chain: &Chain,
+        x: &[DVec3],
+        v: &mut [DVec3],
+        contact: &[bool],
+        normal: DVec3,
+    ) -> bool {
+        let (x, v, contact) = (&x[..n], &mut v[..n], &contact[..n]);
+        let rhs = &mut self.rhs[..n - 2];
+        for (c, r) in rhs.iter_mut().enumerate() {
             let j = c + 1;
             *r = 2.0 * (x[j + 1] - x[j]).dot(v[j + 1] - v[j]);
         }
