@@ -397,6 +397,17 @@ impl Fitted {
 
 /// A verified cubic (or the line itself) for the run between parameters t0 and t1.
 fn fit_between(run: &SmoothRun, t0: f64, t1: f64, tol: f64) -> Option<Fitted> {
+    let fitted = candidate(run, t0, t1, tol)?;
+    match &fitted {
+        Fitted::Line(_) => Some(fitted),
+        Fitted::Cubic(c) => run.cubic_within(c, t0, t1, tol).then_some(fitted),
+    }
+}
+
+/// A cubic (or the line itself) for the run between t0 and t1 that passes the cheap checks
+/// (kurbo's own error estimate, or a few source samples, and the turning bound); the full
+/// two-way verification is left to the caller.
+fn candidate(run: &SmoothRun, t0: f64, t1: f64, tol: f64) -> Option<Fitted> {
     let (i0, _) = run.locate(t0, 1.0);
     let (i1, _) = run.locate(t1, -1.0);
     if i0 == i1 {
@@ -405,14 +416,12 @@ fn fit_between(run: &SmoothRun, t0: f64, t1: f64, tol: f64) -> Option<Fitted> {
         }
     }
     // A cubic cannot follow more than about a half turn; skip hopeless (and slow) attempts.
-    if run.turning_between(t0, t1) > MAX_CUBIC_TURN_RAD {
+    let source_turning = run.turning_between(t0, t1);
+    if source_turning > MAX_CUBIC_TURN_RAD {
         return None;
     }
-    let source_turning = run.turning_between(t0, t1);
-    let accept = |c: &CubicBez| {
-        cubic_turning(c) <= source_turning + EXTRA_TURN_RAD && run.cubic_within(c, t0, t1, tol)
-    };
-    if let Some((c, _)) = fit_to_cubic(run, t0..t1, tol).filter(|(c, _)| accept(c)) {
+    let tame = |c: &CubicBez| cubic_turning(c) <= source_turning + EXTRA_TURN_RAD;
+    if let Some((c, _)) = fit_to_cubic(run, t0..t1, tol).filter(|(c, _)| tame(c)) {
         return Some(Fitted::Cubic(c));
     }
     // kurbo's candidates for a nearly straight range can double back on themselves (an arm
@@ -422,13 +431,18 @@ fn fit_between(run: &SmoothRun, t0: f64, t1: f64, tol: f64) -> Option<Fitted> {
     let third = (b.p - a.p).hypot() / 3.0;
     let unit = |v: Vec2| v / v.hypot().max(1e-300);
     let c = CubicBez::new(a.p, a.p + unit(a.tangent) * third, b.p - unit(b.tangent) * third, b.p);
-    accept(&c).then_some(Fitted::Cubic(c))
+    let close = (1..8).all(|k| {
+        let f = k as f64 / 8.0;
+        cubic_distance(&c, run.point(t0 + (t1 - t0) * f)) <= tol
+    });
+    (close && tame(&c)).then_some(Fitted::Cubic(c))
 }
 
 /// Fits the whole run greedily: from each knot, the longest range (to a later knot, within
 /// [`SEARCH_SLACK`]) that one verified cubic covers, found by probing around the previous
-/// cubic's length, then doubling or bisecting. A piece that no cubic covers on its own is
-/// split by [`fit_range`].
+/// cubic's length, then doubling or bisecting. Probes pass on the cheap checks; the range
+/// found is then verified in full, and the search goes on below it if that fails. A piece
+/// that no cubic covers on its own is split by [`fit_range`].
 fn fit_run(run: &SmoothRun, tol: f64, path: &mut BezPath, report: &mut FitReport) {
     let n = run.segs.len();
     let mut start = 0;
@@ -438,20 +452,35 @@ fn fit_run(run: &SmoothRun, tol: f64, path: &mut BezPath, report: &mut FitReport
         let mut bad = n + 1;
         // Never probe below a few pieces first: one short cubic must not pin the rest.
         let mut end = (start + guess.max(MIN_FIRST_PROBE)).min(n);
-        loop {
-            match fit_between(run, run.knots[start], run.knots[end], tol) {
+        let accepted = loop {
+            match candidate(run, run.knots[start], run.knots[end], tol) {
                 Some(f) => good = Some((end, f)),
                 None => bad = end,
             }
             let reached = good.as_ref().map_or(start, |g| g.0);
             let slack = ((reached - start) as f64 * SEARCH_SLACK) as usize;
             if bad <= reached + 1 + slack {
-                break;
+                let Some((e, f)) = good.take() else {
+                    break None;
+                };
+                let verified = match &f {
+                    Fitted::Line(_) => true,
+                    Fitted::Cubic(c) => run.cubic_within(c, run.knots[start], run.knots[e], tol),
+                };
+                if verified {
+                    break Some((e, f));
+                }
+                bad = e;
+                if bad == start + 1 {
+                    break None;
+                }
+                end = (start + bad) / 2;
+                continue;
             }
             end =
                 if bad > n { (start + 2 * (reached - start)).min(n) } else { (reached + bad) / 2 };
-        }
-        match good {
+        };
+        match accepted {
             Some((end, fitted)) => {
                 fitted.append_to(path);
                 guess = end - start;
