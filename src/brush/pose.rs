@@ -10,13 +10,13 @@
 //! Height: the ferrule sits on the pen axis through the stylus point, so that the longest
 //! bristle's rest tip would be pushed `depth` past the stylus point along the axis:
 //!
-//! `depth(p) = D(stiffness) * L * c(p) - 1.05 r`, with `D(s) = 0.8 - 0.5 s`,
+//! `depth(p) = D(stiffness) * L * c(p) - 1.05 r`, with `D(s) = 0.6 - 0.45 s`,
 //!
 //! `L` the brush's reach along its axis, `c` the user pressure curve (identity by default)
 //! and `r` the bristle radius (the contact band's height: the lightest touch just clears it,
 //! so contact grows from nothing as pressure rises). A soft brush
-//! (stiffness 0) is pushed down 80 % of its length at full pressure, nylon (0.5) 55 %, a
-//! stiff one (1) 30 %: stiff bristles deform less for the same pressure. Pressure 0 is a
+//! (stiffness 0) is pushed down 60 % of its length at full pressure, nylon (0.5) 37.5 %, a
+//! stiff one (1) 15 %: stiff bristles deform less for the same pressure. Pressure 0 is a
 //! hover: the ferrule is lifted until no bristle can reach the canvas; between 0 and
 //! [`HOVER_PRESSURE`] it moves smoothly between the two.
 
@@ -65,7 +65,7 @@ impl PressureMapping {
 
 /// `D(stiffness)`: how far full pressure pushes the ferrule down, as a fraction of the reach.
 pub fn max_depth_fraction(stiffness: f64) -> f64 {
-    0.8 - 0.5 * stiffness.clamp(0.0, 1.0)
+    0.6 - 0.45 * stiffness.clamp(0.0, 1.0)
 }
 
 /// The ferrule in document space: position (mm) and the rotation taking brush-frame vectors
@@ -200,8 +200,8 @@ mod tests {
         let stiff = Brush::build(&stiff).unwrap();
         let reach = soft.reach_along_axis_mm();
         let d = 1.05 * soft.max_bristle_diameter_mm() / 2.0;
-        assert!((soft.press_depth_mm(1.0) - (0.8 * reach - d)).abs() < 1e-12);
-        assert!((stiff.press_depth_mm(1.0) - (0.3 * reach - d)).abs() < 1e-12);
+        assert!((soft.press_depth_mm(1.0) - (0.6 * reach - d)).abs() < 1e-12);
+        assert!((stiff.press_depth_mm(1.0) - (0.15 * reach - d)).abs() < 1e-12);
         let mut last = f64::NEG_INFINITY;
         for k in 0..=10 {
             let depth = soft.press_depth_mm(k as f64 / 10.0);
