@@ -1,5 +1,5 @@
 //! Issue 7's `bench` on a tiny recording (the real `--quick` run is measured by hand in release
-//! mode, see BENCHMARKS-bench.md): the CLI writes its table as CSV, JSON and an SVG plot, the
+//! mode, see BENCHMARKS.md): the CLI writes its table as CSV, JSON and an SVG plot, the
 //! fit tolerance's error falls as it is refined, and the Pareto front is well formed.
 
 mod common;
