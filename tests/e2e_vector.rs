@@ -177,11 +177,11 @@ fn stats_report_size_counters() {
 
 /// Issue 5 "Size": at most 1/5 the segments of the hull representation, summed over the bundled
 /// strokes (the single-sample stroke needs 4 segments for 1 hull piece and is excluded). Measured
-/// on main at 19:30: 0.42 over the bundled strokes (example 0.23, withDuplicates 0.33,
-/// waves 0.43, journal 2.85, xopp 0.69); after merging main at ccaae80 (more bristles touch):
-/// 43641 segments / 84302 hull pieces = 0.52. The fitting is not there yet.
+/// after the fits on real poses (branch vector2): 11409 segments / 57599 hull pieces = 0.198
+/// (example 0.13, withDuplicates 0.14, waves 0.14, xopp 0.22; the short hand-written InkML
+/// strokes are above 1). The MyPaint session, rendered in full, is at 0.47 and is not part of
+/// this set: see docs/VECTOR.md, "what remains".
 #[test]
-#[ignore = "fails on main (segments/hull pieces 0.52, not <= 0.2): waiting for branch vector"]
 fn fitted_output_has_a_fifth_of_the_hull_segments() {
     let rows: Vec<_> = size_counters().into_iter().filter(|r| !r.0.contains("onePoint")).collect();
     let hulls: u64 = rows.iter().map(|r| r.1).sum();
