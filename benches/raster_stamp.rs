@@ -14,8 +14,8 @@
 
 use bristle::raster::synthetic::RoundBrush;
 use bristle::raster::{
-    rasterize_stamp, stamps_from_contacts, BitDepth, Canvas, CanvasSpec, ColorModel, PaintSettings,
-    StampMask, StrokePainter,
+    rasterize_stamp_bristles, stamps_from_contacts, BitDepth, Canvas, CanvasSpec, ColorModel,
+    PaintSettings, StampMask, StrokePainter,
 };
 use bristle::stats::Stats;
 use criterion::measurement::{Measurement, ValueFormatter, WallTime};
@@ -99,7 +99,7 @@ fn bench(c: &mut Criterion<ThreadCpuTime>) {
         group.bench_function(BenchmarkId::new("rasterize", &id), |b| {
             let mut k = 0;
             b.iter(|| {
-                rasterize_stamp(black_box(&stamps[k % stamps.len()].shapes), clip, &mut mask);
+                rasterize_stamp_bristles(black_box(&stamps[k % stamps.len()]), clip, &mut mask);
                 k += 1;
             })
         });
@@ -108,7 +108,7 @@ fn bench(c: &mut Criterion<ThreadCpuTime>) {
             .iter()
             .map(|s| {
                 let mut m = StampMask::default();
-                rasterize_stamp(&s.shapes, clip, &mut m);
+                rasterize_stamp_bristles(s, clip, &mut m);
                 m
             })
             .collect();

@@ -86,11 +86,9 @@ fn preview_paints_the_pixels_of_the_svg() {
 }
 
 /// The Xournal++ fixture's strokes have bristles whirling in ~2.5 mm loops (moving more than
-/// their diameter between stamps): the preview shows each stamp as a tooth with gaps between,
-/// where the vector sweep fills the hull between consecutive poses. Measured on main at 19:40:
-/// painted IoU 0.964, alpha > 0.2: 0.959 (needs 0.97); resvg paints 77266 px, the preview 74728.
+/// their diameter between stamps); the in-between ellipses fill the hull between consecutive
+/// poses as the vector sweep does (painted IoU 0.964 before they were spaced finer, 0.994 now).
 #[test]
-#[ignore = "fails on main: raster stamps leave gaps where bristles move fast (IoU 0.959)"]
 fn preview_paints_the_pixels_of_the_svg_with_fast_bristles() {
     check_preview_agreement(&["xopp/synthetic.xopp"], "e2e_preview_fast");
 }
@@ -101,7 +99,7 @@ fn check_preview_agreement(fixtures: &[&str], scratch: &str) {
         let (ours, theirs, stats) = preview_and_svg(name, &dir);
         let painted = |v: &[f32]| v.iter().filter(|&&a| a > 0.0).count();
         let iou = painted_iou(&ours, &theirs, 0.0);
-        // Pixels at least a quarter as opaque as one bristle layer (opacity 0.8 by default):
+        // Pixels at least half as opaque as one bristle layer (opacity 0.4 by default):
         // resvg anti-aliases with 4x4 sub-samples less finely than our 8x8 masks, so the faint
         // rim differs; the painted body must agree.
         let iou_body = painted_iou(&ours, &theirs, 0.2);
@@ -118,10 +116,10 @@ fn check_preview_agreement(fixtures: &[&str], scratch: &str) {
         // A dab of ~200 px is mostly anti-aliased rim: 7 faint rim pixels more are 3.5%.
         let min_iou = if painted(&theirs) < 1000 { 0.95 } else { 0.97 };
         assert!(iou >= min_iou, "{name}: painted IoU {iou}");
-        // Alpha itself differs where bristles overlap: the SVG composites each bristle's path at
-        // the paint opacity (overlaps compound), the raster stamps the union of all bristles
-        // once. Reported to the lead; a guard only.
-        assert!(soft >= 0.85, "{name}: soft IoU {soft}");
+        // Alpha itself: the SVG composites each bristle's path at the paint opacity (overlaps
+        // of different bristles compound), and so does the preview, bristle by bristle.
+        // Measured 0.990 to 0.997 (0.59 to 0.62 when the preview painted the union once).
+        assert!(soft >= 0.98, "{name}: soft IoU {soft}");
     }
 }
 

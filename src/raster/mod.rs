@@ -19,7 +19,9 @@ pub mod synthetic;
 pub use canvas::{BitDepth, Canvas, CanvasSpec, ColorModel};
 pub use encode::ImageFormat;
 pub use paint::{BrushBuffers, PaintSettings, StrokePainter, StrokeReport};
-pub use stamp::{rasterize_stamp, stamps_from_contacts, EllipsePx, Stamp, StampMask};
+pub use stamp::{
+    rasterize_stamp, rasterize_stamp_bristles, stamps_from_contacts, EllipsePx, Stamp, StampMask,
+};
 
 /// Soft intersection over union of two coverage masks (values 0..1, same length):
 /// `sum(min) / sum(max)`. 1 for identical masks, also for two empty ones.

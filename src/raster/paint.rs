@@ -21,9 +21,11 @@
 //! as it was before the stroke (a brush does not pick up its own fresh paint).
 
 use super::canvas::{Canvas, Sample, Samples, TILE};
-use super::stamp::{mask_coverage, rasterize_stamp, stamp_bounds, stamps_from_contacts};
+use super::stamp::{mask_coverage, rasterize_stamp_bristles, stamp_bounds, stamps_from_contacts};
 use super::stamp::{Stamp, StampMask};
 use rayon::prelude::*;
+use std::collections::HashMap;
+use std::hash::{BuildHasherDefault, Hasher};
 
 use crate::error::{BristleError, Result};
 use crate::stats::Stats;
@@ -185,13 +187,120 @@ struct StrokeLayer {
 
 #[derive(Debug)]
 struct LayerTile {
-    covered: Vec<u64>,
     values: Vec<f32>,
 }
 
+/// Layer alpha.
 const A: usize = 0;
+/// Coats deposited.
 const FD: usize = 1;
-const L: usize = 2;
+/// Alpha the stroke's coverage allows with a full brush: `1 - prod_b (1 - opacity * c_b)`
+/// over the bristles b so far (each bristle's coverage `c_b` counted once, however often it
+/// passes), what the vector output's one path per bristle composites to.
+const SA: usize = 2;
+/// Premultiplied colour, from here.
+const L: usize = 3;
+
+/// Side of the tiles of per-bristle sample masks, px.
+const COVER_TILE: usize = 16;
+
+/// Per bristle, the sample mask it covered so far in this stroke, in lazily allocated
+/// COVER_TILE x COVER_TILE tiles keyed by (bristle id, tile).
+#[derive(Debug, Default)]
+struct BristleCover {
+    slot_of: HashMap<u64, u32, BuildHasherDefault<KeyHasher>>,
+    tiles: Vec<[u64; COVER_TILE * COVER_TILE]>,
+}
+
+impl BristleCover {
+    fn tile(&mut self, id: u32, tx: usize, ty: usize) -> &mut [u64; COVER_TILE * COVER_TILE] {
+        // Canvas sides are at most 100000 px: tile indices fit 16 bits.
+        let key = (id as u64) << 32 | (ty as u64) << 16 | tx as u64;
+        let next = self.tiles.len() as u32;
+        let slot = *self.slot_of.entry(key).or_insert(next);
+        if slot == next {
+            self.tiles.push([0; COVER_TILE * COVER_TILE]);
+        }
+        &mut self.tiles[slot as usize]
+    }
+}
+
+/// Multiplicative hash of the u64 keys of [`BristleCover`] (SipHash would cost more than
+/// the pixels of a small bristle mask).
+#[derive(Debug, Default)]
+struct KeyHasher(u64);
+
+impl Hasher for KeyHasher {
+    fn finish(&self) -> u64 {
+        self.0
+    }
+    fn write(&mut self, bytes: &[u8]) {
+        for &b in bytes {
+            self.write_u64(self.0 ^ b as u64);
+        }
+    }
+    fn write_u64(&mut self, v: u64) {
+        let h = (v ^ self.0).wrapping_mul(0x9E37_79B9_7F4A_7C15);
+        self.0 = h ^ (h >> 29);
+    }
+}
+
+/// Folds one bristle's stamp mask `part` into its stroke coverage, multiplying `factor`
+/// (the stamp's per-pixel transmission change, over `mask`'s box) by
+/// `(1 - opacity * c_new) / (1 - opacity * c_old)` where the bristle's coverage grows.
+fn fold_bristle(
+    cover: &mut BristleCover,
+    id: u32,
+    part: &StampMask,
+    mask: &StampMask,
+    opacity: f32,
+    factor: &mut [f32],
+) {
+    let inside = part.x0 >= mask.x0
+        && part.y0 >= mask.y0
+        && part.x0 + part.w as i64 <= mask.x0 + mask.w as i64
+        && part.y0 + part.h as i64 <= mask.y0 + mask.h as i64
+        && part.samples.len() == part.w * part.h
+        && part.row_spans.len() == part.h;
+    if !inside || part.w == 0 {
+        return;
+    }
+    for row in 0..part.h {
+        let (s0, s1) = part.row_spans[row];
+        if s0 >= s1 || s1 as usize > part.w {
+            continue;
+        }
+        // Inside the mask, which is inside the canvas: non-negative.
+        let y = (part.y0 + row as i64) as usize;
+        let (ty, ly) = (y / COVER_TILE, y % COVER_TILE);
+        let prow = &part.samples[row * part.w..(row + 1) * part.w];
+        let frow = &mut factor[(y - mask.y0 as usize) * mask.w..][..mask.w];
+        let (px0, mx0) = (part.x0 as usize, mask.x0 as usize);
+        let mut x = px0 + s0 as usize;
+        let x_end = px0 + s1 as usize;
+        while x < x_end {
+            let tx = x / COVER_TILE;
+            let seg_end = x_end.min((tx + 1) * COVER_TILE);
+            let tile = cover.tile(id, tx, ty);
+            for xi in x..seg_end {
+                let bits = prow[xi - px0];
+                if bits == 0 {
+                    continue;
+                }
+                let cell = &mut tile[ly * COVER_TILE + xi % COVER_TILE];
+                let (old, new) = (*cell, *cell | bits);
+                if new != old {
+                    *cell = new;
+                    let t_old = 1.0 - opacity * mask_coverage(old);
+                    if t_old > 1e-6 {
+                        frow[xi - mx0] *= (1.0 - opacity * mask_coverage(new)) / t_old;
+                    }
+                }
+            }
+            x = seg_end;
+        }
+    }
+}
 
 impl StrokeLayer {
     fn new(canvas: &Canvas) -> Self {
@@ -207,10 +316,7 @@ impl StrokeLayer {
     fn tile(&mut self, tx: usize, ty: usize) -> &mut LayerTile {
         let id = ty * self.tiles_x + tx;
         if self.slot_of[id] == 0 {
-            self.slots.push(LayerTile {
-                covered: vec![0; TILE * TILE],
-                values: vec![0.0; TILE * TILE * self.stride],
-            });
+            self.slots.push(LayerTile { values: vec![0.0; TILE * TILE * self.stride] });
             self.tile_ids.push(id);
             self.slot_of[id] = self.slots.len() as u32;
         }
@@ -226,6 +332,9 @@ pub struct StrokePainter {
     colour: [f32; 4],
     brush: BrushBuffers,
     layer: StrokeLayer,
+    cover: BristleCover,
+    /// Per stamp, per pixel of its mask: factor of the stroke's transmission.
+    factor: Vec<f32>,
     brush_paint_before: f64,
     stamps: u32,
 }
@@ -242,6 +351,8 @@ impl StrokePainter {
             colour: canvas.spec.color_model.from_rgb(paint.color_rgb),
             brush,
             layer: StrokeLayer::new(canvas),
+            cover: BristleCover::default(),
+            factor: Vec::new(),
             brush_paint_before,
             stamps: 0,
         }
@@ -274,10 +385,20 @@ impl StrokePainter {
             // Not rasterized with this canvas as the clip: nothing of it can be painted.
             return;
         }
+        // Each bristle's coverage is composited on its own and bristles compound, in bristle
+        // order (the product does not depend on it; the float rounding does).
+        self.factor.clear();
+        self.factor.resize(mask.w * mask.h, 1.0);
+        let opacity = self.paint.opacity;
+        if mask.bristles.is_empty() {
+            fold_bristle(&mut self.cover, u32::MAX, mask, mask, opacity, &mut self.factor);
+        }
+        for (id, part) in &mask.bristles {
+            fold_bristle(&mut self.cover, *id, part, mask, opacity, &mut self.factor);
+        }
         let pickup_on = self.paint.wetness > 0.0 && any_painted(canvas, mask);
         let step_mm = (step_px / canvas.spec.px_per_mm()).clamp(0.0, MAX_STEP_MM) as f32;
         let k = Coeffs {
-            opacity: self.paint.opacity,
             mixing: self.paint.mixing,
             wet_step: if pickup_on {
                 self.paint.wetness * PICKUP_RATE_PER_MM * step_mm
@@ -296,7 +417,14 @@ impl StrokePainter {
             painted_tiles,
             tiles_x: *tiles_x,
         };
-        let job = Job { mask, brush: &mut self.brush, layer: &mut self.layer, anchor, k: &k };
+        let job = Job {
+            mask,
+            factor: &self.factor,
+            brush: &mut self.brush,
+            layer: &mut self.layer,
+            anchor,
+            k: &k,
+        };
         let (done, picked) = match (samples, spec.color_model.channels()) {
             (Samples::U8(px), 1) => composite::<u8, 1>(px, &mut target, job),
             (Samples::U8(px), 3) => composite::<u8, 3>(px, &mut target, job),
@@ -354,7 +482,6 @@ fn any_painted(canvas: &Canvas, mask: &StampMask) -> bool {
 }
 
 struct Coeffs {
-    opacity: f32,
     mixing: f32,
     wet_step: f32,
     smear_step: f32,
@@ -373,6 +500,7 @@ struct Target<'a> {
 
 struct Job<'a> {
     mask: &'a StampMask,
+    factor: &'a [f32],
     brush: &'a mut BrushBuffers,
     layer: &'a mut StrokeLayer,
     anchor: [i64; 2],
@@ -381,7 +509,7 @@ struct Job<'a> {
 
 /// The per-pixel loop of a stamp: returns (pixels composited, pixels with pickup).
 fn composite<S: Sample, const N: usize>(px: &mut [S], t: &mut Target, job: Job) -> (u64, u64) {
-    let Job { mask, brush, layer, anchor, k } = job;
+    let Job { mask, factor, brush, layer, anchor, k } = job;
     let ch = N + t.alpha as usize;
     let stride = layer.stride;
     let (mut done, mut picked) = (0u64, 0u64);
@@ -400,6 +528,7 @@ fn composite<S: Sample, const N: usize>(px: &mut [S], t: &mut Target, job: Job) 
         let brow = by as usize * brush.w;
         let ty = y / TILE;
         let mrow = &mask.samples[row * mask.w..(row + 1) * mask.w];
+        let frow = &factor[row * mask.w..(row + 1) * mask.w];
         let mut x = mask.x0 as usize + s0 as usize;
         let x_end = mask.x0 as usize + s1 as usize;
         while x < x_end {
@@ -447,24 +576,24 @@ fn composite<S: Sample, const N: usize>(px: &mut [S], t: &mut Target, job: Job) 
                     }
                 }
                 let ti = (y % TILE) * TILE + xi % TILE;
-                let covered_before = tile.covered[ti];
-                let covered = covered_before | bits;
-                tile.covered[ti] = covered;
+                let fi = frow[xi - mask.x0 as usize];
                 let cell = &mut tile.values[ti * stride..(ti + 1) * stride];
                 let pc = &mut brush.pickup_colour[bi * N..bi * N + N];
                 let q = brush.pickup[bi];
                 let wq = k.mixing * q.min(1.0);
-                let stroke_cover = mask_coverage(covered);
-                if covered != covered_before {
+                if fi < 1.0 {
                     // New cover: reservoir and pickup paint mixed just before it is applied.
-                    let m_old = mask_coverage(covered_before);
-                    let denom = 1.0 - k.opacity * m_old;
-                    let cover =
-                        if denom > 1e-6 { k.opacity * (stroke_cover - m_old) / denom } else { 0.0 };
+                    // The layer's alpha grows by the brush's paint level times the growth of
+                    // the full-brush alpha: a full brush follows the vector output exactly, a
+                    // dry one stays light however many bristles pass.
+                    let sa_old = cell[SA];
+                    cell[SA] = 1.0 - (1.0 - sa_old) * fi;
+                    let grown = cell[SA] - sa_old;
+                    let room = 1.0 - cell[A];
                     let wr = brush.reservoir[bi];
                     let sum = wr + wq;
-                    if cover > 0.0 && sum > 0.0 {
-                        let alpha = cover * sum.min(1.0);
+                    if grown > 0.0 && sum > 0.0 && room > 1e-6 {
+                        let alpha = (grown * sum.min(1.0) / room).min(1.0);
                         let inv = 1.0 / sum;
                         let pick_scale = if q > 0.0 { wq / q } else { 0.0 };
                         for j in 0..N {
@@ -492,7 +621,7 @@ fn composite<S: Sample, const N: usize>(px: &mut [S], t: &mut Target, job: Job) 
                 if share > 0.0 {
                     let pick_scale = share / q;
                     let a_new = share + (1.0 - share) * cell[A];
-                    let cap = k.opacity * stroke_cover;
+                    let cap = cell[SA];
                     let fit = if a_new > cap { cap / a_new } else { 1.0 };
                     for j in 0..N {
                         cell[L + j] = fit * ((1.0 - share) * cell[L + j] + pick_scale * pc[j]);
@@ -674,7 +803,7 @@ impl Canvas {
         // result is the same on any number of threads.
         let rasterize = |chunk: &[Stamp], masks: &mut Vec<StampMask>| {
             masks.resize_with(chunk.len(), StampMask::default);
-            masks.par_iter_mut().zip(chunk).for_each(|(m, s)| rasterize_stamp(&s.shapes, clip, m));
+            masks.par_iter_mut().zip(chunk).for_each(|(m, s)| rasterize_stamp_bristles(s, clip, m));
         };
         let chunks: Vec<(&[Stamp], &[Anchor])> =
             stamps.chunks(PIPELINE_CHUNK).zip(anchors.chunks(PIPELINE_CHUNK)).collect();
@@ -703,5 +832,56 @@ impl Canvas {
             std::mem::swap(&mut current, &mut next);
         }
         painter.finish(self)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::raster::stamp::EllipsePx;
+    use crate::raster::CanvasSpec;
+
+    fn disc(x: f64) -> (u32, EllipsePx) {
+        (0, EllipsePx { center: [x, 20.0], radii: [6.0, 6.0], angle_rad: 0.0 })
+    }
+
+    /// Alpha at pixel (20, 20) after painting `stamps` (each a list of (bristle id, ellipse))
+    /// at opacity 0.4 with a full brush on a 50 x 50 px RGBA canvas.
+    fn alpha_after(stamps: &[Vec<(u32, EllipsePx)>]) -> f32 {
+        let spec = CanvasSpec::for_area([0.0; 2], [5.0; 2], 254.0);
+        let mut canvas = Canvas::new(spec).unwrap();
+        let paint = PaintSettings { opacity: 0.4, ..PaintSettings::default() };
+        let mut painter = StrokePainter::new(&canvas, &paint, [-50, -50, 50, 50]);
+        let (mut mask, mut stats) = (StampMask::default(), Stats::default());
+        for (k, s) in stamps.iter().enumerate() {
+            let ellipses: Vec<EllipsePx> = s.iter().map(|b| b.1).collect();
+            let stamp = Stamp {
+                index: k as u32,
+                bristle_ids: s.iter().map(|b| b.0).collect(),
+                shapes: ellipses.clone(),
+                ellipses,
+                shape_ends: (1..=s.len() as u32).collect(),
+            };
+            rasterize_stamp_bristles(&stamp, [0, 0, 50, 50], &mut mask);
+            painter.composite(&mut canvas, &mask, [0, 0], 1.0, &mut stats);
+        }
+        painter.finish(&mut canvas);
+        canvas.pixel(20, 20)[3]
+    }
+
+    #[test]
+    fn bristles_compound_and_a_bristle_does_not_darken_itself() {
+        let step = 1.0 / 255.0;
+        let one = alpha_after(&[vec![disc(20.0)]]);
+        assert!((one - 0.4).abs() <= step, "{one}");
+        // The same bristle at the next stamp, a little further: still one layer of paint.
+        let again = alpha_after(&[vec![disc(20.0)], vec![disc(21.0)]]);
+        assert_eq!(again, one);
+        // Two bristles over the pixel compound like two translucent paths: 1 - 0.6^2.
+        let other = (1, disc(21.0).1);
+        let two = alpha_after(&[vec![disc(20.0), other]]);
+        assert!((two - 0.64).abs() <= step, "{two}");
+        // Whether they pass in one stamp or in two.
+        assert_eq!(alpha_after(&[vec![disc(20.0)], vec![other]]), two);
     }
 }

@@ -119,6 +119,10 @@ pub struct StampMask {
     pub samples: Vec<u64>,
     /// Per row, the half-open range of columns that may be non-zero (empty when `lo >= hi`).
     pub row_spans: Vec<(u32, u32)>,
+    /// Per contacting bristle (in bristle order), its id and its own mask: the union above is
+    /// the OR of these. Empty for a mask of bare shapes ([`rasterize_stamp`]): the painter
+    /// then counts the whole mask as one bristle.
+    pub bristles: Vec<(u32, StampMask)>,
 }
 
 /// Coverage 0..1 of a sample mask.
@@ -173,12 +177,56 @@ pub fn stamp_bounds(ellipses: &[EllipsePx], clip: [i64; 4]) -> [i64; 4] {
 /// (the canvas, `[x0, y0, x1, y1]` in pixels). The mask's buffers are reused.
 pub fn rasterize_stamp(ellipses: &[EllipsePx], clip: [i64; 4], mask: &mut StampMask) {
     mask.reset(stamp_bounds(ellipses, clip));
+    mask.bristles.clear();
     if mask.w == 0 || mask.h == 0 {
         return;
     }
     for e in ellipses {
         rasterize_ellipse(e, mask);
     }
+    for span in &mut mask.row_spans {
+        if span.0 >= span.1 {
+            *span = (0, 0);
+        }
+    }
+}
+
+/// Rasterizes a stamp bristle by bristle: each bristle's shapes (its pose and in-betweens)
+/// into its own mask in `mask.bristles`, and their union into `mask`. The painter composites
+/// each bristle's coverage separately, so bristles compound like the vector output's paths.
+pub fn rasterize_stamp_bristles(stamp: &Stamp, clip: [i64; 4], mask: &mut StampMask) {
+    mask.reset(stamp_bounds(&stamp.shapes, clip));
+    let n = stamp.bristle_ids.len().min(stamp.shape_ends.len());
+    let mut parts = std::mem::take(&mut mask.bristles);
+    parts.resize_with(n, Default::default);
+    let mut start = 0usize;
+    for (k, part) in parts.iter_mut().enumerate() {
+        let end = (stamp.shape_ends[k] as usize).clamp(start, stamp.shapes.len());
+        part.0 = stamp.bristle_ids[k];
+        rasterize_stamp(&stamp.shapes[start..end], clip, &mut part.1);
+        start = end;
+        let b = &part.1;
+        if b.w == 0 || mask.w == 0 {
+            continue;
+        }
+        let (dx, dy) = ((b.x0 - mask.x0) as usize, (b.y0 - mask.y0) as usize);
+        for row in 0..b.h {
+            let (s0, s1) = b.row_spans[row];
+            if s0 >= s1 {
+                continue;
+            }
+            let my = row + dy;
+            let src = &b.samples[row * b.w + s0 as usize..row * b.w + s1 as usize];
+            let o = my * mask.w + dx + s0 as usize;
+            for (d, &v) in mask.samples[o..o + src.len()].iter_mut().zip(src) {
+                *d |= v;
+            }
+            let span = &mut mask.row_spans[my];
+            span.0 = span.0.min(s0 + dx as u32);
+            span.1 = span.1.max(s1 + dx as u32);
+        }
+    }
+    mask.bristles = parts;
     for span in &mut mask.row_spans {
         if span.0 >= span.1 {
             *span = (0, 0);
@@ -290,6 +338,9 @@ pub struct Stamp {
     pub bristle_ids: Vec<u32>,
     pub ellipses: Vec<EllipsePx>,
     pub shapes: Vec<EllipsePx>,
+    /// Per bristle (as `bristle_ids`), the end of its shapes in `shapes` (they start where
+    /// the previous bristle's end).
+    pub shape_ends: Vec<u32>,
 }
 
 /// Most interpolated ellipses between two poses of one bristle.
@@ -365,6 +416,7 @@ pub fn stamps_from_contacts(
                 bristle_ids: Vec::new(),
                 ellipses: Vec::new(),
                 shapes: Vec::new(),
+                shape_ends: Vec::new(),
             });
         }
         if let Some(s) = stamps.last_mut() {
@@ -372,6 +424,7 @@ pub fn stamps_from_contacts(
             s.ellipses.push(e);
             s.shapes.push(e);
             s.shapes.extend(extra);
+            s.shape_ends.push(s.shapes.len() as u32);
         }
     }
     stamps
