@@ -210,17 +210,26 @@ const COVER_TILE: usize = 16;
 struct BristleCover {
     slot_of: HashMap<u64, u32, BuildHasherDefault<KeyHasher>>,
     tiles: Vec<[u64; COVER_TILE * COVER_TILE]>,
+    /// The last tile looked up, (key, slot): consecutive rows mostly stay in one tile.
+    last: Option<(u64, u32)>,
 }
 
 impl BristleCover {
     fn tile(&mut self, id: u32, tx: usize, ty: usize) -> &mut [u64; COVER_TILE * COVER_TILE] {
         // Canvas sides are at most 100000 px: tile indices fit 16 bits.
         let key = (id as u64) << 32 | (ty as u64) << 16 | tx as u64;
-        let next = self.tiles.len() as u32;
-        let slot = *self.slot_of.entry(key).or_insert(next);
-        if slot == next {
-            self.tiles.push([0; COVER_TILE * COVER_TILE]);
-        }
+        let slot = match self.last {
+            Some((k, slot)) if k == key => slot,
+            _ => {
+                let next = self.tiles.len() as u32;
+                let slot = *self.slot_of.entry(key).or_insert(next);
+                if slot == next {
+                    self.tiles.push([0; COVER_TILE * COVER_TILE]);
+                }
+                self.last = Some((key, slot));
+                slot
+            }
+        };
         &mut self.tiles[slot as usize]
     }
 }
