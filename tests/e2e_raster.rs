@@ -86,8 +86,9 @@ fn preview_paints_the_pixels_of_the_svg() {
 }
 
 /// The Xournal++ fixture's strokes have bristles whirling in ~2.5 mm loops (moving more than
-/// their diameter between stamps); the in-between ellipses fill the hull between consecutive
-/// poses as the vector sweep does (painted IoU 0.964 before they were spaced finer, 0.994 now).
+/// their diameter between stamps); the in-between ellipses (at most a half axis apart) fill
+/// what the vector sweep's hulls fill between consecutive poses: painted IoU 0.964 on main at
+/// 19:40, 0.994 since.
 #[test]
 fn preview_paints_the_pixels_of_the_svg_with_fast_bristles() {
     check_preview_agreement(&["xopp/synthetic.xopp"], "e2e_preview_fast");
