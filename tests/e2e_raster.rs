@@ -14,13 +14,12 @@ use e2e_support::{render_stats, resvg_render};
 const DPI: f64 = 300.0;
 
 /// Fixtures checked (the long captures are left to the vector tests: same code, more time).
-const FIXTURES: [&str; 6] = [
+const FIXTURES: [&str; 5] = [
     "json/example.json",
     "json/perfect_freehand_withDuplicates.json",
     "json/perfect_freehand_onePoint.json",
     "inkml/synthetic_journal_style.inkml",
     "inkml/synthetic_onenote_style.inkml",
-    "xopp/synthetic.xopp",
 ];
 
 /// Alpha (0..1) of an 8-bit RGBA PNG, with its size.
@@ -86,13 +85,22 @@ fn preview_paints_the_pixels_of_the_svg() {
     check_preview_agreement(&FIXTURES, "e2e_preview");
 }
 
+/// The Xournal++ fixture's strokes have bristles whirling in ~2.5 mm loops (moving more than
+/// their diameter between stamps); the in-between ellipses (at most a half axis apart) fill
+/// what the vector sweep's hulls fill between consecutive poses: painted IoU 0.964 on main at
+/// 19:40, 0.994 since.
+#[test]
+fn preview_paints_the_pixels_of_the_svg_with_fast_bristles() {
+    check_preview_agreement(&["xopp/synthetic.xopp"], "e2e_preview_fast");
+}
+
 fn check_preview_agreement(fixtures: &[&str], scratch: &str) {
     let dir = scratch_dir(scratch);
     for &name in fixtures {
         let (ours, theirs, stats) = preview_and_svg(name, &dir);
         let painted = |v: &[f32]| v.iter().filter(|&&a| a > 0.0).count();
         let iou = painted_iou(&ours, &theirs, 0.0);
-        // Pixels at least a quarter as opaque as one bristle layer (opacity 0.8 by default):
+        // Pixels at least half as opaque as one bristle layer (opacity 0.4 by default):
         // resvg anti-aliases with 4x4 sub-samples less finely than our 8x8 masks, so the faint
         // rim differs; the painted body must agree.
         let iou_body = painted_iou(&ours, &theirs, 0.2);
@@ -109,11 +117,10 @@ fn check_preview_agreement(fixtures: &[&str], scratch: &str) {
         // A dab of ~200 px is mostly anti-aliased rim: 7 faint rim pixels more are 3.5%.
         let min_iou = if painted(&theirs) < 1000 { 0.95 } else { 0.97 };
         assert!(iou >= min_iou, "{name}: painted IoU {iou}");
-        // Alpha itself differs where bristles overlap: the SVG composites each bristle's path at
-        // the paint opacity (overlaps compound), the raster stamps the union of all bristles
-        // once (soft IoU 0.62 on example.json at opacity 0.4). Reported to the lead; not
-        // asserted.
-        let _ = soft;
+        // Alpha itself: the SVG composites each bristle's path at the paint opacity (overlaps
+        // of different bristles compound), and so does the preview, bristle by bristle.
+        // Measured 0.990 to 0.997 (0.59 to 0.62 when the preview painted the union once).
+        assert!(soft >= 0.98, "{name}: soft IoU {soft}");
     }
 }
 
