@@ -123,3 +123,18 @@ fn diagnose_negative_winding() {
     println!("negative at {} grid points, first {:?}", found.len(), found.first());
     println!("{}", sweep.path.to_svg());
 }
+
+/// Bristle 20 of stroke 0 of fixtures/json/example.json at default settings (387 poses): a long
+/// contact (a = 1.59 mm, b = 0.31 mm) sliding along its own major axis. Its fitted sweep strays
+/// 0.196 mm from the exact hull union near (53.98, 28.04) mm, beyond 2x the 0.01 mm tolerance:
+/// the only bristle of that render to do so, and what `bench` sees as the fit error (0.15 mm)
+/// over the whole recording. Found at the end of the first session; not yet fixed.
+#[test]
+#[ignore = "known exactness failure (0.196 mm): open in issue 5"]
+fn elongated_contact_sliding_along_its_axis_is_exact() {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/example-b20-poses.json");
+    let poses: PosesFile = serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+    for b in &poses.strokes[0].bristles {
+        check_exact(&format!("example.json bristle {}", b.id), b, TOL);
+    }
+}
