@@ -13,10 +13,10 @@ use rayon::prelude::*;
 use serde::Serialize;
 
 use bristle::brush::Brush;
-use bristle::error::{BristleError, ErrorKind, Result};
+use bristle::error::{BristleError, Result};
 use bristle::input::{read_recording, InputFormat};
 use bristle::pipeline;
-use bristle::raster::{BitDepth, Canvas, CanvasSpec, ColorModel};
+use bristle::raster::{BitDepth, Canvas, CanvasSpec, ColorModel, ImageFormat};
 use bristle::stats::Stats;
 use bristle::stroke::{DriverSettings, PosesFile, StrokeContacts};
 use bristle::vector::{write_pdf, write_svg};
@@ -468,16 +468,12 @@ fn render_one(input: &str, targets: &Targets, job: &Job) -> Result<(Stats, usize
         pipeline::paint_recording(&mut canvas, &contacts, &paint, &mut stats);
         for (path, format) in raster_targets {
             let start = Instant::now();
-            let bytes = match format {
-                OutputFormat::Tiff => canvas.encode_tiff()?,
-                _ => canvas.encode_png().map_err(|e| {
-                    if e.kind == ErrorKind::Usage {
-                        BristleError::usage(format!("{}; write a .tif instead", e.message))
-                    } else {
-                        e
-                    }
-                })?,
+            let image = match format {
+                OutputFormat::Tiff => ImageFormat::Tiff,
+                _ => ImageFormat::Png,
             };
+            // The PNG encoder's own error for CMYK already points to TIFF.
+            let bytes = canvas.encode(image)?;
             write_atomic(path, &bytes)?;
             stats.time_s.write += start.elapsed().as_secs_f64();
         }

@@ -762,18 +762,6 @@ fn round_px(p: [f64; 2]) -> [i64; 2] {
 }
 
 impl Canvas {
-    /// Paints strokes in order (later ones pick up earlier ones), all with `paint`.
-    pub fn paint_strokes(
-        &mut self,
-        strokes: &[StrokeContacts],
-        paint: &PaintSettings,
-        stats: &mut Stats,
-    ) {
-        for stroke in strokes {
-            self.paint_stroke(stroke, paint, stats);
-        }
-    }
-
     /// Paints one stroke: its poses regrouped into stamps (in stamp order), each rasterized
     /// within its bounds and composited with the paint model. Strokes painted one after
     /// another interact: a later stroke picks up the paint of earlier ones.
