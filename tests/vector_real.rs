@@ -58,7 +58,7 @@ fn diagnose_poses_file() {
                 let contained =
                     steps.iter().filter(|s| matches!(s, PairHull::Contained { .. })).count();
                 let t1 = Instant::now();
-                let chains = run_chains(&e);
+                let chains = run_chains(&e, TOL);
                 let t_chains = t1.elapsed();
                 let fallbacks = chains.iter().filter(|c| c.hull_fallback).count();
                 let clean: Vec<_> = chains.iter().map(|c| clean_chain(&c.segs)).collect();
@@ -125,16 +125,19 @@ fn diagnose_negative_winding() {
 }
 
 /// Bristle 20 of stroke 0 of fixtures/json/example.json at default settings (387 poses): a long
-/// contact (a = 1.59 mm, b = 0.31 mm) sliding along its own major axis. Its fitted sweep strays
-/// 0.196 mm from the exact hull union near (53.98, 28.04) mm, beyond 2x the 0.01 mm tolerance:
-/// the only bristle of that render to do so, and what `bench` sees as the fit error (0.15 mm)
-/// over the whole recording. Found at the end of the first session; not yet fixed.
+/// contact (a = 1.59 mm, b = 0.31 mm) sliding along its own major axis, stopping and creeping
+/// back 0.014 mm while it shrinks. The next contact then pokes only 0.002 mm out of this one,
+/// and the outline's turn-back arc ran backward within micrometres of the next contact's front
+/// arc: fits swapped them and opened a hairline hole 0.196 mm from the true boundary. The
+/// outline now ends and restarts at such a pose (envelope.rs, `turns_back_closely`): measured
+/// 0.0036 mm.
 #[test]
-#[ignore = "known exactness failure (0.196 mm): open in issue 5"]
 fn elongated_contact_sliding_along_its_axis_is_exact() {
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/example-b20-poses.json");
     let poses: PosesFile = serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
     for b in &poses.strokes[0].bristles {
-        check_exact(&format!("example.json bristle {}", b.id), b, TOL);
+        let (sweep, c) = check_exact(&format!("example.json bristle {}", b.id), b, TOL);
+        assert_eq!(sweep.hull_pieces, 386);
+        assert!(c.hausdorff_mm < 0.5 * TOL, "{}", c.hausdorff_mm);
     }
 }

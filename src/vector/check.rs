@@ -253,7 +253,7 @@ struct RowScan {
     boundary_b: Vec<f64>,
 }
 
-fn scan_row(a: &[(f64, i32)], b: &[(f64, i32)]) -> RowScan {
+fn scan_row(a: &[(f64, i32)], b: &[(f64, i32)], min_run: f64) -> RowScan {
     let (mut i, mut j) = (0, 0);
     let (mut wa, mut wb) = (0i32, 0i32);
     let mut scan =
@@ -288,7 +288,28 @@ fn scan_row(a: &[(f64, i32)], b: &[(f64, i32)]) -> RowScan {
         }
         x_prev = x;
     }
+    drop_short_runs(&mut scan.boundary_a, min_run);
+    drop_short_runs(&mut scan.boundary_b, min_run);
     scan
+}
+
+/// Removes pairs of consecutive boundary points closer than `min_run` (a filled or empty run
+/// that short). Flattening puts chords inside convex arcs, so regions shrink by up to the
+/// flattening accuracy: where hulls barely overlap, or two curves run within it of each other
+/// in opposite directions, the flattened fill shows pinholes and hairline cracks that the
+/// curves do not have. They are far from the true boundary and would count as Hausdorff
+/// error; runs shorter than twice the flattening accuracy cannot be resolved anyway.
+fn drop_short_runs(xs: &mut Vec<f64>, min_run: f64) {
+    let mut out: Vec<f64> = Vec::with_capacity(xs.len());
+    for &x in xs.iter() {
+        match out.last() {
+            Some(&last) if x - last < min_run => {
+                out.pop();
+            }
+            _ => out.push(x),
+        }
+    }
+    *xs = out;
 }
 
 /// Scanline directions: boundary points from four families of lines 45 degrees apart, which
@@ -316,7 +337,7 @@ pub fn compare(path: &BezPath, reference: &BezPath, res: Resolution) -> Comparis
         let unrotate = |x: f64, y: f64| Point::new(c * x - s * y, s * x + c * y);
         for r in 0..n_rows {
             let y = bounds.y0 + (r as f64 + 0.5) * row_h;
-            let scan = scan_row(&ga.crossings(y), &gb.crossings(y));
+            let scan = scan_row(&ga.crossings(y), &gb.crossings(y), 2.0 * res.flatten_mm);
             if k == 0 {
                 area += scan.xor_len * row_h;
             }
@@ -387,6 +408,20 @@ mod tests {
         assert!((c.symmetric_difference_mm2 - 0.2).abs() < 0.005, "{c:?}");
         assert!((c.reference_perimeter_mm - std::f64::consts::TAU).abs() < 0.01, "{c:?}");
         assert!(c.min_winding >= 0);
+    }
+
+    #[test]
+    fn flattening_pinholes_are_ignored_but_real_cracks_count() {
+        use kurbo::Rect;
+        // Two squares abutting with a gap: 0.0001 mm (below the 0.0002 mm flattening of a
+        // 0.01 mm comparison) is not resolved, 0.002 mm is a crack 0.5 mm from the boundary.
+        let whole = Rect::new(0.0, 0.0, 2.0, 1.0).to_path(1e-9);
+        for (gap, want) in [(0.0001, 0.0), (0.002, 0.5)] {
+            let mut split = Rect::new(0.0, 0.0, 1.0, 1.0).to_path(1e-9);
+            split.extend(Rect::new(1.0 + gap, 0.0, 2.0, 1.0).to_path(1e-9).iter());
+            let c = compare(&split, &whole, Resolution::for_tolerance(0.01));
+            assert!((c.hausdorff_mm - want).abs() < 0.01, "gap {gap}: {c:?}");
+        }
     }
 
     #[test]

@@ -35,7 +35,10 @@ pub struct Chain {
 }
 
 /// The closed chains (positively oriented) whose nonzero union is the sweep of one run.
-pub fn run_chains(ellipses: &[Ellipse]) -> Vec<Chain> {
+/// Outlines are split where the motion turns back and a contact's boundary runs within
+/// `min_gap_mm` of its neighbour's in the opposite direction (`turns_back_closely`): use the
+/// fit tolerance, so that no fit error can swap two such curves.
+pub fn run_chains(ellipses: &[Ellipse], min_gap_mm: f64) -> Vec<Chain> {
     let mut chains = Vec::new();
     if ellipses.len() == 1 {
         chains.push(Chain {
@@ -52,6 +55,13 @@ pub fn run_chains(ellipses: &[Ellipse]) -> Vec<Chain> {
         let (a, b) = (&ellipses[i], &ellipses[i + 1]);
         match step {
             PairHull::Regular { right, left } => {
+                if let Some(&prev) = stretch.last() {
+                    if turns_back_closely(ellipses, i, prev, (*right, *left), min_gap_mm) {
+                        // End the stretch at pose i and start the next one there.
+                        outline(&ellipses[stretch_start..], &stretch, &mut chains);
+                        stretch.clear();
+                    }
+                }
                 if stretch.is_empty() {
                     stretch_start = i;
                 }
@@ -160,6 +170,52 @@ fn join(prev: (f64, f64), next: (f64, f64)) -> Join {
     } else {
         Join::Split { front: front_short, back }
     }
+}
+
+/// Joining arcs running backward by more than this (rad of normal angle) make a turn-back.
+const TURN_BACK_RAD: f64 = FRAC_PI_2;
+/// Normals sampled along a turn-back arc to measure how close the neighbouring contacts run.
+const TURN_BACK_SAMPLES: usize = 16;
+
+/// Whether the outline should end at pose j (between steps `prev` = j-1 -> j and `next` =
+/// j -> j+1) and a new one start there: the join would run a long arc of E_j backward (the
+/// motion turns back) and a neighbouring contact's boundary runs within `min_gap_mm` of that
+/// arc along most of it. The backward arc cancels against the neighbour's forward arcs; when the two are a few
+/// micrometres apart (a contact sliding along its own major axis that stops and creeps back,
+/// example.json bristle 20) any fit or flattening error swaps them and opens a hairline hole
+/// (0.196 mm from the true boundary). Two outlines meeting at E_j have only positive caps
+/// there (H_{j-1}'s front arc, H_j's back arc), each has winding >= 1 exactly on its own
+/// hulls, and so their nonzero union is still exact with no curves cancelling.
+fn turns_back_closely(
+    e: &[Ellipse],
+    j: usize,
+    prev: (f64, f64),
+    next: (f64, f64),
+    min_gap_mm: f64,
+) -> bool {
+    let (theta0, sweep) = match join(prev, next) {
+        Join::Through { right, left } if right < left => (prev.0, right),
+        Join::Through { left, .. } => (next.1, left),
+        Join::Split { front, back } if front < back => (prev.0, front),
+        Join::Split { back, .. } => (next.1, back),
+    };
+    if sweep >= -TURN_BACK_RAD {
+        return false;
+    }
+    // Boundaries that merely cross the arc (as neighbours' always do, at the tangents) are
+    // close at a few samples only; one that runs along it is close at most of them.
+    [e.get(j - 1), e.get(j + 1)].into_iter().flatten().any(|o| {
+        let close = (0..=TURN_BACK_SAMPLES)
+            .filter(|&k| {
+                let n =
+                    super::ellipse::normal(theta0 + sweep * k as f64 / TURN_BACK_SAMPLES as f64);
+                ((o.center - e[j].center).dot(n) + o.radial_support(n) - e[j].radial_support(n))
+                    .abs()
+                    < min_gap_mm
+            })
+            .count();
+        2 * close > TURN_BACK_SAMPLES
+    })
 }
 
 /// The closed chains of poses `e[0..=steps.len()]` with tangent angles `steps`.

@@ -57,7 +57,7 @@ pub fn sweep_bristle(contacts: &BristleContacts, tolerance_mm: f64) -> Option<Sw
             1 => 1,
             n => n as u64 - 1,
         };
-        for chain in envelope::run_chains(&ellipses) {
+        for chain in envelope::run_chains(&ellipses, tol) {
             fell_back |= chain.hull_fallback;
             chains.push(fit::clean_chain(&chain.segs));
         }
