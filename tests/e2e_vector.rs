@@ -15,13 +15,13 @@ use bristle::brush::{preset, Brush};
 use bristle::input::{read_recording, Recording};
 use bristle::pipeline;
 use bristle::stats::Stats;
-use bristle::stroke::{BristleContacts, DriverSettings, StrokeSimulation};
+use bristle::stroke::{DriverSettings, StrokeSimulation};
 use common::*;
 use e2e_support::{count, render_stats, resvg_render};
 use resvg::tiny_skia;
-use vector_support::check_exact;
+use vector_support::{check_exact, check_exact_coarse};
 
-/// Small real fixtures whose every bristle is checked in full.
+/// Small real fixtures whose every bristle is checked in full (every pose).
 const SMALL_FIXTURES: [&str; 6] = [
     "json/example.json",
     "json/perfect_freehand_withDuplicates.json",
@@ -86,23 +86,6 @@ fn simulate(rec: &Recording) -> Vec<StrokeSimulation> {
     pipeline::simulate_recording(rec, &brush16(), &DriverSettings::default(), &mut Stats::default())
 }
 
-/// The first `max_poses` poses of a bristle (its first runs), as a cropped part of a long
-/// stroke: the exactness check costs time in proportion to the stroke's length.
-fn cropped(b: &BristleContacts, max_poses: usize) -> BristleContacts {
-    let mut out = b.clone();
-    let mut left = max_poses;
-    out.runs.clear();
-    for run in &b.runs {
-        if left == 0 {
-            break;
-        }
-        let take = run.len().min(left);
-        out.runs.push(run[..take].to_vec());
-        left -= take;
-    }
-    out
-}
-
 #[test]
 fn every_bristle_of_the_small_fixtures_is_exact() {
     let tol = bristle::pipeline::DEFAULT_TOLERANCE_MM;
@@ -111,7 +94,7 @@ fn every_bristle_of_the_small_fixtures_is_exact() {
         let sims = simulate(&recording(&fixture(name)));
         for (s, sim) in sims.iter().enumerate() {
             for b in sim.contacts.bristles.iter().filter(|b| !b.runs.is_empty()) {
-                check_exact(&format!("{name} s{s}-b{}", b.id), &cropped(b, 150), tol);
+                check_exact_coarse(&format!("{name} s{s}-b{}", b.id), b, tol);
                 checked += 1;
             }
         }
@@ -120,20 +103,36 @@ fn every_bristle_of_the_small_fixtures_is_exact() {
     assert!(checked >= 20, "only {checked} bristles touched the canvas");
 }
 
+/// The long recordings, every pose of a deterministic subset of their bristles: in stroke s,
+/// the bristles with (id + s) % every == 0, so each bristle id is checked in some stroke. The
+/// check costs time in proportion to the stroke's length (dev profile, 16 bristles: about 1 s
+/// per 1000 poses).
 #[test]
-fn cropped_parts_of_long_recordings_are_exact() {
+fn long_recordings_are_exact_on_a_subset_of_bristles() {
     let tol = bristle::pipeline::DEFAULT_TOLERANCE_MM;
     let mut checked = 0;
-    for name in ["json/perfect_freehand_hey.json", "json/perfect_freehand_corners.json"] {
+    let mut poses = 0;
+    for (name, every) in [
+        ("json/perfect_freehand_hey.json", 8),
+        ("json/perfect_freehand_corners.json", 16),
+        ("json/perfect_freehand_waves.json", 16),
+        ("svg/centerlines.svg", 2),
+        ("mypaint/painting30sec.dat", 32),
+    ] {
         let sims = simulate(&recording(&fixture(name)));
-        for sim in sims.iter().take(2) {
+        for (s, sim) in sims.iter().enumerate() {
             for b in sim.contacts.bristles.iter().filter(|b| !b.runs.is_empty()) {
-                check_exact(&format!("{name} b{}", b.id), &cropped(b, 150), tol);
+                if (b.id as usize + s) % every != 0 {
+                    continue;
+                }
+                check_exact_coarse(&format!("{name} s{s}-b{}", b.id), b, tol);
                 checked += 1;
+                poses += b.runs.iter().map(Vec::len).sum::<usize>();
             }
         }
     }
-    assert!(checked >= 2, "{checked}");
+    println!("{checked} bristles, {poses} poses checked");
+    assert!(checked >= 10 && poses >= 20_000, "{checked} bristles, {poses} poses");
 }
 
 /// Hull pieces, curve segments and bytes per swept bristle of the bundled strokes.

@@ -63,7 +63,7 @@ impl Flat {
             .map(|&(a, b)| Rect::from_points(a, b))
             .reduce(|a, b| a.union(b))
             .unwrap_or(Rect::ZERO);
-        let n_rows = edges.len().clamp(1, 4096);
+        let n_rows = edges.len().clamp(1, 1 << 18);
         let row_height = (bbox.height() / n_rows as f64).max(1e-12);
         let mut rows = vec![Vec::new(); n_rows];
         for (i, &(a, b)) in edges.iter().enumerate() {
@@ -349,8 +349,9 @@ pub fn compare(path: &BezPath, reference: &BezPath, res: Resolution) -> Comparis
     }
     // Crofton: L = 1/2 * integral over directions of (crossings x line spacing).
     let perimeter = 0.5 * std::f64::consts::PI / DIRECTIONS as f64 * h * crossings_b as f64;
-    let bounds = fa.bounds().union(fb.bounds());
-    let cell = (h * 4.0).max(bounds.width().max(bounds.height()) / 4096.0);
+    // Cells of a few row spacings: boundary points lie that far apart, so a query reads a
+    // few dozen points (cells as wide as 1/4096 of a long stroke held hundreds each).
+    let cell = h * 4.0;
     let grid_a = PointGrid::new(pts_a.clone(), cell);
     let grid_b = PointGrid::new(pts_b.clone(), cell);
     let farthest =

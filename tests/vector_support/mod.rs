@@ -134,10 +134,30 @@ pub fn all_cases() -> Vec<(&'static str, BristleContacts)> {
 /// Sweeps `contacts` and checks it against the union of hulls; panics with the numbers if any
 /// bound fails.
 pub fn check_exact(name: &str, contacts: &BristleContacts, tol: f64) -> (Sweep, Comparison) {
+    check_exact_at(name, contacts, tol, Resolution::for_tolerance(tol))
+}
+
+/// [`check_exact`] with scanlines `tol / 4` apart: Hausdorff resolved to about `tol / 8`, far
+/// below its `2 tol` bound, at 2.5 times less cost (it grows with the sweep's perimeter: a
+/// 7000-pose bristle of perfect_freehand_waves.json has 3000 mm).
+pub fn check_exact_coarse(name: &str, contacts: &BristleContacts, tol: f64) -> (Sweep, Comparison) {
+    check_exact_at(name, contacts, tol, Resolution { flatten_mm: tol / 50.0, row_mm: tol / 4.0 })
+}
+
+fn check_exact_at(
+    name: &str,
+    contacts: &BristleContacts,
+    tol: f64,
+    res: Resolution,
+) -> (Sweep, Comparison) {
     let sweep = sweep_bristle(contacts, tol).expect("bristle touched");
     let reference = hull_union_path(contacts);
-    let c = compare(&sweep.path, &reference, Resolution::for_tolerance(tol));
-    let grid_min = min_winding_on_grid(&sweep.path, tol * 5.0, tol / 50.0);
+    let c = compare(&sweep.path, &reference, res);
+    // The scanlines of `compare` already see every interval; the grid is a second opinion,
+    // capped at about 250k points so that long strokes stay cheap.
+    let bounds = kurbo::Shape::bounding_box(&sweep.path);
+    let grid_step = (tol * 5.0).max((bounds.area() / 250_000.0).sqrt());
+    let grid_min = min_winding_on_grid(&sweep.path, grid_step, tol / 50.0);
     println!(
         "{name}: hausdorff {:.5} mm, symdiff/perimeter {:.6} mm (area {:.6} mm2, perimeter \
          {:.3} mm), min winding {} (grid {}), hull pieces {}, curve segments {}, fell back {}",
