@@ -19,7 +19,7 @@ use bristle::stroke::{DriverSettings, StrokeSimulation};
 use common::*;
 use e2e_support::{count, render_stats, resvg_render};
 use resvg::tiny_skia;
-use vector_support::{check_exact, check_exact_coarse};
+use vector_support::check_exact_coarse;
 
 /// Small real fixtures whose every bristle is checked in full (every pose).
 const SMALL_FIXTURES: [&str; 6] = [
@@ -122,7 +122,7 @@ fn long_recordings_are_exact_on_a_subset_of_bristles() {
         let sims = simulate(&recording(&fixture(name)));
         for (s, sim) in sims.iter().enumerate() {
             for b in sim.contacts.bristles.iter().filter(|b| !b.runs.is_empty()) {
-                if (b.id as usize + s) % every != 0 {
+                if !(b.id as usize + s).is_multiple_of(every) {
                     continue;
                 }
                 check_exact_coarse(&format!("{name} s{s}-b{}", b.id), b, tol);
