@@ -224,23 +224,23 @@ fn errors(run: &RunOutput, reference: &RunOutput, same_bristles: bool) -> (f64, 
     (hausdorff, area_error, tip_rms)
 }
 
-/// Errors of a run's fitted sweeps against the exact hull union of its own poses.
+/// Errors of a run's fitted sweeps against the exact hull union of its own poses, bristle by
+/// bristle (each bristle is its own path, filled on its own, and that is what the tolerance
+/// bounds; two bristles' sweeps that abut face to face show a hairline between them in a
+/// union of both that neither path has against its own poses).
 fn fit_errors(run: &RunOutput) -> (f64, f64) {
     let mut hausdorff: f64 = 0.0;
     let (mut xor, mut perimeter) = (0.0, 0.0);
     for (sim, sweeps) in run.sims.iter().zip(&run.sweeps) {
-        let mut exact = BezPath::new();
-        for b in sim.contacts.bristles.iter().filter(|b| !b.runs.is_empty()) {
-            exact.extend(hull_union_path(b).iter());
+        for sweep in &sweeps.sweeps {
+            let Some(b) = sim.contacts.bristles.iter().find(|b| b.id == sweep.id) else {
+                continue;
+            };
+            let c = compare(&sweep.path, &hull_union_path(b), MEASURE_RESOLUTION);
+            hausdorff = hausdorff.max(c.hausdorff_mm);
+            xor += c.symmetric_difference_mm2;
+            perimeter += c.reference_perimeter_mm;
         }
-        let fitted = stroke_union(sweeps);
-        if exact.elements().is_empty() && fitted.elements().is_empty() {
-            continue;
-        }
-        let c = compare(&fitted, &exact, MEASURE_RESOLUTION);
-        hausdorff = hausdorff.max(c.hausdorff_mm);
-        xor += c.symmetric_difference_mm2;
-        perimeter += c.reference_perimeter_mm;
     }
     (hausdorff, if perimeter > 0.0 { xor / perimeter } else { 0.0 })
 }

@@ -44,7 +44,9 @@ fn tolerance_error_falls_as_it_is_refined() {
     assert!(rows[2].is_default && !rows[0].is_default);
     // Each fit is within twice its tolerance, plus the bench's measuring resolution: its
     // scanlines are 0.02 mm apart, so each of the two boundaries is placed to +-0.01 mm
-    // (measured: 0.411 mm at 0.2, 0.097 at 0.05, 0.028 at 0.01).
+    // (measured bristle by bristle: 0.092 mm at 0.2, 0.024 at 0.05, 0.005 at 0.01; over the
+    // union of all bristles, 0.411, 0.097, 0.028, which counted hairlines between abutting
+    // bristles).
     for r in &rows {
         assert!(r.hausdorff_mm <= 2.0 * r.setting + 0.02, "{r:?}");
     }
@@ -109,19 +111,31 @@ fn bench_cli_writes_csv_json_and_plot() {
     assert!(stdout.contains("tolerance_mm") && stdout.contains("0.01*"), "{stdout}");
 }
 
-/// A looser fit should write fewer segments. Measured after merging main at 20:05: tolerance
-/// 0.2 mm writes 2384 segments, 0.05 mm 1789, 0.01 mm 1431 (and more bytes): loose fits fail
-/// their check and fall back to exact pieces.
+/// A looser fit writes no more segments, over the 1-2-5 series of tolerances, and each is
+/// within twice its tolerance bristle by bristle. Before (main at 20:05): 416 segments at
+/// 0.2 mm against 242 at 0.01 (exact stretches near cusps and head-on encounters reach
+/// further at looser tolerances). Now every bristle is also fitted at the tighter tolerances
+/// of the series and the fewest segments win; measured: 207, 221, 227, 239, 242 segments and
+/// Hausdorff 0.092, 0.047, 0.023, 0.009, 0.005 mm (per bristle, against its own hulls).
 #[test]
-#[ignore = "fails on main: looser tolerance writes more segments (2384 at 0.2 vs 1431 at 0.01)"]
 fn looser_tolerance_writes_fewer_segments() {
     let rec = read_recording(TINY.as_bytes(), "tiny.json", None).unwrap();
     let sweep = KnobSweep {
         knob: Knob::Tolerance,
-        settings: vec![0.2, 0.01],
+        settings: vec![0.2, 0.1, 0.05, 0.02, 0.01],
         default: 0.01,
         reference: 0.0,
     };
     let rows = sweep_knob("tiny", &rec, &defaults(), &sweep, 1).unwrap();
-    assert!(rows[0].curve_segments < rows[1].curve_segments, "{rows:?}");
+    for r in &rows {
+        println!(
+            "tolerance {}: {} segments, hausdorff {:.4} mm",
+            r.setting, r.curve_segments, r.hausdorff_mm
+        );
+        assert!(r.hausdorff_mm <= 2.0 * r.setting, "{r:?}");
+    }
+    for w in rows.windows(2) {
+        assert!(w[0].curve_segments <= w[1].curve_segments, "{rows:?}");
+    }
+    assert!(rows[0].curve_segments < rows[4].curve_segments, "{rows:?}");
 }

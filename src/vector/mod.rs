@@ -40,13 +40,19 @@ pub struct Sweep {
 }
 
 /// The sweep of one bristle, curve-fitted within `tolerance_mm`; None when it never touched.
+///
+/// A looser tolerance must never write more segments, but the stretches written exactly
+/// (near cusps and where the boundary meets itself head-on) reach further at a looser one. So
+/// the bristle is also fitted at every tighter tolerance of the 1-2-5 series down to
+/// [`DEFAULT_TOLERANCE_MM`] ([`tolerance_ladder`]) and the result with the fewest segments is
+/// written: each is within its own, tighter, bound. Over the series the segment count is then
+/// non-increasing in the tolerance; the default costs one fit.
 pub fn sweep_bristle(contacts: &BristleContacts, tolerance_mm: f64) -> Option<Sweep> {
     let tol = if tolerance_mm.is_finite() && tolerance_mm > 0.0 {
         tolerance_mm
     } else {
         DEFAULT_TOLERANCE_MM
     };
-    let mut path = BezPath::new();
     let mut fell_back = false;
     let mut hull_pieces = 0;
     let mut chains = Vec::new();
@@ -57,26 +63,64 @@ pub fn sweep_bristle(contacts: &BristleContacts, tolerance_mm: f64) -> Option<Sw
             1 => 1,
             n => n as u64 - 1,
         };
+        // Split at the loosest tolerance tried: a split outline is exact at any tolerance.
         for chain in envelope::run_chains(&ellipses, tol) {
             fell_back |= chain.hull_fallback;
             chains.push(fit::clean_chain(&chain.segs));
         }
     }
-    let marks = fit::head_on_marks(&chains, tol);
-    for (segs, head_on) in chains.iter().zip(&marks) {
-        let report = fit::fit_clean_chain(segs, head_on, tol, &mut path);
-        fell_back |= report.exact_ranges > 0;
+    let mut best: Option<(BezPath, u64, bool)> = None;
+    for level in tolerance_ladder(tol) {
+        let marks = fit::head_on_marks(&chains, level);
+        let mut path = BezPath::new();
+        let mut exact = false;
+        for (segs, head_on) in chains.iter().zip(&marks) {
+            let report = fit::fit_clean_chain(segs, head_on, level, &mut path);
+            exact |= report.exact_ranges > 0;
+        }
+        let count = segment_count(&path);
+        if best.as_ref().is_none_or(|b| count < b.1) {
+            best = Some((path, count, exact));
+        }
     }
+    let (path, curve_segments, exact) = best?;
     if path.elements().is_empty() {
         return None;
     }
     Some(Sweep {
         id: contacts.id,
-        curve_segments: segment_count(&path),
+        curve_segments,
         path,
         hull_pieces,
-        fell_back,
+        fell_back: fell_back || exact,
     })
+}
+
+/// `tol`, then the tolerances of the 1-2-5 series (mm) below it down to
+/// [`DEFAULT_TOLERANCE_MM`], loosest first.
+pub fn tolerance_ladder(tol: f64) -> Vec<f64> {
+    let mut levels = vec![tol];
+    // 5, 2, 1 times 10^e, from 500 mm down to 0.01 mm.
+    for e in (-2..=2).rev() {
+        for step in [5.0, 2.0, 1.0] {
+            let level = step * 10f64.powi(e);
+            if level < tol * (1.0 - 1e-9) && level >= DEFAULT_TOLERANCE_MM * (1.0 - 1e-9) {
+                levels.push(level);
+            }
+        }
+    }
+    levels
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn tolerance_ladder_walks_the_series_down_to_the_default() {
+        assert_eq!(super::tolerance_ladder(0.01), vec![0.01]);
+        assert_eq!(super::tolerance_ladder(0.005), vec![0.005]);
+        assert_eq!(super::tolerance_ladder(0.2), vec![0.2, 0.1, 0.05, 0.02, 0.01]);
+        assert_eq!(super::tolerance_ladder(0.03), vec![0.03, 0.02, 0.01]);
+    }
 }
 
 /// Sweeps of every bristle of a stroke that touched, in bristle order (bristles in parallel
