@@ -615,31 +615,38 @@ fn fit_local_chain(segs: &[Seg], head_on: &[bool], tol: f64, path: &mut BezPath)
         path.extend(raw);
         return report;
     }
-    let mut exact = exact_near_cusps(&rotated, &turns, tol);
-    for (k, e) in exact.iter_mut().enumerate() {
-        *e |= head_on[(k + first) % n];
-    }
+    // How each piece is written: 0 fitted at the tolerance, 1 fitted finely (head-on), 2
+    // exactly (near cusps).
+    let near_cusp = exact_near_cusps(&rotated, &turns, tol);
+    let class: Vec<u8> =
+        (0..n).map(|k| if near_cusp[k] { 2 } else { u8::from(head_on[(k + first) % n]) }).collect();
     let mut fitted = BezPath::new();
     fitted.move_to(rotated[0].start());
     for w in bounds.windows(2) {
         let mut i = w[0];
         while i < w[1] {
-            // Maximal runs of pieces to write exactly, or to fit.
+            // Maximal runs of pieces of one class.
             let mut j = i + 1;
-            while j < w[1] && exact[j] == exact[i] {
+            while j < w[1] && class[j] == class[i] {
                 j += 1;
             }
-            if exact[i] {
-                let before = fitted.elements().len();
+            let before = fitted.elements().len();
+            if class[i] == 2 {
                 for seg in &rotated[i..j] {
                     seg.append_to(&mut fitted, exact_acc);
                 }
-                report.exact_segments += (fitted.elements().len() - before) as u64;
             } else {
+                // Head-on stretches are fitted at the accuracy of the exact arcs themselves:
+                // two opposite sides there can swap, or a wedge tip move, only by what
+                // writing them exactly would allow.
+                let accuracy = if class[i] == 1 { exact_acc } else { tol * FIT_FRACTION };
                 let lengths: Vec<f64> =
                     rotated[i..j].iter().map(|s| s.length().max(1e-300)).collect();
-                let run = SmoothRun::new(&rotated[i..j], &lengths, tol * FIT_FRACTION);
-                fit_run(&run, tol * FIT_FRACTION, &mut fitted, &mut report);
+                let run = SmoothRun::new(&rotated[i..j], &lengths, accuracy);
+                fit_run(&run, accuracy, &mut fitted, &mut report);
+            }
+            if class[i] != 0 {
+                report.exact_segments += (fitted.elements().len() - before) as u64;
             }
             i = j;
         }
