@@ -749,7 +749,7 @@ pub fn head_on_marks(chains: &[Vec<Seg>], tol: f64) -> Vec<Vec<bool>> {
     let min_along = 8.0 * tol;
     // Broad phase over chain pieces: a grid of cells a few steps wide; each pair is looked at
     // in the cell holding the low corner of their boxes' overlap.
-    let cell = (16.0 * step).max(near);
+    let cell = (4.0 * step).max(near);
     let key = |x: f64, y: f64| ((x / cell).floor() as i64, (y / cell).floor() as i64);
     let mut grid: std::collections::HashMap<(i64, i64), Vec<u32>> =
         std::collections::HashMap::new();
