@@ -751,8 +751,7 @@ pub fn head_on_marks(chains: &[Vec<Seg>], tol: f64) -> Vec<Vec<bool>> {
     // in the cell holding the low corner of their boxes' overlap.
     let cell = (4.0 * step).max(near);
     let key = |x: f64, y: f64| ((x / cell).floor() as i64, (y / cell).floor() as i64);
-    let mut grid: std::collections::HashMap<(i64, i64), Vec<u32>> =
-        std::collections::HashMap::new();
+    let mut grid: FastMap<(i64, i64), Vec<u32>> = FastMap::default();
     for (idx, info) in infos.iter().enumerate() {
         let k0 = key(info.rect.x0, info.rect.y0);
         let k1 = key(info.rect.x1, info.rect.y1);
@@ -764,8 +763,7 @@ pub fn head_on_marks(chains: &[Vec<Seg>], tol: f64) -> Vec<Vec<bool>> {
     }
     // Pieces this much closer than head-on are never opposite (cos 25.8 degrees = 0.9).
     let opposite = std::f64::consts::PI - 0.9f64.acos();
-    let mut zones: std::collections::HashMap<(usize, usize), f64> =
-        std::collections::HashMap::new();
+    let mut zones: FastMap<(usize, usize), f64> = FastMap::default();
     for (&cell_key, members) in &grid {
         for (u, &sa) in members.iter().enumerate() {
             let a = &infos[sa as usize];
@@ -827,6 +825,38 @@ pub fn head_on_marks(chains: &[Vec<Seg>], tol: f64) -> Vec<Vec<bool>> {
         mark_around(&chains[c], i, reach, &mut marks[c]);
     }
     marks
+}
+
+/// A hash map keyed by small integer tuples with a multiply-rotate hash: SipHash took 9% of
+/// a sweep's instructions in the head-on grid (callgrind, hey.json). Nothing depends on the
+/// iteration order (marks are a union, zones a maximum).
+type FastMap<K, V> = std::collections::HashMap<K, V, std::hash::BuildHasherDefault<MulHasher>>;
+
+#[derive(Default)]
+struct MulHasher(u64);
+
+impl std::hash::Hasher for MulHasher {
+    fn finish(&self) -> u64 {
+        self.0
+    }
+
+    fn write(&mut self, bytes: &[u8]) {
+        for &b in bytes {
+            self.write_u64(u64::from(b));
+        }
+    }
+
+    fn write_u64(&mut self, x: u64) {
+        self.0 = (self.0.rotate_left(5) ^ x).wrapping_mul(0x517c_c1b7_2722_0a95);
+    }
+
+    fn write_i64(&mut self, x: i64) {
+        self.write_u64(x as u64);
+    }
+
+    fn write_usize(&mut self, x: usize) {
+        self.write_u64(x as u64);
+    }
 }
 
 /// Marks piece `i` and its neighbours both ways until `reach` mm of chain is covered.
