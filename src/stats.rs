@@ -11,6 +11,8 @@ pub struct Stats {
     pub physics_steps: u64,
     /// Bristle steps actually integrated (physics_steps x awake bristles).
     pub bristle_steps: u64,
+    /// Relaxation iterations (`Rod::step` calls) of the quasi-static bristle steps.
+    pub relaxation_iterations: u64,
     /// Bristle steps skipped because the bristle was asleep.
     pub sleeping_bristle_steps_skipped: u64,
     /// Bristle steps skipped because the whole brush rested in the air.
@@ -53,6 +55,7 @@ impl Stats {
     pub fn add(&mut self, other: &Stats) {
         self.physics_steps += other.physics_steps;
         self.bristle_steps += other.bristle_steps;
+        self.relaxation_iterations += other.relaxation_iterations;
         self.sleeping_bristle_steps_skipped += other.sleeping_bristle_steps_skipped;
         self.resting_brush_steps_skipped += other.resting_brush_steps_skipped;
         self.contact_tests_skipped += other.contact_tests_skipped;

@@ -90,3 +90,39 @@ pub struct StepReport {
     /// Free vertices that touched the canvas during the step.
     pub vertices_in_contact: u32,
 }
+
+/// How a quasi-static step ([`Rod::settle`]) relaxes the rod to equilibrium.
+///
+/// Each iteration is one [`Rod::step`] of pseudo-time `pseudo_step_s` from rest: the implicit
+/// kick is then a Levenberg-Marquardt step toward equilibrium (regularised by the mass term
+/// `M / (tau^2 / 2)`), contacts and Coulomb friction act on its displacement, the projection
+/// keeps the edges and the canvas exact, and the velocity is discarded. Nothing depends on
+/// wall-clock time.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Relaxation {
+    /// Pseudo-time of one iteration, s (not the recording's time).
+    pub pseudo_step_s: f64,
+    /// Iterations per quasi-static step, at most (at least one is done).
+    pub max_iterations: u32,
+    /// The step stops once an iteration moved no vertex further than this, m.
+    pub tolerance_m: f64,
+}
+
+impl Default for Relaxation {
+    fn default() -> Self {
+        Self { pseudo_step_s: 0.01, max_iterations: 12, tolerance_m: 1e-7 }
+    }
+}
+
+/// What one quasi-static step did.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct SettleReport {
+    /// Relaxation iterations done (0 when the rod was asleep).
+    pub iterations: u32,
+    /// The last iteration moved no vertex further than the tolerance (or the rod slept).
+    pub converged: bool,
+    /// Free vertices on the canvas after the step.
+    pub vertices_in_contact: u32,
+    /// The rod was asleep and nothing was computed.
+    pub skipped_asleep: bool,
+}

@@ -9,7 +9,7 @@ use glam::{DMat3, DVec3};
 use super::bending::{curvature, curvature_of_edges};
 use super::project::{follow_the_leader, Chain, Plane, Projector};
 use super::solver::BlockPentadiagonal;
-use super::{Environment, Material, StepReport};
+use super::{Environment, Material, Relaxation, SettleReport, StepReport};
 use crate::error::{BristleError, Result};
 
 /// A rod out of contact sleeps when every free vertex is slower than this, m/s ...
@@ -643,6 +643,63 @@ impl Rod {
             }
         }
         StepReport { skipped_asleep: false, vertices_in_contact: in_contact }
+    }
+
+    /// Quasi-static step: moves the rod to (near) equilibrium with the roots at their targets
+    /// (`set_roots`) and the canvas of `env` after it slid by `canvas_slide_m` (rod frame, m;
+    /// the canvas surface's displacement over the step, used for friction instead of
+    /// `env.canvas.velocity_m_s`). The rod starts and ends at rest: the result depends on the
+    /// geometric path of the roots and the canvas and on the friction history, not on how fast
+    /// they moved. See [`Relaxation`].
+    pub fn settle(
+        &mut self,
+        env: &Environment,
+        canvas_slide_m: DVec3,
+        relaxation: &Relaxation,
+    ) -> SettleReport {
+        let tau = relaxation.pseudo_step_s;
+        if !(tau.is_finite() && tau > 0.0) {
+            return SettleReport::default();
+        }
+        let slide = if finite3(canvas_slide_m) { canvas_slide_m } else { DVec3::ZERO };
+        let mut moving = *env;
+        let mut still = *env;
+        if let Some(c) = &mut moving.canvas {
+            c.velocity_m_s = slide / tau;
+        }
+        if let Some(c) = &mut still.canvas {
+            c.velocity_m_s = DVec3::ZERO;
+        }
+        let tolerance = relaxation.tolerance_m.max(0.0);
+        let mut report = SettleReport::default();
+        for iteration in 0..relaxation.max_iterations.max(1) {
+            for v in &mut self.v[2..] {
+                *v = DVec3::ZERO;
+            }
+            let env = if iteration == 0 { &moving } else { &still };
+            let step = self.step(env, tau);
+            if step.skipped_asleep {
+                report.skipped_asleep = iteration == 0;
+                report.converged = true;
+                break;
+            }
+            report.iterations += 1;
+            report.vertices_in_contact = step.vertices_in_contact;
+            let moved = self.x[2..]
+                .iter()
+                .zip(&self.x_start[2..])
+                .map(|(a, b)| (*a - *b).length_squared())
+                .fold(0.0, f64::max)
+                .sqrt();
+            if moved <= tolerance || self.asleep {
+                report.converged = true;
+                break;
+            }
+        }
+        for v in &mut self.v {
+            *v = DVec3::ZERO;
+        }
+        report
     }
 
     /// Steps a) to h) and the end-of-step velocity filters (see `step`).

@@ -31,7 +31,7 @@ use super::{
 };
 use crate::brush::{BristleSpec, Brush, FerrulePose};
 use crate::path::{BrushPath, PathPose};
-use crate::physics::{CanvasPlane, Environment, Material, Rod};
+use crate::physics::{CanvasPlane, Environment, Material, Relaxation, Rod};
 use crate::stats::Stats;
 
 const MM: f64 = 1e-3;
@@ -52,6 +52,10 @@ struct Sample {
 /// Environment of one physics step, shared by all bristles.
 struct StepInput {
     h_s: f64,
+    /// Quasi-static stepping: how, and the canvas surface's displacement over the step under
+    /// the ferrule (brush frame, m) for friction.
+    relaxation: Option<Relaxation>,
+    canvas_slide_m: DVec3,
     from: FerrulePose,
     to: FerrulePose,
     env_with_canvas: Environment,
@@ -85,6 +89,7 @@ struct BristleState {
 #[derive(Default, Clone, Copy)]
 struct Counters {
     bristle_steps: u64,
+    relaxation_iterations: u64,
     sleeping_skipped: u64,
     contact_tests_skipped: u64,
     contacts: u64,
@@ -183,6 +188,7 @@ pub fn simulate_stroke(
             own_motion_mm.push(b.own_motion_mm);
         }
         stats.bristle_steps += b.counters.bristle_steps;
+        stats.relaxation_iterations += b.counters.relaxation_iterations;
         sleeping_skipped += b.counters.sleeping_skipped;
         stats.contact_tests_skipped += b.counters.contact_tests_skipped;
         stats.contacts += b.counters.contacts;
@@ -236,6 +242,14 @@ fn sanitized(s: &DriverSettings) -> DriverSettings {
         damping_per_s: pick(s.damping_per_s, d.damping_per_s, 0.0, 1e4),
         gravity_m_s2: pick(s.gravity_m_s2, d.gravity_m_s2, 0.0, 1e3),
         parallel_min_bristles: s.parallel_min_bristles.max(1),
+        relaxation: s.relaxation.map(|r| {
+            let dr = Relaxation::default();
+            Relaxation {
+                pseudo_step_s: pick(r.pseudo_step_s, dr.pseudo_step_s, 1e-6, 1e3),
+                max_iterations: r.max_iterations.clamp(1, 1000),
+                tolerance_m: pick(r.tolerance_m, dr.tolerance_m, 0.0, 1.0),
+            }
+        }),
     }
 }
 
@@ -404,12 +418,13 @@ fn step_input(from: &FerrulePose, to: &FerrulePose, h_s: f64, s: &DriverSettings
     let foot = DVec3::new(to.position_mm.x, to.position_mm.y, 0.0);
     let foot_end = to.point_to_brush(foot);
     let normal = to.direction_to_brush(DVec3::Z);
-    let slide = (foot_end - from.point_to_brush(foot)) * MM / h_s;
+    let slide = (foot_end - from.point_to_brush(foot)) * MM;
+    let slide = slide - normal * normal.dot(slide);
     let canvas = CanvasPlane {
         point_m: foot_end * MM,
         normal,
         friction: s.friction,
-        velocity_m_s: slide - normal * normal.dot(slide),
+        velocity_m_s: slide / h_s,
     };
     let base = Environment {
         gravity_m_s2: gravity_brush,
@@ -418,6 +433,8 @@ fn step_input(from: &FerrulePose, to: &FerrulePose, h_s: f64, s: &DriverSettings
     };
     StepInput {
         h_s,
+        relaxation: s.relaxation,
+        canvas_slide_m: slide,
         from: *from,
         to: *to,
         env_with_canvas: Environment { canvas: Some(canvas), ..base },
@@ -503,8 +520,15 @@ impl BristleState {
             }
         }
         let env = if reach { input.env_with_canvas } else { input.env_in_air };
-        let report = self.rod.step(&env, input.h_s);
-        if report.skipped_asleep {
+        let skipped = match &input.relaxation {
+            Some(relaxation) => {
+                let report = self.rod.settle(&env, input.canvas_slide_m, relaxation);
+                self.counters.relaxation_iterations += u64::from(report.iterations);
+                report.skipped_asleep
+            }
+            None => self.rod.step(&env, input.h_s).skipped_asleep,
+        };
+        if skipped {
             self.note_skip(index);
             return;
         }

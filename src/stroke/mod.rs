@@ -8,6 +8,8 @@ mod driver;
 
 use serde::{Deserialize, Serialize};
 
+use crate::physics::Relaxation;
+
 pub use driver::simulate_stroke;
 
 /// One bristle's contact with the canvas at one stamp: an ellipse in document space.
@@ -70,6 +72,11 @@ pub struct DriverSettings {
     pub gravity_m_s2: f64,
     /// Brushes with at least this many bristles are stepped in parallel.
     pub parallel_min_bristles: usize,
+    /// Quasi-static bristles (the default): every physics step relaxes each bristle to
+    /// equilibrium (`Rod::settle`), so the result depends on the brush's path, not on the
+    /// pen's speed or the step count. `None` integrates the dynamics with h = the recording's
+    /// time between steps (bristles then swing and flick).
+    pub relaxation: Option<Relaxation>,
 }
 
 impl Default for DriverSettings {
@@ -87,6 +94,7 @@ impl Default for DriverSettings {
             damping_per_s: 8.0,
             gravity_m_s2: 9.81,
             parallel_min_bristles: 32,
+            relaxation: Some(Relaxation::default()),
         }
     }
 }

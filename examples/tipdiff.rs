@@ -1,0 +1,136 @@
+//! Diagnostics: per-bristle tip differences between two driver settings (env TIPDIFF_A and
+//! TIPDIFF_B as "step,vertices,tau,iters"), worst bristles first.
+
+use bristle::brush::{preset, Brush};
+use bristle::input::read_recording;
+use bristle::physics::Relaxation;
+use bristle::stats::Stats;
+use bristle::stroke::DriverSettings;
+
+fn settings(var: &str, default: &str) -> DriverSettings {
+    let spec = std::env::var(var).unwrap_or_else(|_| default.to_string());
+    let v: Vec<f64> = spec.split(',').filter_map(|x| x.parse().ok()).collect();
+    let mut d = DriverSettings { tip_probe_spacing_mm: 0.5, ..Default::default() };
+    d.physics_step_mm = v[0];
+    d.vertices_per_bristle = v[1] as usize;
+    if v.len() >= 4 {
+        d.relaxation = if v[2] > 0.0 {
+            Some(Relaxation {
+                pseudo_step_s: v[2],
+                max_iterations: v[3] as u32,
+                ..Default::default()
+            })
+        } else {
+            None
+        };
+    }
+    if v.len() >= 5 {
+        if let Some(r) = &mut d.relaxation {
+            r.tolerance_m = v[4];
+        }
+    }
+    d
+}
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let brush = Brush::build(&preset("round-point").ok_or("preset")?)?;
+    let a = settings("TIPDIFF_A", "0.25,6");
+    let b = settings("TIPDIFF_B", "0.0625,6");
+    for input in std::env::args().skip(1) {
+        let rec = read_recording(&std::fs::read(&input)?, &input, None)?;
+        let (mut sa, mut sb) = (Stats::default(), Stats::default());
+        let ra = bristle::pipeline::simulate_recording(&rec, &brush, &a, &mut sa);
+        let rb = bristle::pipeline::simulate_recording(&rec, &brush, &b, &mut sb);
+        println!(
+            "{input}: A {} bristle steps, {} iterations ({:.2}/step), {} contacts, {:.3} s; B {} steps {} it ({:.2}/step), {} contacts, {:.3} s",
+            sa.bristle_steps,
+            sa.relaxation_iterations,
+            sa.relaxation_iterations as f64 / sa.bristle_steps.max(1) as f64,
+            sa.contacts,
+            sa.time_s.physics,
+            sb.bristle_steps,
+            sb.relaxation_iterations,
+            sb.relaxation_iterations as f64 / sb.bristle_steps.max(1) as f64,
+            sb.contacts,
+            sb.time_s.physics
+        );
+        for (k, (x, y)) in ra.iter().zip(&rb).enumerate() {
+            let union = |sim: &bristle::stroke::StrokeSimulation| {
+                let mut p = kurbo::BezPath::new();
+                for b in sim.contacts.bristles.iter().filter(|b| !b.runs.is_empty()) {
+                    p.extend(bristle::vector::hull_union_path(b).iter());
+                }
+                p
+            };
+            let (pa, pb) = (union(x), union(y));
+            if pa.elements().is_empty() && pb.elements().is_empty() {
+                continue;
+            }
+            let res = bristle::vector::check::Resolution { flatten_mm: 0.001, row_mm: 0.01 };
+            let c = bristle::vector::check::compare(&pa, &pb, res);
+            let w = c.worst_at;
+            // The poses nearest the worst point, in A and B.
+            let nearest = |sim: &bristle::stroke::StrokeSimulation| {
+                let mut best = (f64::INFINITY, 0, 0);
+                for b in &sim.contacts.bristles {
+                    for run in &b.runs {
+                        for p in run {
+                            let d =
+                                (p.center_mm[0] - w.x).hypot(p.center_mm[1] - w.y) - p.radii_mm[0];
+                            if d < best.0 {
+                                best = (d, b.id, p.stamp);
+                            }
+                        }
+                    }
+                }
+                best
+            };
+            println!(
+                "  stroke {k}: exact-union hausdorff {:.4} mm area {:.5} at ({:.2}, {:.2}); nearest A {:?} B {:?}",
+                c.hausdorff_mm,
+                c.area_error_mm(),
+                w.x,
+                w.y,
+                nearest(x),
+                nearest(y)
+            );
+        }
+        let mut worst: Vec<(f64, usize, usize, f64)> = Vec::new();
+        let (mut sum, mut n) = (0.0, 0);
+        for (k, (x, y)) in ra.iter().zip(&rb).enumerate() {
+            let nb = x.tip_probes.first().map_or(0, |p| p.tips_mm.len());
+            for bi in 0..nb {
+                let mut m = (0.0, 0.0);
+                for (pa, pb) in x.tip_probes.iter().zip(&y.tip_probes) {
+                    let (ta, tb) = (pa.tips_mm[bi], pb.tips_mm[bi]);
+                    let d = (0..3).map(|i| (ta[i] - tb[i]).powi(2)).sum::<f64>();
+                    sum += d;
+                    n += 1;
+                    if d.sqrt() > m.0 {
+                        m = (d.sqrt(), pa.s_mm);
+                    }
+                }
+                worst.push((m.0, k, bi, m.1));
+            }
+        }
+        worst.sort_by(|p, q| q.0.total_cmp(&p.0));
+        println!("  tip rms {:.4} mm", (sum / n.max(1) as f64).sqrt());
+        if let Ok(spec) = std::env::var("TIPDIFF_TRACE") {
+            let v: Vec<usize> = spec.split(',').filter_map(|x| x.parse().ok()).collect();
+            for (pa, pb) in ra[v[0]].tip_probes.iter().zip(&rb[v[0]].tip_probes) {
+                let (ta, tb) = (pa.tips_mm[v[1]], pb.tips_mm[v[1]]);
+                println!(
+                    "  s {:6.1}  A {:8.3} {:8.3} {:7.3}  B {:8.3} {:8.3} {:7.3}",
+                    pa.s_mm, ta[0], ta[1], ta[2], tb[0], tb[1], tb[2]
+                );
+            }
+        }
+        for w in worst.iter().take(6) {
+            println!(
+                "  stroke {} bristle {}: max tip diff {:.4} mm at s = {} mm",
+                w.1, w.2, w.0, w.3
+            );
+        }
+    }
+    Ok(())
+}
