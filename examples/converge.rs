@@ -19,7 +19,15 @@ fn list(var: &str, default: f64) -> Vec<f64> {
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let defaults = Settings {
         brush: preset("round-point").ok_or("no round-point preset")?,
-        driver: DriverSettings::default(),
+        driver: DriverSettings {
+            // CONVERGE_DYNAMIC=1: the old dynamic stepping (h = the recording's time).
+            relaxation: if std::env::var("CONVERGE_DYNAMIC").is_ok() {
+                None
+            } else {
+                DriverSettings::default().relaxation
+            },
+            ..DriverSettings::default()
+        },
         tolerance_mm: bristle::pipeline::DEFAULT_TOLERANCE_MM,
     };
     let sweeps = [
