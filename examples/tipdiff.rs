@@ -10,7 +10,8 @@ use bristle::stroke::DriverSettings;
 fn settings(var: &str, default: &str) -> DriverSettings {
     let spec = std::env::var(var).unwrap_or_else(|_| default.to_string());
     let v: Vec<f64> = spec.split(',').filter_map(|x| x.parse().ok()).collect();
-    let mut d = DriverSettings { tip_probe_spacing_mm: 0.5, ..Default::default() };
+    let probe = std::env::var("TIPDIFF_PROBE").ok().and_then(|s| s.parse().ok()).unwrap_or(0.5);
+    let mut d = DriverSettings { tip_probe_spacing_mm: probe, ..Default::default() };
     d.physics_step_mm = v[0];
     d.vertices_per_bristle = v[1] as usize;
     if v.len() >= 4 {

@@ -60,30 +60,70 @@ fn pressed() -> (Rod, Environment) {
     (rod, env)
 }
 
+/// Tip angle about the clamp, degrees from +x toward +y, of a rod whose free part lies on
+/// the canvas.
+fn tip_angle_deg(rod: &Rod) -> f64 {
+    let tip = *rod.positions().last().unwrap();
+    tip.y.atan2(tip.x).to_degrees()
+}
+
 #[test]
-fn friction_depends_on_the_distance_slid_not_on_how_it_was_split() {
-    // The canvas slides 2 mm under the pressed bristle, in 8 steps or in 32: the bristle
-    // ends in (nearly) the same place, and never below the canvas.
-    let relax = Relaxation { max_iterations: 200, ..Relaxation::default() };
-    let slide = |steps: usize| {
-        let (mut rod, env) = pressed();
-        for _ in 0..steps {
-            rod.settle(&env, DVec3::new(2e-3 / steps as f64, 0.0, 0.0), &relax);
-            for x in &rod.positions()[2..] {
-                assert!(x.z > CANVAS_Z_M - 1e-9, "{x}");
-            }
+fn a_bristle_dragged_sideways_swings_round_to_trail_and_stays() {
+    // A thick bristle (r = 0.3 mm) hanging almost straight down (1 degree toward +x), pressed
+    // 37.5 % of its length: its outer part lies on the canvas toward +x. The canvas then
+    // slides 25 mm along +y under it, in steps of 0.0625 mm or 0.25 mm. Friction swings the
+    // lying part round until it trails along +y, and there it stays: it does not keep
+    // rotating. That holds with `carry_contacts`; the default canvas-velocity coupling
+    // whirls it round and round (checked below, so a fix shows).
+    let thick = Material { radius_m: 3e-4, ..NYLON };
+    let run = |step_mm: f64, carry_contacts: bool| {
+        let lean = 1f64.to_radians();
+        let dir = DVec3::new(lean.sin(), 0.0, -lean.cos());
+        let mut rod = Rod::straight(DVec3::ZERO, dir, LENGTH_M, 4, thick).unwrap();
+        let relax = Relaxation { carry_contacts, ..Relaxation::default() };
+        let env = |z: f64| Environment {
+            gravity_m_s2: DVec3::new(0.0, 0.0, -9.81),
+            canvas: Some(CanvasPlane {
+                point_m: DVec3::new(0.0, 0.0, z),
+                normal: DVec3::Z,
+                friction: 0.4,
+                velocity_m_s: DVec3::ZERO,
+            }),
+            ..Default::default()
+        };
+        let floor = -0.625 * LENGTH_M + 3e-4;
+        let mut z = -LENGTH_M - 1e-3;
+        while z < floor {
+            z = (z + 5e-5).min(floor);
+            rod.settle(&env(z), DVec3::ZERO, &relax);
         }
-        rod.positions().to_vec()
+        assert!(tip_angle_deg(&rod).abs() < 5.0, "{}", tip_angle_deg(&rod));
+        let steps = (25.0 / step_mm) as usize;
+        let mut angles = Vec::new();
+        for _ in 0..steps {
+            rod.settle(&env(z), DVec3::new(0.0, step_mm * 1e-3, 0.0), &relax);
+            for x in &rod.positions()[2..] {
+                assert!(x.z > floor - 1e-9, "{x}");
+            }
+            angles.push(tip_angle_deg(&rod));
+        }
+        angles
     };
-    let (coarse, fine) = (slide(8), slide(32));
-    let (start, _) = pressed();
-    let start_tip = *start.positions().last().unwrap();
-    let (tip_coarse, tip_fine) = (*coarse.last().unwrap(), *fine.last().unwrap());
-    println!("tip from {start_tip} to {tip_coarse} (8 steps) / {tip_fine} (32 steps)");
-    // Dragged along +x toward under the clamp, the tip is carried a little (15 um) and then
-    // slides; 8 and 32 steps agree within 0.01 um.
-    assert!(tip_fine.x > start_tip.x + 5e-6 && tip_fine.x < start_tip.x + 2e-3);
-    assert!((tip_coarse - tip_fine).length() < 0.05 * (tip_fine - start_tip).length());
+    for step_mm in [0.0625, 0.25] {
+        let angles = run(step_mm, true);
+        let widest = angles.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
+        let last_half = &angles[angles.len() / 2..];
+        let (lo, hi) = last_half
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &a| (lo.min(a), hi.max(a)));
+        println!("step {step_mm} mm: widest {widest:.1} deg, second half {lo:.1}..{hi:.1} deg");
+        // Measured: widest 100.6 and 102.6 degrees, second half within 89-103 degrees.
+        assert!(widest < 110.0 && lo > 80.0 && hi < 110.0, "{angles:?}");
+    }
+    let whirling = run(0.0625, false);
+    let past = whirling.iter().filter(|a| a.abs() > 120.0).count();
+    println!("canvas-velocity coupling: {past} of {} steps beyond 120 degrees", whirling.len());
+    assert!(past > 50, "{past}");
 }
 
 #[test]

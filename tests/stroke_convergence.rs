@@ -98,11 +98,11 @@ fn tips_converge_as_the_physics_step_is_refined() {
         "example.json, tip RMS and max against 0.0625 mm: quasi-static at 0.25, 0.125 mm \
          {errors:?}; dynamic at 0.25 mm {dynamic_error:?}"
     );
-    // Measured 2026-12-12 (24 bristles): RMS 0.050 and 0.019 mm at 0.25 and 0.125 mm, max
-    // 0.43 and 0.47 mm (a bristle's stick-slip event shifting by a step); the dynamics: RMS
+    // Measured 2026-12-12 (24 bristles): RMS 0.054 and 0.019 mm at 0.25 and 0.125 mm, max
+    // 0.39 and 0.27 mm (a bristle's stick-slip event shifting by a step); the dynamics: RMS
     // 0.29 mm, max 1.71 mm at 0.25 mm.
     assert!(errors[0].0 < 0.065 && errors[1].0 < 0.6 * errors[0].0, "{errors:?}");
-    assert!(errors[0].1 < 0.6 && errors[1].1 < 0.6, "{errors:?}");
+    assert!(errors[0].1 < 0.55 && errors[1].1 < 0.4, "{errors:?}");
     assert!(errors[0].0 < 0.3 * dynamic_error.0, "{errors:?} {dynamic_error:?}");
 }
 

@@ -106,11 +106,19 @@ pub struct Relaxation {
     pub max_iterations: u32,
     /// The step stops once an iteration moved no vertex further than this, m.
     pub tolerance_m: f64,
+    /// How the canvas drags the bristle. `false` (default): the first iteration sees the
+    /// canvas move at `slide / pseudo_step_s` and Coulomb friction acts on that relative
+    /// velocity. `true`: the vertices touching the canvas are first moved with it by the
+    /// slide, and the relaxation lets those whose kick leaves the friction cone slip back.
+    /// `true` is independent of the pseudo step and stops a pressed, nearly upright bristle
+    /// dragged sideways from whirling round the clamp, but its tips converge less well
+    /// with the physics step on the bundled recordings (docs/PHYSICS.md).
+    pub carry_contacts: bool,
 }
 
 impl Default for Relaxation {
     fn default() -> Self {
-        Self { pseudo_step_s: 0.01, max_iterations: 12, tolerance_m: 1e-7 }
+        Self { pseudo_step_s: 0.01, max_iterations: 12, tolerance_m: 1e-7, carry_contacts: false }
     }
 }
 

@@ -17,6 +17,9 @@ pub const SLEEP_SPEED_M_S: f64 = 1e-6;
 /// ... and the residual acceleration (force / mass, minus what the inextensibility constraints
 /// carry) of every free vertex is below this, m/s^2.
 pub const SLEEP_ACCELERATION_M_S2: f64 = 1e-4;
+/// Relative mobility, in the position projection of a quasi-static iteration, of a vertex
+/// that touched the canvas in the collision phase (see `Rod::settle`).
+const HELD_CONTACT_MOBILITY: f64 = 1e-3;
 
 /// Jacobian blocks and residual of one bending term at the positions last evaluated.
 #[derive(Debug, Clone, Copy, Default)]
@@ -100,6 +103,12 @@ pub struct Rod {
     v_start: Vec<DVec3>,
     /// Factor on every implicit kick (below 1 only while a closed step is redone).
     kick_scale: f64,
+    /// Inside `settle`: the position projection holds the vertices that touched the canvas in
+    /// the collision phase nearly in place (their friction was applied there), instead of
+    /// letting them slide freely in the plane.
+    holding_contacts: bool,
+    /// Inverse masses for that projection (contacts scaled by `HELD_CONTACT_MOBILITY`).
+    held_inv_mass: Vec<f64>,
     x_drift: Vec<DVec3>,
     scratch: Vec<DVec3>,
     accel: Vec<DVec3>,
@@ -240,6 +249,8 @@ impl Rod {
             x_start: x.clone(),
             v_start: vec![DVec3::ZERO; n],
             kick_scale: 1.0,
+            holding_contacts: false,
+            held_inv_mass: vec![0.0; n],
             x_drift: x.clone(),
             scratch: vec![DVec3::ZERO; n],
             accel: vec![DVec3::ZERO; n],
@@ -662,22 +673,29 @@ impl Rod {
             return SettleReport::default();
         }
         let slide = if finite3(canvas_slide_m) { canvas_slide_m } else { DVec3::ZERO };
-        let mut moving = *env;
-        let mut still = *env;
-        if let Some(c) = &mut moving.canvas {
-            c.velocity_m_s = slide / tau;
-        }
+        let mut still = sanitize(env);
         if let Some(c) = &mut still.canvas {
             c.velocity_m_s = DVec3::ZERO;
         }
+        // Either the contacts are carried kinematically before relaxing, or the first
+        // iteration sees the canvas move at slide / tau (friction on that pseudo-velocity).
+        let mut moving = still;
+        if let Some(c) = &mut moving.canvas {
+            if !relaxation.carry_contacts {
+                c.velocity_m_s = slide / tau;
+            }
+        }
         let tolerance = relaxation.tolerance_m.max(0.0);
         let mut report = SettleReport::default();
+        self.holding_contacts = true;
+        if relaxation.carry_contacts {
+            self.carry_contacts(&still, slide);
+        }
         for iteration in 0..relaxation.max_iterations.max(1) {
             for v in &mut self.v[2..] {
                 *v = DVec3::ZERO;
             }
-            let env = if iteration == 0 { &moving } else { &still };
-            let step = self.step(env, tau);
+            let step = self.step(if iteration == 0 { &moving } else { &still }, tau);
             if step.skipped_asleep {
                 report.skipped_asleep = iteration == 0;
                 report.converged = true;
@@ -696,10 +714,48 @@ impl Rod {
                 break;
             }
         }
+        self.holding_contacts = false;
         for v in &mut self.v {
             *v = DVec3::ZERO;
         }
         report
+    }
+
+    /// The start of a quasi-static step: the vertices that touched the canvas in the last step
+    /// move with it by `slide` (its in-plane part; static friction holds them), then the
+    /// projection restores the edge lengths, moving the other vertices rather than them. The
+    /// relaxation that follows decides, by Coulomb friction on its kicks, which of them slip
+    /// back. Moving them kinematically (rather than by a canvas velocity slide / pseudo step)
+    /// keeps the drag independent of the pseudo step.
+    fn carry_contacts(&mut self, env: &Environment, slide: DVec3) {
+        let Some(c) = env.canvas else {
+            return;
+        };
+        let slide = slide - c.normal * c.normal.dot(slide);
+        let n = self.x.len();
+        if slide == DVec3::ZERO || !self.contact[2..].iter().any(|&t| t) {
+            return;
+        }
+        for i in 2..n {
+            if self.contact[i] {
+                self.x[i] += slide;
+            }
+            let held = if self.contact[i] { HELD_CONTACT_MOBILITY } else { 1.0 };
+            self.held_inv_mass[i] = self.inv_mass[i] * held;
+        }
+        self.held_inv_mass[0] = 0.0;
+        self.held_inv_mass[1] = 0.0;
+        self.factored_for = None;
+        self.accel_valid = false;
+        self.asleep = false;
+        let plane = Some(Plane { point: c.point_m, normal: c.normal });
+        self.x_drift.copy_from_slice(&self.x);
+        let chain = Chain { rest_len: &self.rest_len, inv_mass: &self.held_inv_mass };
+        if !self.projector.project_positions(&chain, &mut self.x, &mut self.contact, plane) {
+            self.x.copy_from_slice(&self.x_drift);
+            self.projection_fallbacks += 1;
+            follow_the_leader(&chain, &mut self.x, &mut self.contact, plane);
+        }
     }
 
     /// Steps a) to h) and the end-of-step velocity filters (see `step`).
@@ -762,7 +818,16 @@ impl Rod {
 
         // f) projection for inextensibility and non-penetration.
         self.x_drift[..n].copy_from_slice(&self.x[..n]);
-        let chain = Chain { rest_len: &self.rest_len, inv_mass: &self.inv_mass };
+        let inv_mass = if self.holding_contacts && any_contact {
+            for i in 0..n {
+                let held = if self.contact[i] { HELD_CONTACT_MOBILITY } else { 1.0 };
+                self.held_inv_mass[i] = self.inv_mass[i] * held;
+            }
+            &self.held_inv_mass
+        } else {
+            &self.inv_mass
+        };
+        let chain = Chain { rest_len: &self.rest_len, inv_mass };
         if !self.projector.project_positions(&chain, &mut self.x, &mut self.contact, plane) {
             self.x.copy_from_slice(&self.x_drift);
             self.projection_fallbacks += 1;

@@ -39,6 +39,11 @@ const MM: f64 = 1e-3;
 /// at rest, mm (1 nm: far below anything visible; the physics' own sleep test may take
 /// longer to trigger for a bristle bent by gravity).
 const REST_MM: f64 = 1e-6;
+/// Longest ferrule move per pre-roll step with quasi-static bristles, mm: the state a stroke
+/// starts from (bristles pressed onto the canvas, each buckling to one side, held by
+/// friction) is then the same whatever `physics_step_mm` is, and as fine as the finest
+/// setting the bench compares with.
+const PRE_ROLL_STEP_MM: f64 = 0.05;
 
 /// One stamp (or tip probe) inside a physics interval.
 struct Sample {
@@ -248,6 +253,7 @@ fn sanitized(s: &DriverSettings) -> DriverSettings {
                 pseudo_step_s: pick(r.pseudo_step_s, dr.pseudo_step_s, 1e-6, 1e3),
                 max_iterations: r.max_iterations.clamp(1, 1000),
                 tolerance_m: pick(r.tolerance_m, dr.tolerance_m, 0.0, 1.0),
+                carry_contacts: r.carry_contacts,
             }
         }),
     }
@@ -396,9 +402,14 @@ fn pre_roll(
     }
     let up = first.orientation * DVec3::NEG_Z;
     let axis_up = if up.z > 1e-3 { up / up.z } else { DVec3::Z };
-    let n = (depth / settings.physics_step_mm).ceil() as usize;
+    let step_mm = if settings.relaxation.is_some() {
+        settings.physics_step_mm.min(PRE_ROLL_STEP_MM)
+    } else {
+        settings.physics_step_mm
+    };
+    let n = (depth / step_mm).ceil() as usize;
     // Lowered at 50 mm/s, then three steps to settle at the first pose.
-    let h = (settings.physics_step_mm / 50.0).clamp(settings.min_step_s, settings.max_step_s);
+    let h = (step_mm / 50.0).clamp(settings.min_step_s, settings.max_step_s);
     let mut out: Vec<(FerrulePose, f64)> = (0..n)
         .map(|i| {
             let lift = depth * (1.0 - i as f64 / n as f64);
