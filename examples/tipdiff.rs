@@ -1,5 +1,7 @@
 //! Diagnostics: per-bristle tip differences between two driver settings (env TIPDIFF_A and
-//! TIPDIFF_B as "step,vertices,tau,iters"), worst bristles first.
+//! TIPDIFF_B as "step,vertices,tau,iters[,tolerance]"; tau 0 = the dynamics; CARRY=1 sets
+//! `carry_contacts`), worst bristles first, and the exact hull-union Hausdorff per stroke.
+//! TIPDIFF_TRACE=stroke,bristle prints that bristle's tips; TIPDIFF_PROBE the probe spacing.
 
 use bristle::brush::{preset, Brush};
 use bristle::input::read_recording;
@@ -19,6 +21,7 @@ fn settings(var: &str, default: &str) -> DriverSettings {
             Some(Relaxation {
                 pseudo_step_s: v[2],
                 max_iterations: v[3] as u32,
+                carry_contacts: std::env::var("CARRY").is_ok(),
                 ..Default::default()
             })
         } else {
