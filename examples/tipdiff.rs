@@ -58,7 +58,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             sb.contacts,
             sb.time_s.physics
         );
-        for (k, (x, y)) in ra.iter().zip(&rb).enumerate() {
+        let unions = std::env::var("TIPDIFF_NO_UNION").is_err();
+        for (k, (x, y)) in ra.iter().zip(&rb).enumerate().filter(|_| unions) {
             let union = |sim: &bristle::stroke::StrokeSimulation| {
                 let mut p = kurbo::BezPath::new();
                 for b in sim.contacts.bristles.iter().filter(|b| !b.runs.is_empty()) {
