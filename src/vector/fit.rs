@@ -552,7 +552,7 @@ pub fn fit_chain(chain: &[Seg], tol: f64, path: &mut BezPath) -> FitReport {
 }
 
 /// [`fit_chain`] for a chain from [`clean_chain`] with its [`head_on_marks`].
-pub fn fit_clean_chain(segs: &[Seg], head_on: &[bool], tol: f64, path: &mut BezPath) -> FitReport {
+pub fn fit_clean_chain(segs: &[Seg], head_on: &HeadOn, tol: f64, path: &mut BezPath) -> FitReport {
     let Some(first) = segs.first() else {
         return FitReport::default();
     };
@@ -575,7 +575,7 @@ fn translate_el(el: PathEl, d: Vec2) -> PathEl {
     }
 }
 
-fn fit_local_chain(segs: &[Seg], head_on: &[bool], tol: f64, path: &mut BezPath) -> FitReport {
+fn fit_local_chain(segs: &[Seg], head_on: &HeadOn, tol: f64, path: &mut BezPath) -> FitReport {
     let mut report = FitReport::default();
     if segs.is_empty() {
         return report;
@@ -636,10 +636,18 @@ fn fit_local_chain(segs: &[Seg], head_on: &[bool], tol: f64, path: &mut BezPath)
                     seg.append_to(&mut fitted, exact_acc);
                 }
             } else {
-                // Head-on stretches are fitted at the accuracy of the exact arcs themselves:
-                // two opposite sides there can swap, or a wedge tip move, only by what
+                // Head-on stretches are fitted within a third of the smallest gap between
+                // the two sides met anywhere along them (at least at the accuracy of the exact
+                // arcs): two opposite sides, each fitted on its own, can then neither touch
+                // nor swap, and where they cross (gap 0) a wedge tip moves only by what
                 // writing them exactly would allow.
-                let accuracy = if class[i] == 1 { exact_acc } else { tol * FIT_FRACTION };
+                let accuracy = if class[i] == 1 {
+                    let gap =
+                        (i..j).map(|k| head_on.gap[(k + first) % n]).fold(f64::INFINITY, f64::min);
+                    (gap / 3.0).clamp(exact_acc, tol * FIT_FRACTION)
+                } else {
+                    tol * FIT_FRACTION
+                };
                 let lengths: Vec<f64> =
                     rotated[i..j].iter().map(|s| s.length().max(1e-300)).collect();
                 let run = SmoothRun::new(&rotated[i..j], &lengths, accuracy);
@@ -655,6 +663,30 @@ fn fit_local_chain(segs: &[Seg], head_on: &[bool], tol: f64, path: &mut BezPath)
     let chosen = if raw_count < segment_count(&fitted) { raw } else { fitted };
     path.extend(chosen);
     report
+}
+
+/// Head-on encounters of one chain, from [`head_on_marks`]: per piece, whether it is marked
+/// (the slice this derefs to) and the smallest gap to the opposite side (mm) of the
+/// encounters marking it (infinite where unmarked).
+#[derive(Debug, Clone, PartialEq)]
+pub struct HeadOn {
+    marked: Vec<bool>,
+    /// Per piece, the smallest gap to the opposite side, mm.
+    pub gap: Vec<f64>,
+}
+
+impl HeadOn {
+    fn unmarked(n: usize) -> HeadOn {
+        HeadOn { marked: vec![false; n], gap: vec![f64::INFINITY; n] }
+    }
+}
+
+impl std::ops::Deref for HeadOn {
+    type Target = [bool];
+
+    fn deref(&self) -> &[bool] {
+        &self.marked
+    }
 }
 
 /// Whether [`fit_clean_chain`] writes `segs` as they are (a lone ellipse, or a chain whose
@@ -685,8 +717,8 @@ pub fn clean_chain(chain: &[Seg]) -> Vec<Seg> {
 /// both sides are written exactly over that reach (at most 50 tolerances) around the
 /// encounter. Chains of one bristle are taken together because abutting pieces (split joins,
 /// overlapping runs) meet across chains too.
-pub fn head_on_marks(chains: &[Vec<Seg>], tol: f64) -> Vec<Vec<bool>> {
-    let mut marks: Vec<Vec<bool>> = chains.iter().map(|c| vec![false; c.len()]).collect();
+pub fn head_on_marks(chains: &[Vec<Seg>], tol: f64) -> Vec<HeadOn> {
+    let mut marks: Vec<HeadOn> = chains.iter().map(|c| HeadOn::unmarked(c.len())).collect();
     // Chains written exactly anyway still count as the other side of an encounter, but two of
     // them need no check against each other.
     let exact_chain: Vec<bool> = chains.iter().map(|c| written_exactly(c, tol)).collect();
@@ -709,6 +741,8 @@ pub fn head_on_marks(chains: &[Vec<Seg>], tol: f64) -> Vec<Vec<bool>> {
         rect: kurbo::Rect,
         angle: f64,
         half: f64,
+        /// Largest distance between the short pieces and the chain piece, mm.
+        sagitta: f64,
     }
     let mut infos: Vec<SegInfo> = Vec::new();
     for (c, chain) in chains.iter().enumerate() {
@@ -733,6 +767,16 @@ pub fn head_on_marks(chains: &[Vec<Seg>], tol: f64) -> Vec<Vec<bool>> {
                 // turning of its chord direction.
                 Seg::Arc { .. } => (chord.atan2(), seg.turning()),
             };
+            // A chord of length l on a curve of curvature radius at least rho: sagitta at most
+            // l^2 / (8 rho) (an ellipse's smallest curvature radius is b^2 / a).
+            let sagitta = match seg {
+                Seg::Line(..) => 0.0,
+                Seg::Arc { e, .. } => {
+                    let l = seg.length() / k as f64;
+                    let rho = e.b * e.b / e.a.max(1e-300);
+                    (l * l / (8.0 * rho.max(1e-300))).min(l)
+                }
+            };
             infos.push(SegInfo {
                 chain: c,
                 seg: i,
@@ -740,6 +784,7 @@ pub fn head_on_marks(chains: &[Vec<Seg>], tol: f64) -> Vec<Vec<bool>> {
                 rect: rect.inflate(pad, pad),
                 angle,
                 half,
+                sagitta,
             });
         }
         totals.push(total);
@@ -763,7 +808,8 @@ pub fn head_on_marks(chains: &[Vec<Seg>], tol: f64) -> Vec<Vec<bool>> {
     }
     // Pieces this much closer than head-on are never opposite (cos 25.8 degrees = 0.9).
     let opposite = std::f64::consts::PI - 0.9f64.acos();
-    let mut zones: FastMap<(usize, usize), f64> = FastMap::default();
+    // Per marked chain piece: (reach, smallest gap).
+    let mut zones: FastMap<(usize, usize), (f64, f64)> = FastMap::default();
     for (&cell_key, members) in &grid {
         for (u, &sa) in members.iter().enumerate() {
             let a = &infos[sa as usize];
@@ -806,23 +852,26 @@ pub fn head_on_marks(chains: &[Vec<Seg>], tol: f64) -> Vec<Vec<bool>> {
                                 continue;
                             }
                         }
-                        if segment_distance(a0, a1, b0, b1) > near {
+                        let dist = segment_distance(a0, a1, b0, b1);
+                        if dist > near {
                             continue;
                         }
+                        // The curves are at least this far apart here.
+                        let gap = (dist - a.sagitta - b.sagitta).max(0.0);
                         let sin = (da.cross(db) / (la * lb)).abs().max(0.02);
                         let reach = (tol / sin).min(50.0 * tol);
                         for k in [(a.chain, a.seg), (b.chain, b.seg)] {
-                            let r = zones.entry(k).or_insert(0.0);
-                            *r = r.max(reach);
+                            let r = zones.entry(k).or_insert((0.0, f64::INFINITY));
+                            *r = (r.0.max(reach), r.1.min(gap));
                         }
                     }
                 }
             }
         }
     }
-    // Marking is a union, so the order zones come in does not matter.
-    for ((c, i), reach) in zones {
-        mark_around(&chains[c], i, reach, &mut marks[c]);
+    // Marking is a union (gaps a minimum), so the order zones come in does not matter.
+    for ((c, i), (reach, gap)) in zones {
+        mark_around(&chains[c], i, reach, gap, &mut marks[c]);
     }
     marks
 }
@@ -859,10 +908,15 @@ impl std::hash::Hasher for MulHasher {
     }
 }
 
-/// Marks piece `i` and its neighbours both ways until `reach` mm of chain is covered.
-fn mark_around(segs: &[Seg], i: usize, reach: f64, exact: &mut [bool]) {
+/// Marks piece `i` and its neighbours both ways until `reach` mm of chain is covered, with
+/// gap at most `gap`.
+fn mark_around(segs: &[Seg], i: usize, reach: f64, gap: f64, marks: &mut HeadOn) {
     let n = segs.len();
-    exact[i] = true;
+    let mut mark = |k: usize| {
+        marks.marked[k] = true;
+        marks.gap[k] = marks.gap[k].min(gap);
+    };
+    mark(i);
     for dir in [1, n - 1] {
         let mut covered = 0.0;
         let mut k = i;
@@ -871,7 +925,7 @@ fn mark_around(segs: &[Seg], i: usize, reach: f64, exact: &mut [bool]) {
             if covered >= reach {
                 break;
             }
-            exact[k] = true;
+            mark(k);
             covered += segs[k].length();
         }
     }
