@@ -177,10 +177,10 @@ fn stats_report_size_counters() {
 }
 
 /// Issue 5 "Size": at most 1/5 the segments of the hull representation, on every bundled
-/// fixture (16 bristles). Measured (branch vec6): example 0.120, hey 0.176, withDuplicates
-/// 0.100, corners 0.175, waves 0.135, centerlines 0.205, xopp 0.209, painting30sec 0.267
-/// (total 0.215). Not yet at 1/5: centerlines, xopp and painting30sec, where strokes retrace
-/// themselves and the head-on stretches (within a third of the gap, tol/100 where sides touch) and the
+/// fixture (16 bristles). Measured (branch vec6): example 0.119, hey 0.171, withDuplicates
+/// 0.095, corners 0.170, waves 0.132, centerlines 0.204, xopp 0.209, painting30sec 0.250
+/// (total 0.202). Not yet at 1/5: centerlines, xopp and painting30sec, where strokes retrace
+/// themselves and the head-on stretches (fitted within max(gap / 3, tol sin a / 4)) and the
 /// pieces near cusps (written exactly) still dominate; each is held to just above its
 /// measured ratio so it cannot regress.
 /// Excluded: the two hand-written InkML files, whose strokes have about 10 poses (9 hull
@@ -197,7 +197,7 @@ fn fitted_output_has_a_fifth_of_the_hull_segments() {
         ("json/perfect_freehand_waves.json", 0.2),
         ("svg/centerlines.svg", 0.21),
         ("xopp/synthetic.xopp", 0.21),
-        ("mypaint/painting30sec.dat", 0.27),
+        ("mypaint/painting30sec.dat", 0.26),
     ];
     let names: Vec<&str> = BOUNDS.iter().map(|b| b.0).collect();
     let bundled: Vec<String> = all_fixtures()

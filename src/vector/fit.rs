@@ -636,15 +636,13 @@ fn fit_local_chain(segs: &[Seg], head_on: &HeadOn, tol: f64, path: &mut BezPath)
                     seg.append_to(&mut fitted, exact_acc);
                 }
             } else {
-                // Head-on stretches are fitted within a third of the smallest gap between
-                // the two sides met anywhere along them (at least at the accuracy of the exact
-                // arcs): two opposite sides, each fitted on its own, can then neither touch
-                // nor swap, and where they cross (gap 0) a wedge tip moves only by what
-                // writing them exactly would allow.
+                // Head-on stretches are fitted at the finest accuracy any encounter along
+                // them allows (see `head_on_marks`), at least that of the exact arcs.
                 let accuracy = if class[i] == 1 {
-                    let gap =
-                        (i..j).map(|k| head_on.gap[(k + first) % n]).fold(f64::INFINITY, f64::min);
-                    (gap / 3.0).clamp(exact_acc, tol * FIT_FRACTION)
+                    let finest = (i..j)
+                        .map(|k| head_on.accuracy[(k + first) % n])
+                        .fold(f64::INFINITY, f64::min);
+                    finest.clamp(exact_acc, tol * FIT_FRACTION)
                 } else {
                     tol * FIT_FRACTION
                 };
@@ -666,18 +664,18 @@ fn fit_local_chain(segs: &[Seg], head_on: &HeadOn, tol: f64, path: &mut BezPath)
 }
 
 /// Head-on encounters of one chain, from [`head_on_marks`]: per piece, whether it is marked
-/// (the slice this derefs to) and the smallest gap to the opposite side (mm) of the
+/// (the slice this derefs to) and the loosest fit accuracy (mm) the encounters marking it
 /// encounters marking it (infinite where unmarked).
 #[derive(Debug, Clone, PartialEq)]
 pub struct HeadOn {
     marked: Vec<bool>,
-    /// Per piece, the smallest gap to the opposite side, mm.
-    pub gap: Vec<f64>,
+    /// Per piece, the loosest fit accuracy its encounters allow, mm (infinite: unmarked).
+    pub accuracy: Vec<f64>,
 }
 
 impl HeadOn {
     fn unmarked(n: usize) -> HeadOn {
-        HeadOn { marked: vec![false; n], gap: vec![f64::INFINITY; n] }
+        HeadOn { marked: vec![false; n], accuracy: vec![f64::INFINITY; n] }
     }
 }
 
@@ -808,7 +806,7 @@ pub fn head_on_marks(chains: &[Vec<Seg>], tol: f64) -> Vec<HeadOn> {
     }
     // Pieces this much closer than head-on are never opposite (cos 25.8 degrees = 0.9).
     let opposite = std::f64::consts::PI - 0.9f64.acos();
-    // Per marked chain piece: (reach, smallest gap).
+    // Per marked chain piece: (reach, accuracy allowed).
     let mut zones: FastMap<(usize, usize), (f64, f64)> = FastMap::default();
     for (&cell_key, members) in &grid {
         for (u, &sa) in members.iter().enumerate() {
@@ -856,22 +854,27 @@ pub fn head_on_marks(chains: &[Vec<Seg>], tol: f64) -> Vec<HeadOn> {
                         if dist > near {
                             continue;
                         }
-                        // The curves are at least this far apart here.
-                        let gap = (dist - a.sagitta - b.sagitta).max(0.0);
                         let sin = (da.cross(db) / (la * lb)).abs().max(0.02);
+                        // The curves are at least `gap` apart here: each fitted within a
+                        // third of it, they can neither touch nor swap. Fitted within
+                        // `d = tol sin / 4`, where they cross (or come to) they do so within
+                        // `2 d / sin = tol / 2` of where the exact curves do (or come
+                        // closest), the bound exact writing at tol/100 gives at sin 0.02.
+                        let gap = (dist - a.sagitta - b.sagitta).max(0.0);
+                        let accuracy = (gap / 3.0).max(0.25 * tol * sin);
                         let reach = (tol / sin).min(50.0 * tol);
                         for k in [(a.chain, a.seg), (b.chain, b.seg)] {
                             let r = zones.entry(k).or_insert((0.0, f64::INFINITY));
-                            *r = (r.0.max(reach), r.1.min(gap));
+                            *r = (r.0.max(reach), r.1.min(accuracy));
                         }
                     }
                 }
             }
         }
     }
-    // Marking is a union (gaps a minimum), so the order zones come in does not matter.
-    for ((c, i), (reach, gap)) in zones {
-        mark_around(&chains[c], i, reach, gap, &mut marks[c]);
+    // Marking is a union (accuracies a minimum), so the order zones come in does not matter.
+    for ((c, i), (reach, accuracy)) in zones {
+        mark_around(&chains[c], i, reach, accuracy, &mut marks[c]);
     }
     marks
 }
@@ -909,12 +912,12 @@ impl std::hash::Hasher for MulHasher {
 }
 
 /// Marks piece `i` and its neighbours both ways until `reach` mm of chain is covered, with
-/// gap at most `gap`.
-fn mark_around(segs: &[Seg], i: usize, reach: f64, gap: f64, marks: &mut HeadOn) {
+/// fit accuracy at most `accuracy`.
+fn mark_around(segs: &[Seg], i: usize, reach: f64, accuracy: f64, marks: &mut HeadOn) {
     let n = segs.len();
     let mut mark = |k: usize| {
         marks.marked[k] = true;
-        marks.gap[k] = marks.gap[k].min(gap);
+        marks.accuracy[k] = marks.accuracy[k].min(accuracy);
     };
     mark(i);
     for dir in [1, n - 1] {
