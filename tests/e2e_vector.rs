@@ -177,9 +177,9 @@ fn stats_report_size_counters() {
 }
 
 /// Issue 5 "Size": at most 1/5 the segments of the hull representation, on every bundled
-/// fixture (16 bristles). Measured (branch vec6): example 0.119, hey 0.171, withDuplicates
-/// 0.095, corners 0.170, waves 0.132, centerlines 0.204, xopp 0.209, painting30sec 0.250
-/// (total 0.202). Not yet at 1/5: centerlines, xopp and painting30sec, where strokes retrace
+/// fixture (16 bristles). Measured (branch vec6): example 0.117, hey 0.170, withDuplicates
+/// 0.094, corners 0.169, waves 0.131, centerlines 0.204, xopp 0.208, painting30sec 0.244
+/// (total 0.198). Not yet at 1/5: centerlines, xopp and painting30sec, where strokes retrace
 /// themselves and the head-on stretches (fitted within max(gap / 3, tol sin a / 4)) and the
 /// pieces near cusps (written exactly) still dominate; each is held to just above its
 /// measured ratio so it cannot regress.
@@ -197,7 +197,7 @@ fn fitted_output_has_a_fifth_of_the_hull_segments() {
         ("json/perfect_freehand_waves.json", 0.2),
         ("svg/centerlines.svg", 0.21),
         ("xopp/synthetic.xopp", 0.21),
-        ("mypaint/painting30sec.dat", 0.26),
+        ("mypaint/painting30sec.dat", 0.25),
     ];
     let names: Vec<&str> = BOUNDS.iter().map(|b| b.0).collect();
     let bundled: Vec<String> = all_fixtures()

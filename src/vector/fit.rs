@@ -712,7 +712,7 @@ pub fn clean_chain(chain: &[Seg]) -> Vec<Seg> {
 /// degrees of opposite, and (within one chain) not neighbours and more than eight tolerances
 /// apart along it. There the filled region has a thin wedge or gap between two boundary
 /// curves, and a fit error `d` moves its tip by `d / sin a` for an angle `a` between them:
-/// both sides are written exactly over that reach (at most 50 tolerances) around the
+/// both sides are fitted finely over that reach (at most [`HEAD_ON_REACH_TOLS`]) around the
 /// encounter. Chains of one bristle are taken together because abutting pieces (split joins,
 /// overlapping runs) meet across chains too.
 pub fn head_on_marks(chains: &[Vec<Seg>], tol: f64) -> Vec<HeadOn> {
@@ -862,7 +862,10 @@ pub fn head_on_marks(chains: &[Vec<Seg>], tol: f64) -> Vec<HeadOn> {
                         // closest), the bound exact writing at tol/100 gives at sin 0.02.
                         let gap = (dist - a.sagitta - b.sagitta).max(0.0);
                         let accuracy = (gap / 3.0).max(0.25 * tol * sin);
-                        let reach = (tol / sin).min(50.0 * tol);
+                        // The crossing stays within tol/2 of the encounter; further along,
+                        // wherever the sides are still within a tolerance they meet as
+                        // encounters of their own.
+                        let reach = (tol / sin).min(HEAD_ON_REACH_TOLS * tol);
                         for k in [(a.chain, a.seg), (b.chain, b.seg)] {
                             let r = zones.entry(k).or_insert((0.0, f64::INFINITY));
                             *r = (r.0.max(reach), r.1.min(accuracy));
@@ -878,6 +881,10 @@ pub fn head_on_marks(chains: &[Vec<Seg>], tol: f64) -> Vec<HeadOn> {
     }
     marks
 }
+
+/// Longest reach marked around a head-on encounter, in tolerances (50 before: painting30sec
+/// 0.250 -> 0.244 segments per hull piece).
+const HEAD_ON_REACH_TOLS: f64 = 10.0;
 
 /// A hash map keyed by small integer tuples with a multiply-rotate hash: SipHash took 9% of
 /// a sweep's instructions in the head-on grid (callgrind, hey.json). Nothing depends on the
