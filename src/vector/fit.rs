@@ -552,7 +552,7 @@ pub fn fit_chain(chain: &[Seg], tol: f64, path: &mut BezPath) -> FitReport {
 }
 
 /// [`fit_chain`] for a chain from [`clean_chain`] with its [`head_on_marks`].
-pub fn fit_clean_chain(segs: &[Seg], head_on: &[bool], tol: f64, path: &mut BezPath) -> FitReport {
+pub fn fit_clean_chain(segs: &[Seg], head_on: &HeadOn, tol: f64, path: &mut BezPath) -> FitReport {
     let Some(first) = segs.first() else {
         return FitReport::default();
     };
@@ -575,7 +575,7 @@ fn translate_el(el: PathEl, d: Vec2) -> PathEl {
     }
 }
 
-fn fit_local_chain(segs: &[Seg], head_on: &[bool], tol: f64, path: &mut BezPath) -> FitReport {
+fn fit_local_chain(segs: &[Seg], head_on: &HeadOn, tol: f64, path: &mut BezPath) -> FitReport {
     let mut report = FitReport::default();
     if segs.is_empty() {
         return report;
@@ -636,10 +636,16 @@ fn fit_local_chain(segs: &[Seg], head_on: &[bool], tol: f64, path: &mut BezPath)
                     seg.append_to(&mut fitted, exact_acc);
                 }
             } else {
-                // Head-on stretches are fitted at the accuracy of the exact arcs themselves:
-                // two opposite sides there can swap, or a wedge tip move, only by what
-                // writing them exactly would allow.
-                let accuracy = if class[i] == 1 { exact_acc } else { tol * FIT_FRACTION };
+                // Head-on stretches are fitted at the finest accuracy any encounter along
+                // them allows (see `head_on_marks`), at least that of the exact arcs.
+                let accuracy = if class[i] == 1 {
+                    let finest = (i..j)
+                        .map(|k| head_on.accuracy[(k + first) % n])
+                        .fold(f64::INFINITY, f64::min);
+                    finest.clamp(exact_acc, tol * FIT_FRACTION)
+                } else {
+                    tol * FIT_FRACTION
+                };
                 let lengths: Vec<f64> =
                     rotated[i..j].iter().map(|s| s.length().max(1e-300)).collect();
                 let run = SmoothRun::new(&rotated[i..j], &lengths, accuracy);
@@ -655,6 +661,30 @@ fn fit_local_chain(segs: &[Seg], head_on: &[bool], tol: f64, path: &mut BezPath)
     let chosen = if raw_count < segment_count(&fitted) { raw } else { fitted };
     path.extend(chosen);
     report
+}
+
+/// Head-on encounters of one chain, from [`head_on_marks`]: per piece, whether it is marked
+/// (the slice this derefs to) and the loosest fit accuracy (mm) the encounters marking it
+/// encounters marking it (infinite where unmarked).
+#[derive(Debug, Clone, PartialEq)]
+pub struct HeadOn {
+    marked: Vec<bool>,
+    /// Per piece, the loosest fit accuracy its encounters allow, mm (infinite: unmarked).
+    pub accuracy: Vec<f64>,
+}
+
+impl HeadOn {
+    fn unmarked(n: usize) -> HeadOn {
+        HeadOn { marked: vec![false; n], accuracy: vec![f64::INFINITY; n] }
+    }
+}
+
+impl std::ops::Deref for HeadOn {
+    type Target = [bool];
+
+    fn deref(&self) -> &[bool] {
+        &self.marked
+    }
 }
 
 /// Whether [`fit_clean_chain`] writes `segs` as they are (a lone ellipse, or a chain whose
@@ -682,11 +712,11 @@ pub fn clean_chain(chain: &[Seg]) -> Vec<Seg> {
 /// degrees of opposite, and (within one chain) not neighbours and more than eight tolerances
 /// apart along it. There the filled region has a thin wedge or gap between two boundary
 /// curves, and a fit error `d` moves its tip by `d / sin a` for an angle `a` between them:
-/// both sides are written exactly over that reach (at most 50 tolerances) around the
+/// both sides are fitted finely over that reach (at most [`HEAD_ON_REACH_TOLS`]) around the
 /// encounter. Chains of one bristle are taken together because abutting pieces (split joins,
 /// overlapping runs) meet across chains too.
-pub fn head_on_marks(chains: &[Vec<Seg>], tol: f64) -> Vec<Vec<bool>> {
-    let mut marks: Vec<Vec<bool>> = chains.iter().map(|c| vec![false; c.len()]).collect();
+pub fn head_on_marks(chains: &[Vec<Seg>], tol: f64) -> Vec<HeadOn> {
+    let mut marks: Vec<HeadOn> = chains.iter().map(|c| HeadOn::unmarked(c.len())).collect();
     // Chains written exactly anyway still count as the other side of an encounter, but two of
     // them need no check against each other.
     let exact_chain: Vec<bool> = chains.iter().map(|c| written_exactly(c, tol)).collect();
@@ -709,6 +739,8 @@ pub fn head_on_marks(chains: &[Vec<Seg>], tol: f64) -> Vec<Vec<bool>> {
         rect: kurbo::Rect,
         angle: f64,
         half: f64,
+        /// Largest distance between the short pieces and the chain piece, mm.
+        sagitta: f64,
     }
     let mut infos: Vec<SegInfo> = Vec::new();
     for (c, chain) in chains.iter().enumerate() {
@@ -733,6 +765,16 @@ pub fn head_on_marks(chains: &[Vec<Seg>], tol: f64) -> Vec<Vec<bool>> {
                 // turning of its chord direction.
                 Seg::Arc { .. } => (chord.atan2(), seg.turning()),
             };
+            // A chord of length l on a curve of curvature radius at least rho: sagitta at most
+            // l^2 / (8 rho) (an ellipse's smallest curvature radius is b^2 / a).
+            let sagitta = match seg {
+                Seg::Line(..) => 0.0,
+                Seg::Arc { e, .. } => {
+                    let l = seg.length() / k as f64;
+                    let rho = e.b * e.b / e.a.max(1e-300);
+                    (l * l / (8.0 * rho.max(1e-300))).min(l)
+                }
+            };
             infos.push(SegInfo {
                 chain: c,
                 seg: i,
@@ -740,6 +782,7 @@ pub fn head_on_marks(chains: &[Vec<Seg>], tol: f64) -> Vec<Vec<bool>> {
                 rect: rect.inflate(pad, pad),
                 angle,
                 half,
+                sagitta,
             });
         }
         totals.push(total);
@@ -763,7 +806,8 @@ pub fn head_on_marks(chains: &[Vec<Seg>], tol: f64) -> Vec<Vec<bool>> {
     }
     // Pieces this much closer than head-on are never opposite (cos 25.8 degrees = 0.9).
     let opposite = std::f64::consts::PI - 0.9f64.acos();
-    let mut zones: FastMap<(usize, usize), f64> = FastMap::default();
+    // Per marked chain piece: (reach, accuracy allowed).
+    let mut zones: FastMap<(usize, usize), (f64, f64)> = FastMap::default();
     for (&cell_key, members) in &grid {
         for (u, &sa) in members.iter().enumerate() {
             let a = &infos[sa as usize];
@@ -806,26 +850,41 @@ pub fn head_on_marks(chains: &[Vec<Seg>], tol: f64) -> Vec<Vec<bool>> {
                                 continue;
                             }
                         }
-                        if segment_distance(a0, a1, b0, b1) > near {
+                        let dist = segment_distance(a0, a1, b0, b1);
+                        if dist > near {
                             continue;
                         }
                         let sin = (da.cross(db) / (la * lb)).abs().max(0.02);
-                        let reach = (tol / sin).min(50.0 * tol);
+                        // The curves are at least `gap` apart here: each fitted within a
+                        // third of it, they can neither touch nor swap. Fitted within
+                        // `d = tol sin / 4`, where they cross (or come to) they do so within
+                        // `2 d / sin = tol / 2` of where the exact curves do (or come
+                        // closest), the bound exact writing at tol/100 gives at sin 0.02.
+                        let gap = (dist - a.sagitta - b.sagitta).max(0.0);
+                        let accuracy = (gap / 3.0).max(0.25 * tol * sin);
+                        // The crossing stays within tol/2 of the encounter; further along,
+                        // wherever the sides are still within a tolerance they meet as
+                        // encounters of their own.
+                        let reach = (tol / sin).min(HEAD_ON_REACH_TOLS * tol);
                         for k in [(a.chain, a.seg), (b.chain, b.seg)] {
-                            let r = zones.entry(k).or_insert(0.0);
-                            *r = r.max(reach);
+                            let r = zones.entry(k).or_insert((0.0, f64::INFINITY));
+                            *r = (r.0.max(reach), r.1.min(accuracy));
                         }
                     }
                 }
             }
         }
     }
-    // Marking is a union, so the order zones come in does not matter.
-    for ((c, i), reach) in zones {
-        mark_around(&chains[c], i, reach, &mut marks[c]);
+    // Marking is a union (accuracies a minimum), so the order zones come in does not matter.
+    for ((c, i), (reach, accuracy)) in zones {
+        mark_around(&chains[c], i, reach, accuracy, &mut marks[c]);
     }
     marks
 }
+
+/// Longest reach marked around a head-on encounter, in tolerances (50 before: painting30sec
+/// 0.250 -> 0.244 segments per hull piece).
+const HEAD_ON_REACH_TOLS: f64 = 10.0;
 
 /// A hash map keyed by small integer tuples with a multiply-rotate hash: SipHash took 9% of
 /// a sweep's instructions in the head-on grid (callgrind, hey.json). Nothing depends on the
@@ -859,10 +918,15 @@ impl std::hash::Hasher for MulHasher {
     }
 }
 
-/// Marks piece `i` and its neighbours both ways until `reach` mm of chain is covered.
-fn mark_around(segs: &[Seg], i: usize, reach: f64, exact: &mut [bool]) {
+/// Marks piece `i` and its neighbours both ways until `reach` mm of chain is covered, with
+/// fit accuracy at most `accuracy`.
+fn mark_around(segs: &[Seg], i: usize, reach: f64, accuracy: f64, marks: &mut HeadOn) {
     let n = segs.len();
-    exact[i] = true;
+    let mut mark = |k: usize| {
+        marks.marked[k] = true;
+        marks.accuracy[k] = marks.accuracy[k].min(accuracy);
+    };
+    mark(i);
     for dir in [1, n - 1] {
         let mut covered = 0.0;
         let mut k = i;
@@ -871,7 +935,7 @@ fn mark_around(segs: &[Seg], i: usize, reach: f64, exact: &mut [bool]) {
             if covered >= reach {
                 break;
             }
-            exact[k] = true;
+            mark(k);
             covered += segs[k].length();
         }
     }
