@@ -348,7 +348,11 @@ fn poses_are_continuous_within_runs() {
         let own = &sim.own_motion_mm[bristle.id as usize];
         for run in &bristle.runs {
             for w in run.windows(2) {
-                assert_eq!(w[1].stamp, w[0].stamp + 1, "runs hold consecutive stamps");
+                // Consecutive stamps, with extra poses (touch-down, lift-off, refinement)
+                // between them labelled with a neighbouring stamp.
+                let step = w[1].stamp.checked_sub(w[0].stamp);
+                assert!(matches!(step, Some(0 | 1)), "runs hold consecutive stamps");
+                assert!(w[1].t_s >= w[0].t_s, "poses in time order");
                 let moved = (w[1].center_mm[0] - w[0].center_mm[0])
                     .hypot(w[1].center_mm[1] - w[0].center_mm[1]);
                 let (p0, p1) = (path.pose_at_time(w[0].t_s), path.pose_at_time(w[1].t_s));

@@ -73,6 +73,30 @@ pub fn contact_ellipse(points: &[DVec3], radius_mm: f64) -> Option<Ellipse> {
     })
 }
 
+/// How far ellipse `m`, half way in time between `a` and `b`, is from where straight motion
+/// from `a` to `b` would put it, mm: the largest distance between an end of `m`'s focal
+/// segment (`c +- (a - b) u`) and the mid-point of the matching ends of `a` and `b` (angles
+/// matched up to half turns). Zero when the contact moves, turns and grows evenly; then the
+/// hull of `a` and `b` is the area swept.
+pub fn midpoint_deviation_mm(a: &Ellipse, m: &Ellipse, b: &Ellipse) -> f64 {
+    let m_angle = unwrap_half_turn(m.angle_rad, a.angle_rad);
+    let b_angle = unwrap_half_turn(b.angle_rad, m_angle);
+    let ends = |e: &Ellipse, angle: f64| {
+        let (s, c) = angle.sin_cos();
+        let h = e.radii_mm[0] - e.radii_mm[1];
+        let [x, y] = e.center_mm;
+        [[x + h * c, y + h * s], [x - h * c, y - h * s]]
+    };
+    let (ea, em, eb) = (ends(a, a.angle_rad), ends(m, m_angle), ends(b, b_angle));
+    (0..2)
+        .map(|k| {
+            let dx = em[k][0] - 0.5 * (ea[k][0] + eb[k][0]);
+            let dy = em[k][1] - 0.5 * (ea[k][1] + eb[k][1]);
+            dx.hypot(dy)
+        })
+        .fold(0.0, f64::max)
+}
+
 /// `angle` plus or minus a multiple of pi, whichever is nearest `previous` (an ellipse is the
 /// same turned by pi; consumers interpolating angles see no jumps).
 pub fn unwrap_half_turn(angle: f64, previous: f64) -> f64 {

@@ -25,7 +25,7 @@
 use glam::DVec3;
 use rayon::prelude::*;
 
-use super::contact::{contact_ellipse, unwrap_half_turn};
+use super::contact::{contact_ellipse, midpoint_deviation_mm, unwrap_half_turn, Ellipse};
 use super::{
     BristleContacts, ContactPose, DriverSettings, StrokeContacts, StrokeSimulation, TipProbe,
 };
@@ -40,13 +40,54 @@ const MM: f64 = 1e-3;
 /// longer to trigger for a bristle bent by gravity).
 const REST_MM: f64 = 1e-6;
 
+/// Bisection steps placing a bristle's touch-down or lift-off between two stamps: the
+/// instant is found to 2^-10 of the stamp interval (well under a micrometre at the default
+/// spacing).
+const CROSSING_BISECTIONS: usize = 10;
+
+/// Extra poses go between two poses of a run where the contact half way between them is
+/// further than this fraction of the bristle radius from where straight motion would put it.
+const REFINE_FRACTION: f64 = 0.05;
+/// At most this many bisections between two stamps (up to 2^depth - 1 extra poses).
+const REFINE_DEPTH: usize = 5;
+
 /// One stamp (or tip probe) inside a physics interval.
+#[derive(Clone, Copy)]
 struct Sample {
     /// Interpolation weight of the interval's end state.
     alpha: f64,
     pose: FerrulePose,
     t_s: f64,
+    /// Arc length of the path at the sample, mm.
+    s_mm: f64,
     index: u32,
+}
+
+/// The stroke's brush and path, for samples between stamps.
+struct StrokeGeometry<'a> {
+    brush: &'a Brush,
+    path: &'a BrushPath,
+}
+
+impl StrokeGeometry<'_> {
+    /// The sample at fraction `u` of the way from stamp `a` to stamp `b` (same physics
+    /// interval): by arc length where the pen moves, by time where it stands still.
+    fn between(&self, a: &Sample, b: &Sample, u: f64) -> Sample {
+        let pose = if b.s_mm > a.s_mm {
+            let mut p = self.path.pose_at_length(a.s_mm + u * (b.s_mm - a.s_mm));
+            p.t_s = p.t_s.clamp(a.t_s.min(b.t_s), b.t_s.max(a.t_s));
+            p
+        } else {
+            self.path.pose_at_time(a.t_s + u * (b.t_s - a.t_s))
+        };
+        Sample {
+            alpha: a.alpha + u * (b.alpha - a.alpha),
+            pose: self.brush.ferrule_pose(&pose),
+            t_s: pose.t_s,
+            s_mm: pose.s_mm,
+            index: b.index,
+        }
+    }
 }
 
 /// Environment of one physics step, shared by all bristles.
@@ -72,8 +113,13 @@ struct BristleState {
     at_rest: bool,
     runs: Vec<Vec<ContactPose>>,
     in_run: bool,
+    /// The sample and ellipse of the last pose of the current run (its `alpha` relative to
+    /// the interval it was in); `None` outside contact.
+    last_pose: Option<(Sample, Ellipse)>,
     probe_tips: Vec<[f64; 3]>,
     last_stamp_mm: Option<Vec<DVec3>>,
+    /// The last stamp recorded (its `alpha` relative to the interval it was in).
+    last_stamp: Option<Sample>,
     own_motion_mm: Vec<f64>,
     /// Scratch: the shape at a stamp, document space, mm.
     shape_mm: Vec<DVec3>,
@@ -113,24 +159,50 @@ pub fn simulate_stroke(
     for (pose, h_s) in pre_roll(brush, &poses[0], &settings) {
         let input = step_input(&previous.unwrap_or(pose), &pose, h_s, &settings);
         previous = Some(pose);
-        plan.push(Planned { input: Some(input), stamps: Vec::new(), probes: Vec::new() });
+        plan.push(Planned {
+            input: Some(input),
+            stamps: Vec::new(),
+            mids: Vec::new(),
+            probes: Vec::new(),
+        });
     }
     let stamp_ds = settings.stamp_spacing * brush.max_bristle_diameter_mm();
     let probe_ds = settings.tip_probe_spacing_mm;
     let mut stamp_count: u32 = 1;
     let mut probe_s: Vec<f64> = Vec::new();
-    let first = || Sample { alpha: 1.0, pose: poses[0], t_s: instants[0].t_s, index: 0 };
+    let first = || Sample {
+        alpha: 1.0,
+        pose: poses[0],
+        t_s: instants[0].t_s,
+        s_mm: instants[0].s_mm,
+        index: 0,
+    };
     if probe_ds > 0.0 {
         probe_s.push(0.0);
     }
     let first_probes = if probe_ds > 0.0 { vec![first()] } else { Vec::new() };
-    plan.push(Planned { input: None, stamps: vec![first()], probes: first_probes });
+    plan.push(Planned {
+        input: None,
+        stamps: vec![first()],
+        mids: vec![first()],
+        probes: first_probes,
+    });
+    let geometry = StrokeGeometry { brush, path };
+    let mut last_stamp = first();
     for k in 1..instants.len() {
         let (a, b) = (&instants[k - 1], &instants[k]);
         let h_s = (b.t_s - a.t_s).clamp(settings.min_step_s, settings.max_step_s);
+        let stamps = interval_stamps(brush, path, a, b, stamp_ds, &mut stamp_count);
+        let mut before = Sample { alpha: 0.0, ..last_stamp };
+        let mids = stamps
+            .iter()
+            .map(|stamp| geometry.between(&std::mem::replace(&mut before, *stamp), stamp, 0.5))
+            .collect();
+        last_stamp = *stamps.last().unwrap_or(&last_stamp);
         plan.push(Planned {
             input: Some(step_input(&poses[k - 1], &poses[k], h_s, &settings)),
-            stamps: interval_stamps(brush, path, a, b, stamp_ds, &mut stamp_count),
+            stamps,
+            mids,
             probes: interval_probes(brush, path, a, b, probe_ds, &mut probe_s),
         });
     }
@@ -142,7 +214,7 @@ pub fn simulate_stroke(
             if let Some(input) = &planned.input {
                 b.step(input, index);
             }
-            b.record(&planned.stamps, &planned.probes, record_motion);
+            b.record(planned, record_motion, &geometry);
             b.previous_mm.clone_from(&b.current_mm);
         }
     };
@@ -205,6 +277,9 @@ pub fn simulate_stroke(
 struct Planned {
     input: Option<StepInput>,
     stamps: Vec<Sample>,
+    /// Per stamp, the sample half way from the previous stamp (shared by all bristles: the
+    /// first test of [`BristleState::refine`]).
+    mids: Vec<Sample>,
     probes: Vec<Sample>,
 }
 
@@ -334,7 +409,7 @@ fn interval_stamps(
             };
             let index = *count;
             *count += 1;
-            Sample { alpha, pose: brush.ferrule_pose(&pose), t_s: pose.t_s, index }
+            Sample { alpha, pose: brush.ferrule_pose(&pose), t_s: pose.t_s, s_mm: pose.s_mm, index }
         })
         .collect()
 }
@@ -357,7 +432,13 @@ fn interval_probes(
         let s = j as f64 * probe_ds;
         let pose = path.pose_at_length(s);
         let alpha = ((s - a.s_mm) / (b.s_mm - a.s_mm)).clamp(0.0, 1.0);
-        out.push(Sample { alpha, pose: brush.ferrule_pose(&pose), t_s: pose.t_s, index: 0 });
+        out.push(Sample {
+            alpha,
+            pose: brush.ferrule_pose(&pose),
+            t_s: pose.t_s,
+            s_mm: pose.s_mm,
+            index: 0,
+        });
         probe_s.push(s);
         j += 1;
     }
@@ -454,8 +535,10 @@ impl BristleState {
             at_rest: false,
             runs: Vec::new(),
             in_run: false,
+            last_pose: None,
             probe_tips: Vec::new(),
             last_stamp_mm: None,
+            last_stamp: None,
             own_motion_mm: Vec::new(),
             shape_mm: Vec::new(),
             skipped_runs: Vec::new(),
@@ -543,43 +626,185 @@ impl BristleState {
         );
     }
 
-    fn record(&mut self, stamps: &[Sample], probes: &[Sample], motion: bool) {
+    /// The contact ellipse at `sample`, if the bristle touches there (`shape` is scratch).
+    fn contact_at(&self, sample: &Sample, shape: &mut Vec<DVec3>) -> Option<Ellipse> {
+        if !self.can_reach(&sample.pose) {
+            return None;
+        }
+        self.shape_at(sample, shape);
+        // Roots excluded: they sit inside the ferrule.
+        contact_ellipse(&shape[1..], self.radius_mm)
+    }
+
+    /// Where contact starts or ends between stamps `a` and `b` (one touching, the other not;
+    /// `a_touches` says which): the touching side's last sample found by bisection in time,
+    /// with its ellipse. `None` when the crossing lies within the last bisection step of the
+    /// touching stamp itself (no extra pose needed).
+    fn crossing(
+        &self,
+        a: &Sample,
+        b: &Sample,
+        a_touches: bool,
+        geometry: &StrokeGeometry,
+        shape: &mut Vec<DVec3>,
+    ) -> Option<(Sample, Ellipse)> {
+        let (mut lo, mut hi) = (0.0, 1.0);
+        let mut found = None;
+        for _ in 0..CROSSING_BISECTIONS {
+            let mid = 0.5 * (lo + hi);
+            let sample = geometry.between(a, b, mid);
+            let contact = self.contact_at(&sample, shape);
+            if contact.is_some() == a_touches {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+            // A touching sample always becomes the bracket's touching end.
+            if let Some(e) = contact {
+                found = Some((sample, e));
+            }
+        }
+        found
+    }
+
+    /// Appends a contact pose at `sample` to the current run (a new run if the bristle was
+    /// not touching), labelled with stamp `label`.
+    fn push_pose(&mut self, sample: &Sample, e: &Ellipse, label: u32) {
+        if !self.in_run {
+            self.runs.push(Vec::new());
+            self.in_run = true;
+        }
+        let run = self.runs.last_mut().unwrap_or_else(|| unreachable!("run just pushed"));
+        let angle_rad = match run.last() {
+            Some(prev) => unwrap_half_turn(e.angle_rad, prev.angle_rad),
+            None => e.angle_rad,
+        };
+        run.push(ContactPose {
+            t_s: sample.t_s,
+            stamp: label,
+            center_mm: e.center_mm,
+            radii_mm: e.radii_mm,
+            angle_rad,
+        });
+        self.last_pose = Some((*sample, Ellipse { angle_rad, ..*e }));
+        self.counters.contacts += 1;
+    }
+
+    fn end_run(&mut self) {
+        self.in_run = false;
+        self.last_pose = None;
+    }
+
+    /// Poses between the run's last pose (at `a`) and the next one (`eb` at `b`) wherever the
+    /// contact half way between them strays from the straight motion their hull stands for by
+    /// more than [`REFINE_FRACTION`] of the radius (a bristle's own fast or curved motion
+    /// within a stamp), bisecting up to [`REFINE_DEPTH`] times. `mid` is the half-way sample
+    /// if already known. Poses are labelled `label`.
+    #[allow(clippy::too_many_arguments)]
+    fn refine(
+        &mut self,
+        a: &Sample,
+        ea: &Ellipse,
+        b: &Sample,
+        eb: &Ellipse,
+        mid: Option<&Sample>,
+        label: u32,
+        depth: usize,
+        geometry: &StrokeGeometry,
+        shape: &mut Vec<DVec3>,
+    ) {
+        if depth == 0 {
+            return;
+        }
+        let m = mid.copied().unwrap_or_else(|| geometry.between(a, b, 0.5));
+        // A contact lost half way (a lift and touch within one stamp) is bridged by the hull.
+        let Some(em) = self.contact_at(&m, shape) else {
+            return;
+        };
+        if midpoint_deviation_mm(ea, &em, eb) <= REFINE_FRACTION * self.radius_mm {
+            return;
+        }
+        self.refine(a, ea, &m, &em, None, label, depth - 1, geometry, shape);
+        self.push_pose(&m, &em, label);
+        let (m, em) = self.last_pose.unwrap_or((m, em));
+        self.refine(&m, &em, b, eb, None, label, depth - 1, geometry, shape);
+    }
+
+    /// Contact poses at this plan entry's stamps, and tip probes. A run starts and ends at
+    /// the instant the bristle touches down or lifts off (found between the stamps around it),
+    /// not up to a whole stamp late or early, and gets extra poses where its motion between
+    /// stamps is not straight (see [`BristleState::refine`]). A pose between stamps k-1 and k
+    /// is labelled k, except a touch-down, labelled k-1 (the stamp it follows).
+    fn record(&mut self, planned: &Planned, motion: bool, geometry: &StrokeGeometry) {
         let mut shape = std::mem::take(&mut self.shape_mm);
-        for stamp in stamps {
+        // The previous stamp and pose, at the start of this entry's interval.
+        let mut before = self.last_stamp.map(|s| Sample { alpha: 0.0, ..s });
+        if let Some((s, e)) = self.last_pose {
+            self.last_pose = Some((Sample { alpha: 0.0, ..s }, e));
+        }
+        for (stamp, mid) in planned.stamps.iter().zip(&planned.mids) {
             if motion {
                 self.note_motion(stamp.alpha);
             }
-            if !self.can_reach(&stamp.pose) {
+            let contact = if self.can_reach(&stamp.pose) {
+                self.contact_at(stamp, &mut shape)
+            } else {
                 self.counters.contact_tests_skipped += 1;
-                self.in_run = false;
-                continue;
-            }
-            self.shape_at(stamp, &mut shape);
-            // Roots excluded: they sit inside the ferrule.
-            let contact = contact_ellipse(&shape[1..], self.radius_mm);
-            let Some(e) = contact else {
-                self.in_run = false;
-                continue;
+                None
             };
-            if !self.in_run {
-                self.runs.push(Vec::new());
-                self.in_run = true;
+            let mut mid = Some(mid);
+            match (&contact, before) {
+                (Some(_), Some(a)) if !self.in_run => {
+                    if let Some((s, e)) = self.crossing(&a, stamp, false, geometry, &mut shape) {
+                        self.push_pose(&s, &e, a.index);
+                        mid = None;
+                    }
+                }
+                (None, Some(a)) if self.in_run => {
+                    if let Some((s, e)) = self.crossing(&a, stamp, true, geometry, &mut shape) {
+                        if let Some((pa, pe)) = self.last_pose {
+                            let depth = REFINE_DEPTH;
+                            self.refine(
+                                &pa,
+                                &pe,
+                                &s,
+                                &e,
+                                None,
+                                stamp.index,
+                                depth,
+                                geometry,
+                                &mut shape,
+                            );
+                        }
+                        self.push_pose(&s, &e, stamp.index);
+                    }
+                }
+                _ => {}
             }
-            let run = self.runs.last_mut().unwrap_or_else(|| unreachable!("run just pushed"));
-            let angle_rad = match run.last() {
-                Some(prev) => unwrap_half_turn(e.angle_rad, prev.angle_rad),
-                None => e.angle_rad,
-            };
-            run.push(ContactPose {
-                t_s: stamp.t_s,
-                stamp: stamp.index,
-                center_mm: e.center_mm,
-                radii_mm: e.radii_mm,
-                angle_rad,
-            });
-            self.counters.contacts += 1;
+            match contact {
+                Some(e) => {
+                    if let Some((pa, pe)) = self.last_pose {
+                        let depth = REFINE_DEPTH;
+                        self.refine(
+                            &pa,
+                            &pe,
+                            stamp,
+                            &e,
+                            mid,
+                            stamp.index,
+                            depth,
+                            geometry,
+                            &mut shape,
+                        );
+                    }
+                    self.push_pose(stamp, &e, stamp.index);
+                }
+                None => self.end_run(),
+            }
+            before = Some(*stamp);
         }
-        for probe in probes {
+        self.last_stamp = before;
+        for probe in &planned.probes {
             self.shape_at(probe, &mut shape);
             let tip = shape.last().copied().unwrap_or_default();
             self.probe_tips.push(tip.to_array());
