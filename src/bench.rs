@@ -20,6 +20,9 @@ use crate::pipeline;
 use crate::stats::Stats;
 use crate::stroke::{DriverSettings, StrokeSimulation};
 use crate::vector::check::{compare, Resolution};
+use crate::vector::ellipse::append_chain;
+use crate::vector::envelope::run_chains;
+use crate::vector::hull::{run_ellipses, REFERENCE_ACCURACY_MM};
 use crate::vector::{hull_union_path, write_svg, StrokeSweeps};
 
 /// Arc length between tip probes in every bench run, mm.
@@ -205,44 +208,60 @@ fn stroke_union(sweeps: &StrokeSweeps) -> BezPath {
     path
 }
 
-/// Errors of a run against a reference: (max Hausdorff, area error, tip RMS).
-fn errors(run: &RunOutput, reference: &RunOutput, same_bristles: bool) -> (f64, f64, Option<f64>) {
+/// The exact union of a stroke's pose hulls (every bristle's runs), before any curve fit.
+fn exact_union(sim: &StrokeSimulation) -> BezPath {
+    let mut exact = BezPath::new();
+    for b in sim.contacts.bristles.iter().filter(|b| !b.runs.is_empty()) {
+        exact.extend(hull_union_path(b).iter());
+    }
+    exact
+}
+
+/// The same region as [`exact_union`], as the envelope outlines the sweeps are fitted to
+/// (exact, unfitted): one outline per stretch instead of one hull per pose pair, so a scanline
+/// crosses each bristle a few times rather than once per hull (comparisons about 15x faster).
+fn envelope_union(sim: &StrokeSimulation) -> BezPath {
+    let mut path = BezPath::new();
+    for run in sim.contacts.bristles.iter().flat_map(|b| &b.runs) {
+        for chain in run_chains(&run_ellipses(run)) {
+            append_chain(&chain.segs, &mut path, REFERENCE_ACCURACY_MM);
+        }
+    }
+    path
+}
+
+/// Largest Hausdorff distance and summed area error of per-stroke pairs of regions.
+fn region_errors(pairs: impl Iterator<Item = (BezPath, BezPath)>) -> (f64, f64) {
     let mut hausdorff: f64 = 0.0;
     let (mut xor, mut perimeter) = (0.0, 0.0);
-    for (a, b) in run.sweeps.iter().zip(&reference.sweeps) {
-        let (pa, pb) = (stroke_union(a), stroke_union(b));
-        if pa.elements().is_empty() && pb.elements().is_empty() {
+    for (path, reference) in pairs {
+        if path.elements().is_empty() && reference.elements().is_empty() {
             continue;
         }
-        let c = compare(&pa, &pb, MEASURE_RESOLUTION);
+        let c = compare(&path, &reference, MEASURE_RESOLUTION);
         hausdorff = hausdorff.max(c.hausdorff_mm);
         xor += c.symmetric_difference_mm2;
         perimeter += c.reference_perimeter_mm;
     }
-    let area_error = if perimeter > 0.0 { xor / perimeter } else { 0.0 };
+    (hausdorff, if perimeter > 0.0 { xor / perimeter } else { 0.0 })
+}
+
+/// Errors of a run against a reference: (max Hausdorff, area error, tip RMS). Regions are the
+/// exact (unfitted) sweeps of the poses, so a knob's error is its own, not the curve fit's
+/// (the fit tolerance's rows measure that); the output's error is at most the sum of the two.
+fn errors(run: &RunOutput, reference: &RunOutput, same_bristles: bool) -> (f64, f64, Option<f64>) {
+    let pairs =
+        run.sims.iter().zip(&reference.sims).map(|(a, b)| (envelope_union(a), envelope_union(b)));
+    let (hausdorff, area_error) = region_errors(pairs);
     let tip_rms = same_bristles.then(|| tip_rms_mm(&run.sims, &reference.sims));
     (hausdorff, area_error, tip_rms)
 }
 
 /// Errors of a run's fitted sweeps against the exact hull union of its own poses.
 fn fit_errors(run: &RunOutput) -> (f64, f64) {
-    let mut hausdorff: f64 = 0.0;
-    let (mut xor, mut perimeter) = (0.0, 0.0);
-    for (sim, sweeps) in run.sims.iter().zip(&run.sweeps) {
-        let mut exact = BezPath::new();
-        for b in sim.contacts.bristles.iter().filter(|b| !b.runs.is_empty()) {
-            exact.extend(hull_union_path(b).iter());
-        }
-        let fitted = stroke_union(sweeps);
-        if exact.elements().is_empty() && fitted.elements().is_empty() {
-            continue;
-        }
-        let c = compare(&fitted, &exact, MEASURE_RESOLUTION);
-        hausdorff = hausdorff.max(c.hausdorff_mm);
-        xor += c.symmetric_difference_mm2;
-        perimeter += c.reference_perimeter_mm;
-    }
-    (hausdorff, if perimeter > 0.0 { xor / perimeter } else { 0.0 })
+    region_errors(
+        run.sims.iter().zip(&run.sweeps).map(|(sim, s)| (stroke_union(s), exact_union(sim))),
+    )
 }
 
 /// RMS distance between matching tip probes (same stroke, same arc length, same bristle), mm.
