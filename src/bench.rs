@@ -3,10 +3,12 @@
 //! with a reference run at the knob's finest setting. The CLI (`bristle bench`) prints and
 //! writes the rows; this module only computes them.
 //!
-//! Errors: the per-stroke union of all bristle sweeps against the reference run's union
-//! (Hausdorff distance and symmetric-difference area over perimeter, mm), and the RMS distance
-//! of every bristle tip at fixed arc lengths (mm). For the fit tolerance the reference is the
-//! exact union of the pose hulls of the same run.
+//! Errors: each bristle's exact (unfitted) sweep against the same bristle's in the reference
+//! run (the per-stroke unions for the bristle count, whose bristles differ), as the largest
+//! Hausdorff distance and the symmetric-difference area over perimeter, mm; and the RMS
+//! distance of every bristle tip at fixed arc lengths, mm. For the fit tolerance: each fitted
+//! sweep against the exact hull union of its own poses. The summary holds every accuracy
+//! knob's default to [`DEFAULT_ERROR_LIMIT_MM`].
 
 use std::time::Instant;
 
@@ -18,12 +20,16 @@ use crate::error::Result;
 use crate::input::Recording;
 use crate::pipeline;
 use crate::stats::Stats;
-use crate::stroke::{DriverSettings, StrokeSimulation};
+use crate::stroke::{BristleContacts, DriverSettings, StrokeSimulation};
 use crate::vector::check::{compare, Resolution};
 use crate::vector::ellipse::append_chain;
 use crate::vector::envelope::run_chains;
 use crate::vector::hull::{run_ellipses, REFERENCE_ACCURACY_MM};
 use crate::vector::{hull_union_path, write_svg, StrokeSweeps};
+
+/// The most Hausdorff error the default settings may show against a knob's reference, mm
+/// (issue 7).
+pub const DEFAULT_ERROR_LIMIT_MM: f64 = 0.05;
 
 /// Arc length between tip probes in every bench run, mm.
 const TIP_PROBE_SPACING_MM: f64 = 0.5;
@@ -51,6 +57,13 @@ pub enum Knob {
 impl Knob {
     pub const ALL: [Knob; 5] =
         [Knob::PhysicsStep, Knob::StampSpacing, Knob::Vertices, Knob::Bristles, Knob::Tolerance];
+
+    /// Whether refining the knob should converge on one drawing (an accuracy knob). The
+    /// bristle count is not one: a different count places different bristles, so it changes
+    /// the brush's look, and its error is not held to [`DEFAULT_ERROR_LIMIT_MM`].
+    pub fn is_accuracy(self) -> bool {
+        self != Knob::Bristles
+    }
 
     pub fn name(self) -> &'static str {
         match self {
@@ -155,6 +168,8 @@ impl Settings {
 pub struct Row {
     pub input: String,
     pub knob: Knob,
+    /// False for the bristle count (see [`Knob::is_accuracy`]).
+    pub accuracy_knob: bool,
     pub setting: f64,
     pub is_default: bool,
     /// Median wall time of the run over the repeats, s.
@@ -198,31 +213,12 @@ fn run_once(recording: &Recording, settings: &Settings) -> Result<RunOutput> {
     Ok(RunOutput { sims, sweeps: drawing.strokes, output_bytes, stats })
 }
 
-/// All sweeps of a stroke as one path: all subpaths are positively oriented, so its nonzero
-/// fill is the stroke's painted area.
-fn stroke_union(sweeps: &StrokeSweeps) -> BezPath {
+/// One bristle's exact (unfitted) sweep as the envelope outlines the fit starts from: one
+/// outline per stretch instead of one hull per pose pair, so a scanline crosses it a few
+/// times rather than once per hull (comparisons about 15x faster than of the hulls).
+fn envelope_path(bristle: &BristleContacts) -> BezPath {
     let mut path = BezPath::new();
-    for s in &sweeps.sweeps {
-        path.extend(s.path.iter());
-    }
-    path
-}
-
-/// The exact union of a stroke's pose hulls (every bristle's runs), before any curve fit.
-fn exact_union(sim: &StrokeSimulation) -> BezPath {
-    let mut exact = BezPath::new();
-    for b in sim.contacts.bristles.iter().filter(|b| !b.runs.is_empty()) {
-        exact.extend(hull_union_path(b).iter());
-    }
-    exact
-}
-
-/// The same region as [`exact_union`], as the envelope outlines the sweeps are fitted to
-/// (exact, unfitted): one outline per stretch instead of one hull per pose pair, so a scanline
-/// crosses each bristle a few times rather than once per hull (comparisons about 15x faster).
-fn envelope_union(sim: &StrokeSimulation) -> BezPath {
-    let mut path = BezPath::new();
-    for run in sim.contacts.bristles.iter().flat_map(|b| &b.runs) {
+    for run in &bristle.runs {
         for chain in run_chains(&run_ellipses(run)) {
             append_chain(&chain.segs, &mut path, REFERENCE_ACCURACY_MM);
         }
@@ -230,38 +226,79 @@ fn envelope_union(sim: &StrokeSimulation) -> BezPath {
     path
 }
 
-/// Largest Hausdorff distance and summed area error of per-stroke pairs of regions.
-fn region_errors(pairs: impl Iterator<Item = (BezPath, BezPath)>) -> (f64, f64) {
-    let mut hausdorff: f64 = 0.0;
-    let (mut xor, mut perimeter) = (0.0, 0.0);
-    for (path, reference) in pairs {
-        if path.elements().is_empty() && reference.elements().is_empty() {
-            continue;
-        }
-        let c = compare(&path, &reference, MEASURE_RESOLUTION);
-        hausdorff = hausdorff.max(c.hausdorff_mm);
-        xor += c.symmetric_difference_mm2;
-        perimeter += c.reference_perimeter_mm;
+/// Every bristle's exact sweep of a stroke as one path.
+fn envelope_union(sim: &StrokeSimulation) -> BezPath {
+    let mut path = BezPath::new();
+    for b in &sim.contacts.bristles {
+        path.extend(envelope_path(b).iter());
     }
-    (hausdorff, if perimeter > 0.0 { xor / perimeter } else { 0.0 })
+    path
 }
 
-/// Errors of a run against a reference: (max Hausdorff, area error, tip RMS). Regions are the
-/// exact (unfitted) sweeps of the poses, so a knob's error is its own, not the curve fit's
-/// (the fit tolerance's rows measure that); the output's error is at most the sum of the two.
+/// Accumulates comparisons: the largest Hausdorff distance, and the symmetric-difference
+/// area over the perimeter, mm.
+#[derive(Default)]
+struct ErrorSum {
+    hausdorff_mm: f64,
+    xor_mm2: f64,
+    perimeter_mm: f64,
+}
+
+impl ErrorSum {
+    fn add(&mut self, path: &BezPath, reference: &BezPath) {
+        if path.elements().is_empty() && reference.elements().is_empty() {
+            return;
+        }
+        let c = compare(path, reference, MEASURE_RESOLUTION);
+        self.hausdorff_mm = self.hausdorff_mm.max(c.hausdorff_mm);
+        self.xor_mm2 += c.symmetric_difference_mm2;
+        self.perimeter_mm += c.reference_perimeter_mm;
+    }
+
+    fn result(&self) -> (f64, f64) {
+        let area = if self.perimeter_mm > 0.0 { self.xor_mm2 / self.perimeter_mm } else { 0.0 };
+        (self.hausdorff_mm, area)
+    }
+}
+
+/// Errors of a run against a reference: (max Hausdorff, area error, tip RMS), on the exact
+/// (unfitted) sweeps, so a knob's error is its own, not the curve fit's (the fit tolerance's
+/// rows measure that; the output's error is at most the sum of the two). With the same
+/// bristles, each bristle's sweep is compared with its own reference (a sliver between two
+/// bristles, open in one run and closed in the other, would put boundary points far from the
+/// other union's boundary though the areas differ by a hair); a stroke where a bristle
+/// touches in one run only is compared as a whole, as are all strokes for the bristle count.
 fn errors(run: &RunOutput, reference: &RunOutput, same_bristles: bool) -> (f64, f64, Option<f64>) {
-    let pairs =
-        run.sims.iter().zip(&reference.sims).map(|(a, b)| (envelope_union(a), envelope_union(b)));
-    let (hausdorff, area_error) = region_errors(pairs);
+    let mut sum = ErrorSum::default();
+    for (a, b) in run.sims.iter().zip(&reference.sims) {
+        let (ba, bb) = (&a.contacts.bristles, &b.contacts.bristles);
+        let paired = same_bristles
+            && ba.len() == bb.len()
+            && ba.iter().zip(bb).all(|(x, y)| x.runs.is_empty() == y.runs.is_empty());
+        if paired {
+            for (x, y) in ba.iter().zip(bb).filter(|(x, _)| !x.runs.is_empty()) {
+                sum.add(&envelope_path(x), &envelope_path(y));
+            }
+        } else {
+            sum.add(&envelope_union(a), &envelope_union(b));
+        }
+    }
+    let (hausdorff, area_error) = sum.result();
     let tip_rms = same_bristles.then(|| tip_rms_mm(&run.sims, &reference.sims));
     (hausdorff, area_error, tip_rms)
 }
 
-/// Errors of a run's fitted sweeps against the exact hull union of its own poses.
+/// Errors of a run's fitted sweeps against the exact hull union of its own poses, bristle by
+/// bristle (the tolerance is a promise about each path).
 fn fit_errors(run: &RunOutput) -> (f64, f64) {
-    region_errors(
-        run.sims.iter().zip(&run.sweeps).map(|(sim, s)| (stroke_union(s), exact_union(sim))),
-    )
+    let mut sum = ErrorSum::default();
+    for (sim, sweeps) in run.sims.iter().zip(&run.sweeps) {
+        for b in sim.contacts.bristles.iter().filter(|b| !b.runs.is_empty()) {
+            let fitted = sweeps.sweeps.iter().find(|s| s.id == b.id).map(|s| s.path.clone());
+            sum.add(&fitted.unwrap_or_default(), &hull_union_path(b));
+        }
+    }
+    sum.result()
 }
 
 /// RMS distance between matching tip probes (same stroke, same arc length, same bristle), mm.
@@ -339,6 +376,7 @@ pub fn sweep_knob(
         rows.push(Row {
             input: input.to_string(),
             knob: sweep.knob,
+            accuracy_knob: sweep.knob.is_accuracy(),
             setting: value,
             is_default: (value - sweep.default).abs() <= 1e-9 * sweep.default.abs().max(1.0),
             wall_s,
@@ -351,6 +389,51 @@ pub fn sweep_knob(
         });
     }
     Ok(rows)
+}
+
+/// One knob's default over every benched recording.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct KnobSummary {
+    pub knob: Knob,
+    pub accuracy_knob: bool,
+    /// The default setting.
+    pub setting: f64,
+    /// Largest Hausdorff error of the default over the recordings, mm, and where.
+    pub worst_default_hausdorff_mm: f64,
+    pub worst_input: String,
+    /// Recordings measured.
+    pub inputs: usize,
+    /// Whether the default's error is under [`DEFAULT_ERROR_LIMIT_MM`] on every recording;
+    /// `None` for a knob that is not an accuracy knob.
+    pub under_limit: Option<bool>,
+}
+
+/// Per knob (in [`Knob::ALL`] order), the default rows' worst error over the recordings.
+pub fn summarize(rows: &[Row]) -> Vec<KnobSummary> {
+    Knob::ALL
+        .into_iter()
+        .filter_map(|knob| {
+            let defaults: Vec<&Row> =
+                rows.iter().filter(|r| r.knob == knob && r.is_default).collect();
+            let worst = defaults.iter().copied().reduce(|a, b| {
+                if b.hausdorff_mm > a.hausdorff_mm {
+                    b
+                } else {
+                    a
+                }
+            })?;
+            let under = defaults.iter().all(|r| r.hausdorff_mm < DEFAULT_ERROR_LIMIT_MM);
+            Some(KnobSummary {
+                knob,
+                accuracy_knob: knob.is_accuracy(),
+                setting: worst.setting,
+                worst_default_hausdorff_mm: worst.hausdorff_mm,
+                worst_input: worst.input.clone(),
+                inputs: defaults.len(),
+                under_limit: knob.is_accuracy().then_some(under),
+            })
+        })
+        .collect()
 }
 
 /// Indices of the rows on the Pareto front of (wall time, Hausdorff error): no other row is
@@ -382,6 +465,7 @@ mod tests {
         Row {
             input: String::new(),
             knob: Knob::PhysicsStep,
+            accuracy_knob: true,
             setting: 0.0,
             is_default: false,
             wall_s,

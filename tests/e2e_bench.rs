@@ -4,7 +4,7 @@
 
 mod common;
 
-use bristle::bench::{knob_sweeps, pareto_front, sweep_knob, Knob, KnobSweep, Settings};
+use bristle::bench::{knob_sweeps, pareto_front, summarize, sweep_knob, Knob, KnobSweep, Settings};
 use bristle::brush::preset;
 use bristle::input::read_recording;
 use bristle::stroke::DriverSettings;
@@ -82,7 +82,7 @@ fn bench_cli_writes_csv_json_and_plot() {
         input.to_str().unwrap(),
         "--quick",
         "--knobs",
-        "tolerance_mm",
+        "tolerance_mm,bristles",
         "--bristles",
         "8",
         "--out",
@@ -91,22 +91,67 @@ fn bench_cli_writes_csv_json_and_plot() {
     assert!(result.status.success(), "{}", String::from_utf8_lossy(&result.stderr));
     let csv = std::fs::read_to_string(out.join("bench.csv")).unwrap();
     let lines: Vec<&str> = csv.lines().collect();
-    assert_eq!(lines.len(), 4, "{csv}");
-    assert!(lines[0].starts_with("input,knob,setting,is_default,wall_s"));
-    assert_eq!(lines.iter().filter(|l| l.contains(",true,")).count(), 1, "{csv}");
+    assert_eq!(lines.len(), 7, "{csv}");
+    assert!(lines[0].starts_with("input,knob,accuracy_knob,setting,is_default,wall_s"));
+    let field = |l: &str, k: usize| l.split(',').nth(k).unwrap_or("").to_string();
+    assert_eq!(lines.iter().filter(|l| field(l, 4) == "true").count(), 2, "{csv}");
+    assert!(lines.iter().any(|l| field(l, 1) == "bristles" && field(l, 2) == "false"), "{csv}");
     let json: serde_json::Value =
         serde_json::from_slice(&std::fs::read(out.join("bench.json")).unwrap()).unwrap();
     let rows = json["rows"].as_array().unwrap();
-    assert_eq!(rows.len(), 3);
-    assert!(rows.iter().all(|r| r["knob"] == "tolerance" && r["wall_s"].as_f64().unwrap() > 0.0));
+    assert_eq!(rows.len(), 6);
+    assert!(rows.iter().all(|r| r["wall_s"].as_f64().unwrap() > 0.0));
+    assert_eq!(rows.iter().filter(|r| r["knob"] == "tolerance").count(), 3);
+    // The summary: the fit's default checked against 0.05 mm, the bristle count not checked.
+    assert_eq!(json["default_error_limit_mm"], 0.05);
+    let summary = json["summary"].as_array().unwrap();
+    assert_eq!(summary.len(), 2, "{summary:?}");
+    // In knob order: the bristle count, then the tolerance.
+    let tolerance = &summary[1];
+    assert_eq!(tolerance["knob"], "tolerance");
+    let worst = tolerance["worst_default_hausdorff_mm"].as_f64().unwrap();
+    assert_eq!(tolerance["under_limit"].as_bool().unwrap(), worst < 0.05);
+    assert_eq!(summary[0]["knob"], "bristles");
+    assert!(summary[0]["under_limit"].is_null() && summary[0]["accuracy_knob"] == false);
+    assert_eq!(json["defaults_under_limit"].as_bool().unwrap(), worst < 0.05);
     let svg = std::fs::read(out.join("bench.svg")).unwrap();
     let tree = usvg::Tree::from_data(&svg, &usvg::Options::default()).expect("plot parses");
     assert!(tree.size().width() > 100.0);
     let text = String::from_utf8(svg).unwrap();
-    assert_eq!(text.matches("<circle").count(), 4, "3 points and the default's ring");
+    assert_eq!(text.matches("<circle").count(), 8, "6 points and the defaults' rings");
     // The table goes to standard output.
     let stdout = String::from_utf8_lossy(&result.stdout);
     assert!(stdout.contains("tolerance_mm") && stdout.contains("0.01*"), "{stdout}");
+    assert!(stdout.contains("look knob") && stdout.contains("under 0.05 mm on every input"));
+}
+
+/// Stamp spacing only changes where poses are taken, not the physics, so every spacing must
+/// give (nearly) the same sweeps: touch-down and lift-off are placed at their interpolated
+/// instants and curved motion between stamps gets extra poses. Measured: 0.0036, 0.0036 and
+/// 0.0023 mm at spacings 1, 0.5 and 0.25 against 0.0625 (before those fixes: 0.21 mm at the
+/// default on example.json).
+#[test]
+fn stamp_spacing_converges_on_a_short_stroke() {
+    let rec = read_recording(TINY.as_bytes(), "tiny.json", None).unwrap();
+    let sweep = KnobSweep {
+        knob: Knob::StampSpacing,
+        settings: vec![1.0, 0.5, 0.25],
+        default: 0.5,
+        reference: 0.0625,
+    };
+    let rows = sweep_knob("tiny", &rec, &defaults(), &sweep, 1).unwrap();
+    for r in &rows {
+        println!(
+            "stamp spacing {}: hausdorff {:.4} mm, area error {:.5} mm",
+            r.setting, r.hausdorff_mm, r.area_error_mm
+        );
+        assert!(r.hausdorff_mm < 0.01 && r.area_error_mm < 0.001, "{r:?}");
+        assert_eq!(r.tip_rms_mm, Some(0.0), "stamps do not change the physics");
+    }
+    let summary = summarize(&rows);
+    assert_eq!(summary.len(), 1);
+    assert_eq!(summary[0].under_limit, Some(true));
+    assert_eq!(summary[0].setting, 0.5);
 }
 
 /// A looser fit should write fewer segments. Measured after merging main at 20:05: tolerance

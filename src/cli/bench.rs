@@ -3,7 +3,10 @@
 
 use std::fmt::Write as _;
 
-use bristle::bench::{knob_sweeps, pareto_front, sweep_knob, Knob, Row, Settings};
+use bristle::bench::{
+    knob_sweeps, pareto_front, summarize, sweep_knob, Knob, KnobSummary, Row, Settings,
+    DEFAULT_ERROR_LIMIT_MM,
+};
 use bristle::error::{BristleError, Result};
 use bristle::input::read_recording;
 use serde::Serialize;
@@ -11,11 +14,19 @@ use serde::Serialize;
 use super::brush_args::{BrushArgs, DriverArgs};
 use super::io::{read_input, write_atomic, write_json};
 
-/// Recordings benched when none are given (bundled real captures).
-const DEFAULT_INPUTS: [&str; 3] = [
-    "fixtures/json/perfect_freehand_waves.json",
+/// Recordings benched when none are given: every bundled fixture.
+const DEFAULT_INPUTS: [&str; 11] = [
+    "fixtures/json/example.json",
     "fixtures/json/perfect_freehand_corners.json",
     "fixtures/json/perfect_freehand_hey.json",
+    "fixtures/json/perfect_freehand_onePoint.json",
+    "fixtures/json/perfect_freehand_waves.json",
+    "fixtures/json/perfect_freehand_withDuplicates.json",
+    "fixtures/mypaint/painting30sec.dat",
+    "fixtures/xopp/synthetic.xopp",
+    "fixtures/inkml/synthetic_journal_style.inkml",
+    "fixtures/inkml/synthetic_onenote_style.inkml",
+    "fixtures/svg/centerlines.svg",
 ];
 
 /// The recording `--quick` benches when none is given.
@@ -23,7 +34,7 @@ const QUICK_INPUT: &str = "fixtures/json/example.json";
 
 #[derive(clap::Args)]
 pub struct BenchArgs {
-    /// Recordings to bench (default: the bundled perfect-freehand captures).
+    /// Recordings to bench (default: every bundled fixture).
     #[arg(value_name = "INPUT")]
     pub inputs: Vec<String>,
     /// Fewer settings per knob, one timing per setting, one recording (the first given, else
@@ -55,6 +66,12 @@ struct BenchReport<'a> {
     inputs: &'a [String],
     threads: usize,
     rows: &'a [Row],
+    /// Hausdorff error the defaults may show against each accuracy knob's reference, mm.
+    default_error_limit_mm: f64,
+    /// Per knob, the default's worst error over the inputs.
+    summary: &'a [KnobSummary],
+    /// Whether every accuracy knob's default is under the limit on every input.
+    defaults_under_limit: bool,
 }
 
 pub fn run(args: BenchArgs) -> Result<i32> {
@@ -105,22 +122,69 @@ pub fn run(args: BenchArgs) -> Result<i32> {
     let dir = std::path::Path::new(&args.out);
     let path = |name: &str| dir.join(name).to_string_lossy().into_owned();
     write_atomic(&path("bench.csv"), csv(&rows).as_bytes())?;
+    let summary = summarize(&rows);
+    let defaults_under_limit = summary.iter().all(|k| k.under_limit != Some(false));
     let report = BenchReport {
         quick: args.quick,
         inputs: &inputs,
         threads: rayon::current_num_threads(),
         rows: &rows,
+        default_error_limit_mm: DEFAULT_ERROR_LIMIT_MM,
+        summary: &summary,
+        defaults_under_limit,
     };
     write_json(&path("bench.json"), &report)?;
     write_atomic(&path("bench.svg"), plot_svg(&rows).as_bytes())?;
     print!("{}", table(&rows));
+    print!("{}", summary_text(&summary, defaults_under_limit));
     println!("wrote {}, {} and {}", path("bench.csv"), path("bench.json"), path("bench.svg"));
     Ok(0)
 }
 
+/// The default's verdict in a table line: within the limit, over it, or a look knob.
+fn verdict(r: &Row) -> &'static str {
+    match (r.accuracy_knob, r.is_default) {
+        (false, _) => "look",
+        (true, false) => "",
+        (true, true) if r.hausdorff_mm < DEFAULT_ERROR_LIMIT_MM => "ok",
+        (true, true) => "OVER",
+    }
+}
+
+/// Per knob, the default's worst error over the inputs against the limit.
+fn summary_text(summary: &[KnobSummary], all_under: bool) -> String {
+    let mut out = format!(
+        "default settings against each knob's reference (Hausdorff, limit {DEFAULT_ERROR_LIMIT_MM} mm):\n"
+    );
+    for k in summary {
+        let verdict = match k.under_limit {
+            Some(true) => "ok".to_string(),
+            Some(false) => "OVER".to_string(),
+            None => {
+                "look knob (a different count places different bristles): not checked".to_string()
+            }
+        };
+        let _ = writeln!(
+            out,
+            "  {:<16} {:>6}  worst {:>9.5} mm ({}, {} inputs)  {verdict}",
+            k.knob.name(),
+            k.setting,
+            k.worst_default_hausdorff_mm,
+            short_name(&k.worst_input),
+            k.inputs
+        );
+    }
+    let _ = writeln!(
+        out,
+        "every accuracy knob's default under {DEFAULT_ERROR_LIMIT_MM} mm on every input: {}",
+        if all_under { "yes" } else { "no" }
+    );
+    out
+}
+
 fn table_line(r: &Row) -> String {
     format!(
-        "{:<28} {:<16} {:>8} {:>9.4} {:>9.4} {:>10.5} {:>10.5} {:>10} {:>10}",
+        "{:<28} {:<16} {:>8} {:>9.4} {:>9.4} {:>10.5} {:>10.5} {:>10} {:>10} {:>5}",
         short_name(&r.input),
         r.knob.name(),
         format!("{}{}", r.setting, if r.is_default { "*" } else { "" }),
@@ -129,7 +193,8 @@ fn table_line(r: &Row) -> String {
         r.hausdorff_mm,
         r.area_error_mm,
         r.tip_rms_mm.map(|v| format!("{v:.5}")).unwrap_or_else(|| "-".into()),
-        r.output_bytes
+        r.output_bytes,
+        verdict(r)
     )
 }
 
@@ -143,28 +208,42 @@ fn short_name(path: &str) -> String {
 /// The table printed to standard output (also pasted into BENCHMARKS.md).
 fn table(rows: &[Row]) -> String {
     let mut out = format!(
-        "{:<28} {:<16} {:>8} {:>9} {:>9} {:>10} {:>10} {:>10} {:>10}\n",
-        "input", "knob", "setting", "wall_s", "cpu_s", "hausdorff", "area_err", "tip_rms", "bytes"
+        "{:<28} {:<16} {:>8} {:>9} {:>9} {:>10} {:>10} {:>10} {:>10} {:>5}\n",
+        "input",
+        "knob",
+        "setting",
+        "wall_s",
+        "cpu_s",
+        "hausdorff",
+        "area_err",
+        "tip_rms",
+        "bytes",
+        "check"
     );
     for r in rows {
         out.push_str(&table_line(r));
         out.push('\n');
     }
-    out.push_str("(* = default; errors in mm against the knob's finest setting)\n");
+    out.push_str(
+        "(* = default; errors in mm against the knob's finest setting, on the exact unfitted \
+         sweeps, except tolerance_mm: fitted against exact; check: the default against \
+         the limit; look: bristles is not an accuracy knob)\n",
+    );
     out
 }
 
 fn csv(rows: &[Row]) -> String {
     let mut out = String::from(
-        "input,knob,setting,is_default,wall_s,cpu_s,hausdorff_mm,area_error_mm,tip_rms_mm,\
-         output_bytes,curve_segments\n",
+        "input,knob,accuracy_knob,setting,is_default,wall_s,cpu_s,hausdorff_mm,area_error_mm,\
+         tip_rms_mm,output_bytes,curve_segments\n",
     );
     for r in rows {
         let _ = writeln!(
             out,
-            "{},{},{},{},{:.6},{:.6},{:.6},{:.6},{},{},{}",
+            "{},{},{},{},{},{:.6},{:.6},{:.6},{:.6},{},{},{}",
             r.input,
             r.knob.name(),
+            r.accuracy_knob,
             r.setting,
             r.is_default,
             r.wall_s,
