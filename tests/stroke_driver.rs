@@ -415,3 +415,43 @@ fn tip_probes_sit_at_fixed_arc_lengths() {
         }
     }
 }
+
+/// Runs start and end at the interpolated touch-down and lift-off instants, not at the next
+/// or previous stamp: the coarse default spacing and a spacing 8x finer (same physics) agree on
+/// every bristle's first and last contact time to well under one default stamp interval
+/// (10 ms here). Measured: 12 runs, worst 1 us apart (before: up to one stamp interval).
+#[test]
+fn runs_start_and_end_at_the_touch_down_and_lift_off_instants() {
+    let b = brush("round-point", |p| p.bristles = 24);
+    // 20 mm at 50 mm/s, pressed from nothing to 0.6 and lifted again.
+    let samples = (0..=40)
+        .map(|i| {
+            let x = i as f64 * 0.5;
+            let pressure = 0.6 * (std::f64::consts::PI * i as f64 / 40.0).sin();
+            sample(x / 50.0, 10.0 + x, 50.0, pressure)
+        })
+        .collect();
+    let path = BrushPath::new(&Stroke { samples });
+    let simulate = |stamp_spacing: f64| {
+        let settings = DriverSettings { stamp_spacing, ..Default::default() };
+        simulate_stroke(&b, &path, &settings, &mut Stats::default())
+    };
+    let (coarse, fine) = (simulate(0.5), simulate(0.0625));
+    let stamp_s = 0.5 * b.max_bristle_diameter_mm() / 50.0;
+    let (mut worst, mut compared, mut late_starts) = (0.0f64, 0, 0);
+    for (c, f) in coarse.contacts.bristles.iter().zip(&fine.contacts.bristles) {
+        if c.runs.len() != f.runs.len() || c.runs.is_empty() {
+            continue;
+        }
+        for (rc, rf) in c.runs.iter().zip(&f.runs) {
+            let (c0, f0) = (rc[0].t_s, rf[0].t_s);
+            let (c1, f1) = (rc[rc.len() - 1].t_s, rf[rf.len() - 1].t_s);
+            worst = worst.max((c0 - f0).abs()).max((c1 - f1).abs());
+            late_starts += usize::from(c0 > 0.0);
+            compared += 1;
+        }
+    }
+    println!("{compared} runs; first/last contact times agree within {worst:.6} s (stamp {stamp_s:.4} s)");
+    assert!(compared >= 10 && late_starts >= 10, "{compared} runs, {late_starts} start mid-stroke");
+    assert!(worst < 0.05 * stamp_s, "{worst} s apart, stamp interval {stamp_s} s");
+}

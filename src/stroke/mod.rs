@@ -15,7 +15,10 @@ pub use driver::simulate_stroke;
 pub struct ContactPose {
     /// Time of the stamp, s.
     pub t_s: f64,
-    /// Index of the stamp within the stroke (shared by all bristles at that instant).
+    /// Index of the stamp within the stroke (shared by all bristles at that instant). A pose
+    /// between stamps k-1 and k (a touch-down, a lift-off, or an extra pose where the
+    /// bristle's motion is not straight; its own `t_s`) carries k, a touch-down k-1, so a
+    /// run's indices rise by 0 or 1 from pose to pose.
     #[serde(default)]
     pub stamp: u32,
     /// Ellipse centre, mm (document space, y down).
@@ -31,7 +34,8 @@ pub struct ContactPose {
 pub struct BristleContacts {
     pub id: u32,
     pub diameter_mm: f64,
-    /// Each run is a maximal sequence of consecutive stamps in contact.
+    /// Each run is a maximal sequence of consecutive stamps in contact, from the interpolated
+    /// touch-down to the interpolated lift-off.
     pub runs: Vec<Vec<ContactPose>>,
 }
 
