@@ -97,6 +97,24 @@ pub fn midpoint_deviation_mm(a: &Ellipse, m: &Ellipse, b: &Ellipse) -> f64 {
         .fold(0.0, f64::max)
 }
 
+/// How far ellipse `inner` reaches beyond ellipse `outer` in any direction, mm (the largest
+/// difference of their support functions over 64 directions; <= 0 when `outer` contains it).
+pub fn protrusion_mm(inner: &Ellipse, outer: &Ellipse) -> f64 {
+    let support = |e: &Ellipse, n: [f64; 2]| {
+        let (s, c) = e.angle_rad.sin_cos();
+        let (un, vn) = (c * n[0] + s * n[1], -s * n[0] + c * n[1]);
+        e.center_mm[0] * n[0]
+            + e.center_mm[1] * n[1]
+            + ((e.radii_mm[0] * un).powi(2) + (e.radii_mm[1] * vn).powi(2)).sqrt()
+    };
+    (0..64)
+        .map(|k| {
+            let (s, c) = (k as f64 * std::f64::consts::TAU / 64.0).sin_cos();
+            support(inner, [c, s]) - support(outer, [c, s])
+        })
+        .fold(f64::NEG_INFINITY, f64::max)
+}
+
 /// `angle` plus or minus a multiple of pi, whichever is nearest `previous` (an ellipse is the
 /// same turned by pi; consumers interpolating angles see no jumps).
 pub fn unwrap_half_turn(angle: f64, previous: f64) -> f64 {
@@ -149,6 +167,32 @@ mod tests {
             last_a = Some(e.radii_mm[0]);
         }
         assert!(last_a.unwrap() > 2.0);
+    }
+
+    #[test]
+    fn protrusion_is_how_far_one_ellipse_leaves_another() {
+        let e =
+            |x: f64, a: f64| Ellipse { center_mm: [x, 0.0], radii_mm: [a, 0.1], angle_rad: 0.0 };
+        assert!((protrusion_mm(&e(0.0, 0.1), &e(0.0, 0.5)) - 0.0).abs() < 1e-12);
+        assert!((protrusion_mm(&e(0.3, 0.1), &e(0.0, 0.3)) - 0.1).abs() < 1e-12);
+        assert!((protrusion_mm(&e(0.0, 0.5), &e(0.0, 0.3)) - 0.2).abs() < 1e-12);
+    }
+
+    #[test]
+    fn straight_even_motion_does_not_deviate() {
+        let e = |x: f64, a: f64, ang: f64| Ellipse {
+            center_mm: [x, 1.0],
+            radii_mm: [a, 0.1],
+            angle_rad: ang,
+        };
+        assert!(
+            midpoint_deviation_mm(&e(0.0, 0.3, 0.1), &e(1.0, 0.4, 0.1), &e(2.0, 0.5, 0.1)) < 1e-12
+        );
+        // A centre 0.2 mm off the chord, and a half turn of the angle (the same ellipse).
+        let off = Ellipse { center_mm: [1.0, 1.2], ..e(1.0, 0.4, 0.1 + std::f64::consts::PI) };
+        assert!(
+            (midpoint_deviation_mm(&e(0.0, 0.3, 0.1), &off, &e(2.0, 0.5, 0.1)) - 0.2).abs() < 1e-9
+        );
     }
 
     #[test]

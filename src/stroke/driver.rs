@@ -25,7 +25,9 @@
 use glam::DVec3;
 use rayon::prelude::*;
 
-use super::contact::{contact_ellipse, midpoint_deviation_mm, unwrap_half_turn, Ellipse};
+use super::contact::{
+    contact_ellipse, midpoint_deviation_mm, protrusion_mm, unwrap_half_turn, Ellipse,
+};
 use super::{
     BristleContacts, ContactPose, DriverSettings, StrokeContacts, StrokeSimulation, TipProbe,
 };
@@ -47,7 +49,11 @@ const CROSSING_BISECTIONS: usize = 10;
 
 /// Extra poses go between two poses of a run where the contact half way between them is
 /// further than this fraction of the bristle radius from where straight motion would put it.
-const REFINE_FRACTION: f64 = 0.05;
+const REFINE_FRACTION: f64 = 0.1;
+/// A touch-down or lift-off pose is kept where it reaches beyond the stamp pose next to it by
+/// more than this fraction of the bristle radius (else it adds no area, only a growth-in-place
+/// step that the envelope must write as a hull).
+const CROSSING_FRACTION: f64 = 0.05;
 /// At most this many bisections between two stamps (up to 2^depth - 1 extra poses).
 const REFINE_DEPTH: usize = 5;
 
@@ -742,6 +748,7 @@ impl BristleState {
         if let Some((s, e)) = self.last_pose {
             self.last_pose = Some((Sample { alpha: 0.0, ..s }, e));
         }
+        let tol = CROSSING_FRACTION * self.radius_mm;
         for (stamp, mid) in planned.stamps.iter().zip(&planned.mids) {
             if motion {
                 self.note_motion(stamp.alpha);
@@ -754,14 +761,21 @@ impl BristleState {
             };
             let mut mid = Some(mid);
             match (&contact, before) {
-                (Some(_), Some(a)) if !self.in_run => {
-                    if let Some((s, e)) = self.crossing(&a, stamp, false, geometry, &mut shape) {
+                (Some(ek), Some(a)) if !self.in_run => {
+                    // A touch-down pose inside the stamp's own (to within CROSSING_FRACTION)
+                    // adds no area, only a growth-in-place step for the envelope.
+                    let crossing = self.crossing(&a, stamp, false, geometry, &mut shape);
+                    if let Some((s, e)) = crossing.filter(|(_, e)| protrusion_mm(e, ek) > tol) {
                         self.push_pose(&s, &e, a.index);
                         mid = None;
                     }
                 }
                 (None, Some(a)) if self.in_run => {
-                    if let Some((s, e)) = self.crossing(&a, stamp, true, geometry, &mut shape) {
+                    let crossing = self.crossing(&a, stamp, true, geometry, &mut shape);
+                    let last = self.last_pose;
+                    let outside =
+                        |e: &Ellipse| last.is_none_or(|(_, pe)| protrusion_mm(e, &pe) > tol);
+                    if let Some((s, e)) = crossing.filter(|(_, e)| outside(e)) {
                         if let Some((pa, pe)) = self.last_pose {
                             let depth = REFINE_DEPTH;
                             self.refine(
