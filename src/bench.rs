@@ -3,9 +3,9 @@
 //! with a reference run at the knob's finest setting. The CLI (`bristle bench`) prints and
 //! writes the rows; this module only computes them.
 //!
-//! Errors: each bristle's exact (unfitted) sweep against the same bristle's in the reference
-//! run (the per-stroke unions for the bristle count, whose bristles differ), as the largest
-//! Hausdorff distance and the symmetric-difference area over perimeter, mm; and the RMS
+//! Errors: the per-stroke union of the exact (unfitted) envelope sweeps against the reference
+//! run's, as the largest Hausdorff distance and the symmetric-difference area over perimeter,
+//! mm; and the RMS
 //! distance of every bristle tip at fixed arc lengths, mm. For the fit tolerance: each fitted
 //! sweep against the exact hull union of its own poses. The summary holds every accuracy
 //! knob's default to [`DEFAULT_ERROR_LIMIT_MM`].
@@ -261,35 +261,26 @@ impl ErrorSum {
     }
 }
 
-/// Errors of a run against a reference: (max Hausdorff, area error, tip RMS), on the exact
-/// (unfitted) sweeps, so a knob's error is its own, not the curve fit's (the fit tolerance's
-/// rows measure that; the output's error is at most the sum of the two). With the same
-/// bristles, each bristle's sweep is compared with its own reference (a sliver between two
-/// bristles, open in one run and closed in the other, would put boundary points far from the
-/// other union's boundary though the areas differ by a hair); a stroke where a bristle
-/// touches in one run only is compared as a whole, as are all strokes for the bristle count.
+/// Errors of a run against a reference: (max Hausdorff, area error, tip RMS), between the
+/// per-stroke unions of the exact (unfitted) envelope sweeps, so a knob's error is its own,
+/// not the curve fit's (the fit tolerance's rows measure that; the output's error is at most
+/// the sum of the two). Unions, not bristle by bristle: an envelope outline that strays from
+/// its own hulls (issue 5's known case on example.json, about 0.2 mm whatever the knob) is
+/// covered by its neighbours there.
 fn errors(run: &RunOutput, reference: &RunOutput, same_bristles: bool) -> (f64, f64, Option<f64>) {
     let mut sum = ErrorSum::default();
     for (a, b) in run.sims.iter().zip(&reference.sims) {
-        let (ba, bb) = (&a.contacts.bristles, &b.contacts.bristles);
-        let paired = same_bristles
-            && ba.len() == bb.len()
-            && ba.iter().zip(bb).all(|(x, y)| x.runs.is_empty() == y.runs.is_empty());
-        if paired {
-            for (x, y) in ba.iter().zip(bb).filter(|(x, _)| !x.runs.is_empty()) {
-                sum.add(&envelope_path(x), &envelope_path(y));
-            }
-        } else {
-            sum.add(&envelope_union(a), &envelope_union(b));
-        }
+        sum.add(&envelope_union(a), &envelope_union(b));
     }
     let (hausdorff, area_error) = sum.result();
     let tip_rms = same_bristles.then(|| tip_rms_mm(&run.sims, &reference.sims));
     (hausdorff, area_error, tip_rms)
 }
 
-/// Errors of a run's fitted sweeps against the exact hull union of its own poses, bristle by
-/// bristle (the tolerance is a promise about each path).
+/// Errors of a run's fitted sweeps against the exact hull union of their own poses, bristle
+/// by bristle (the tolerance is a promise about each path, and a sliver between two bristles,
+/// open in one union and closed in the other, would put boundary points of one union far
+/// from the other's boundary though the areas differ by a hair).
 fn fit_errors(run: &RunOutput) -> (f64, f64) {
     let mut sum = ErrorSum::default();
     for (sim, sweeps) in run.sims.iter().zip(&run.sweeps) {
