@@ -219,7 +219,7 @@ fn run_once(recording: &Recording, settings: &Settings) -> Result<RunOutput> {
 fn envelope_path(bristle: &BristleContacts) -> BezPath {
     let mut path = BezPath::new();
     for run in &bristle.runs {
-        for chain in run_chains(&run_ellipses(run)) {
+        for chain in run_chains(&run_ellipses(run), crate::vector::DEFAULT_TOLERANCE_MM) {
             append_chain(&chain.segs, &mut path, REFERENCE_ACCURACY_MM);
         }
     }
