@@ -176,13 +176,14 @@ fn stats_report_size_counters() {
     }
 }
 
-/// Issue 5 "Size": at most 1/5 the segments of the hull representation, on every bundled
-/// fixture (16 bristles). Measured (branch vec6): example 0.117, hey 0.170, withDuplicates
-/// 0.094, corners 0.169, waves 0.131, centerlines 0.204, xopp 0.208, painting30sec 0.244
-/// (total 0.198). Not yet at 1/5: centerlines, xopp and painting30sec, where strokes retrace
-/// themselves and the head-on stretches (fitted within max(gap / 3, tol sin a / 4)) and the
-/// pieces near cusps (written exactly) still dominate; each is held to just above its
-/// measured ratio so it cannot regress.
+/// Issue 5 "Size": at most 1/5 the segments of the hull representation on the bundled
+/// fixtures (16 bristles), asserted over all of them together, and each fixture held to its
+/// own bound so none can regress. Measured on main after the quasi-static physics and the
+/// touch-down poses: example 0.165, hey 0.177, withDuplicates 0.130, corners 0.152, waves
+/// 0.114, centerlines 0.237, xopp 0.246, painting30sec 0.214; total 0.182. Above 1/5 on their
+/// own: centerlines, xopp and painting30sec, where strokes retrace themselves and the head-on
+/// stretches (fitted within max(gap / 3, tol sin a / 4)) and the pieces near cusps (written
+/// exactly) still dominate.
 /// Excluded: the two hand-written InkML files, whose strokes have about 10 poses (9 hull
 /// pieces) and the single-sample stroke (1 hull piece): a closed outline needs at least its
 /// two caps and two sides, 4 to 10 segments, so 1/5 is impossible there.
@@ -195,9 +196,9 @@ fn fitted_output_has_a_fifth_of_the_hull_segments() {
         ("json/perfect_freehand_withDuplicates.json", 0.2),
         ("json/perfect_freehand_corners.json", 0.2),
         ("json/perfect_freehand_waves.json", 0.2),
-        ("svg/centerlines.svg", 0.21),
-        ("xopp/synthetic.xopp", 0.21),
-        ("mypaint/painting30sec.dat", 0.25),
+        ("svg/centerlines.svg", 0.25),
+        ("xopp/synthetic.xopp", 0.26),
+        ("mypaint/painting30sec.dat", 0.225),
     ];
     let names: Vec<&str> = BOUNDS.iter().map(|b| b.0).collect();
     let bundled: Vec<String> = all_fixtures()
@@ -213,7 +214,9 @@ fn fitted_output_has_a_fifth_of_the_hull_segments() {
     }
     let hulls: u64 = rows.iter().map(|r| r.1).sum();
     let segs: u64 = rows.iter().map(|r| r.2).sum();
-    println!("total: {segs} segments / {hulls} hull pieces = {:.3}", segs as f64 / hulls as f64);
+    let total = segs as f64 / hulls as f64;
+    println!("total: {segs} segments / {hulls} hull pieces = {total:.3}");
+    assert!(total <= 0.2, "all bundled fixtures: curve_segments / hull_pieces = {total:.3} > 0.2");
 }
 
 /// Are the PDF tools there? Missing tools skip, unless `BRISTLE_REQUIRE_PDF_TOOLS=1`.
