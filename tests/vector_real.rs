@@ -133,11 +133,31 @@ fn diagnose_negative_winding() {
 /// 0.0036 mm.
 #[test]
 fn elongated_contact_sliding_along_its_axis_is_exact() {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/example-b20-poses.json");
-    let poses: PosesFile = serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
-    for b in &poses.strokes[0].bristles {
+    for b in &data_poses("example-b20-poses.json").strokes[0].bristles {
         let (sweep, c) = check_exact(&format!("example.json bristle {}", b.id), b, TOL);
         assert_eq!(sweep.hull_pieces, 386);
         assert!(c.hausdorff_mm < 0.5 * TOL, "{}", c.hausdorff_mm);
     }
+}
+
+/// Bristle 0 of stroke 0 of fixtures/xopp/synthetic.xopp at default settings (16 bristles,
+/// quasi-static physics; 535 poses): the stroke comes back along itself, and two passes' hulls
+/// abut along nearly the same line. Their union keeps a crack 40 nm wide and 3 mm long (with
+/// pinholes up to 0.6 um) that the sweep fills: the check counted its sides as boundary
+/// (Hausdorff 3.12 mm). It now skips reference boundary points inside such cracks
+/// (check.rs, `compare`): measured 0.0060 mm.
+#[test]
+fn returning_pass_abutting_an_earlier_one_is_exact() {
+    for b in &data_poses("xopp-b0-poses.json").strokes[0].bristles {
+        let (sweep, c) = check_exact(&format!("synthetic.xopp bristle {}", b.id), b, TOL);
+        assert_eq!(sweep.hull_pieces, 534);
+        assert!(c.hausdorff_mm < 0.8 * TOL, "{}", c.hausdorff_mm);
+        assert!(c.area_error_mm() < 0.1 * TOL, "{}", c.area_error_mm());
+    }
+}
+
+/// A poses file of tests/data.
+fn data_poses(name: &str) -> PosesFile {
+    let path = format!("{}/tests/data/{name}", env!("CARGO_MANIFEST_DIR"));
+    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
 }

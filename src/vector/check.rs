@@ -316,6 +316,9 @@ fn drop_short_runs(xs: &mut Vec<f64>, min_run: f64) {
 /// also give the perimeter by Cauchy-Crofton (exact for circles, within 4% for any segment).
 const DIRECTIONS: usize = 4;
 
+/// Directions probed around a reference boundary point to tell a crack from a boundary.
+const CRACK_DIRECTIONS: usize = 16;
+
 /// Compares the nonzero fill of `path` with that of `reference`.
 pub fn compare(path: &BezPath, reference: &BezPath, res: Resolution) -> Comparison {
     let fa = Flat::new(path, res.flatten_mm);
@@ -361,7 +364,28 @@ pub fn compare(path: &BezPath, reference: &BezPath, res: Resolution) -> Comparis
                 .fold((0.0f64, Point::ZERO), |m, v| if v.0 > m.0 { v } else { m })
         };
     let (ab, at_a) = farthest(&pts_a, &grid_b);
-    let (ba, at_b) = farthest(&pts_b, &grid_a);
+    // Where hulls of two passes abut along nearly the same line, their union keeps a crack
+    // far narrower than any resolution (xopp/synthetic.xopp bristle 0: 40 nm wide, 3 mm
+    // long, with pinholes up to 0.6 um) that scanlines running along it still cross as long
+    // runs. A reference boundary point inside such a crack (filled a row spacing away on both
+    // sides in 3/4 of the directions: a real boundary passes only within about asin(h / 2R)
+    // of its tangent, R its radius of curvature) is no boundary.
+    let r = h;
+    let in_crack = |p: Point| {
+        let both = (0..CRACK_DIRECTIONS)
+            .filter(|&k| {
+                let a = std::f64::consts::PI * k as f64 / CRACK_DIRECTIONS as f64;
+                let d = kurbo::Vec2::new(a.cos(), a.sin()) * r;
+                fb.winding_at(p + d) != 0 && fb.winding_at(p - d) != 0
+            })
+            .count();
+        4 * both >= 3 * CRACK_DIRECTIONS
+    };
+    let (ba, at_b) = pts_b
+        .iter()
+        .map(|&p| (grid_a.nearest_distance(p), p))
+        .filter(|&(d, p)| d <= 2.0 * h || !in_crack(p))
+        .fold((0.0f64, Point::ZERO), |m, v| if v.0 > m.0 { v } else { m });
     let (hausdorff, worst_at) = if ab >= ba { (ab, at_a) } else { (ba, at_b) };
     Comparison {
         hausdorff_mm: hausdorff,
@@ -421,6 +445,22 @@ mod tests {
             let mut split = Rect::new(0.0, 0.0, 1.0, 1.0).to_path(1e-9);
             split.extend(Rect::new(1.0 + gap, 0.0, 2.0, 1.0).to_path(1e-9).iter());
             let c = compare(&split, &whole, Resolution::for_tolerance(0.01));
+            assert!((c.hausdorff_mm - want).abs() < 0.01, "gap {gap}: {c:?}");
+        }
+    }
+
+    #[test]
+    fn sub_resolution_cracks_of_the_reference_are_ignored() {
+        use kurbo::{Affine, Rect};
+        // A reference of two rectangles abutting along a line tilted 0.05 rad off the rows
+        // (so rows run along the crack for 20 um): a 40 nm crack is no boundary, a 0.002 mm
+        // one is (0.5 mm from the boundary).
+        let tilt = Affine::rotate(0.05);
+        let whole = tilt * Rect::new(0.0, 0.0, 2.0, 1.0).to_path(1e-9);
+        for (gap, want) in [(0.00004, 0.0), (0.002, 0.5)] {
+            let mut split = tilt * Rect::new(0.0, 0.0, 2.0, 0.5).to_path(1e-9);
+            split.extend((tilt * Rect::new(0.0, 0.5 + gap, 2.0, 1.0).to_path(1e-9)).iter());
+            let c = compare(&whole, &split, Resolution::for_tolerance(0.01));
             assert!((c.hausdorff_mm - want).abs() < 0.01, "gap {gap}: {c:?}");
         }
     }
