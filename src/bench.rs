@@ -25,7 +25,7 @@ use crate::vector::check::{compare, Resolution};
 use crate::vector::ellipse::append_chain;
 use crate::vector::envelope::run_chains;
 use crate::vector::hull::{run_ellipses, REFERENCE_ACCURACY_MM};
-use crate::vector::{hull_union_path, write_svg, StrokeSweeps};
+use crate::vector::{write_svg, StrokeSweeps};
 
 /// The most Hausdorff error the default settings may show against a knob's reference, mm
 /// (issue 7).
@@ -245,14 +245,20 @@ struct ErrorSum {
 }
 
 impl ErrorSum {
-    fn add(&mut self, path: &BezPath, reference: &BezPath) {
-        if path.elements().is_empty() && reference.elements().is_empty() {
-            return;
+    /// Compares each (path, reference) pair, in parallel, and folds the results in order, so the
+    /// sums do not depend on the number of threads.
+    fn add_all(&mut self, pairs: Vec<(BezPath, BezPath)>) {
+        use rayon::prelude::*;
+        let comparisons: Vec<_> = pairs
+            .par_iter()
+            .filter(|(p, r)| !(p.elements().is_empty() && r.elements().is_empty()))
+            .map(|(p, r)| compare(p, r, MEASURE_RESOLUTION))
+            .collect();
+        for c in comparisons {
+            self.hausdorff_mm = self.hausdorff_mm.max(c.hausdorff_mm);
+            self.xor_mm2 += c.symmetric_difference_mm2;
+            self.perimeter_mm += c.reference_perimeter_mm;
         }
-        let c = compare(path, reference, MEASURE_RESOLUTION);
-        self.hausdorff_mm = self.hausdorff_mm.max(c.hausdorff_mm);
-        self.xor_mm2 += c.symmetric_difference_mm2;
-        self.perimeter_mm += c.reference_perimeter_mm;
     }
 
     fn result(&self) -> (f64, f64) {
@@ -269,26 +275,34 @@ impl ErrorSum {
 /// covered by its neighbours there.
 fn errors(run: &RunOutput, reference: &RunOutput, same_bristles: bool) -> (f64, f64, Option<f64>) {
     let mut sum = ErrorSum::default();
-    for (a, b) in run.sims.iter().zip(&reference.sims) {
-        sum.add(&envelope_union(a), &envelope_union(b));
-    }
+    sum.add_all(
+        run.sims
+            .iter()
+            .zip(&reference.sims)
+            .map(|(a, b)| (envelope_union(a), envelope_union(b)))
+            .collect(),
+    );
     let (hausdorff, area_error) = sum.result();
     let tip_rms = same_bristles.then(|| tip_rms_mm(&run.sims, &reference.sims));
     (hausdorff, area_error, tip_rms)
 }
 
-/// Errors of a run's fitted sweeps against the exact hull union of their own poses, bristle
-/// by bristle (the tolerance is a promise about each path, and a sliver between two bristles,
-/// open in one union and closed in the other, would put boundary points of one union far
-/// from the other's boundary though the areas differ by a hair).
+/// Errors of a run's fitted sweeps against their own exact envelope outlines (the unfitted
+/// sweeps every other knob is measured on, checked against the hull unions by the exactness
+/// tests; comparing with the outlines instead of the per-pose hulls is about twice as fast),
+/// bristle by bristle (the tolerance is a promise about each path, and a sliver between two
+/// bristles, open in one union and closed in the other, would put boundary points of one union
+/// far from the other's boundary though the areas differ by a hair).
 fn fit_errors(run: &RunOutput) -> (f64, f64) {
-    let mut sum = ErrorSum::default();
+    let mut pairs = Vec::new();
     for (sim, sweeps) in run.sims.iter().zip(&run.sweeps) {
         for b in sim.contacts.bristles.iter().filter(|b| !b.runs.is_empty()) {
             let fitted = sweeps.sweeps.iter().find(|s| s.id == b.id).map(|s| s.path.clone());
-            sum.add(&fitted.unwrap_or_default(), &hull_union_path(b));
+            pairs.push((fitted.unwrap_or_default(), envelope_path(b)));
         }
     }
+    let mut sum = ErrorSum::default();
+    sum.add_all(pairs);
     sum.result()
 }
 

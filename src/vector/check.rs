@@ -324,31 +324,50 @@ pub fn compare(path: &BezPath, reference: &BezPath, res: Resolution) -> Comparis
     let fa = Flat::new(path, res.flatten_mm);
     let fb = Flat::new(reference, res.flatten_mm);
     let h = res.row_mm;
+    // The scan directions are independent: scanned in parallel, combined in direction order
+    // (the result does not depend on the number of threads).
+    use rayon::prelude::*;
+    let per_direction: Vec<_> = (0..DIRECTIONS)
+        .into_par_iter()
+        .map(|k| {
+            let angle = std::f64::consts::PI * k as f64 / DIRECTIONS as f64;
+            let (ra, rb) = if k == 0 {
+                (None, None)
+            } else {
+                (Some(fa.rotated(angle)), Some(fb.rotated(angle)))
+            };
+            let (ga, gb) = (ra.as_ref().unwrap_or(&fa), rb.as_ref().unwrap_or(&fb));
+            let bounds = ga.bounds().union(gb.bounds());
+            let n_rows = ((bounds.height() / h).ceil() as usize).max(1);
+            let row_h = bounds.height() / n_rows as f64;
+            let (s, c) = angle.sin_cos();
+            let unrotate = |x: f64, y: f64| Point::new(c * x - s * y, s * x + c * y);
+            let (mut area, mut min_winding, mut crossings_b) = (0.0, 0, 0usize);
+            let (mut pts_a, mut pts_b) = (Vec::new(), Vec::new());
+            for r in 0..n_rows {
+                let y = bounds.y0 + (r as f64 + 0.5) * row_h;
+                let scan = scan_row(&ga.crossings(y), &gb.crossings(y), 2.0 * res.flatten_mm);
+                if k == 0 {
+                    area += scan.xor_len * row_h;
+                }
+                min_winding = min_winding.min(scan.min_winding_a);
+                crossings_b += scan.boundary_b.len();
+                pts_a.extend(scan.boundary_a.iter().map(|&x| unrotate(x, y)));
+                pts_b.extend(scan.boundary_b.iter().map(|&x| unrotate(x, y)));
+            }
+            (area, min_winding, crossings_b, pts_a, pts_b)
+        })
+        .collect();
     let mut area = 0.0;
     let mut min_winding = 0;
     let mut crossings_b = 0usize;
     let (mut pts_a, mut pts_b) = (Vec::new(), Vec::new());
-    for k in 0..DIRECTIONS {
-        let angle = std::f64::consts::PI * k as f64 / DIRECTIONS as f64;
-        let (ra, rb) =
-            if k == 0 { (None, None) } else { (Some(fa.rotated(angle)), Some(fb.rotated(angle))) };
-        let (ga, gb) = (ra.as_ref().unwrap_or(&fa), rb.as_ref().unwrap_or(&fb));
-        let bounds = ga.bounds().union(gb.bounds());
-        let n_rows = ((bounds.height() / h).ceil() as usize).max(1);
-        let row_h = bounds.height() / n_rows as f64;
-        let (s, c) = angle.sin_cos();
-        let unrotate = |x: f64, y: f64| Point::new(c * x - s * y, s * x + c * y);
-        for r in 0..n_rows {
-            let y = bounds.y0 + (r as f64 + 0.5) * row_h;
-            let scan = scan_row(&ga.crossings(y), &gb.crossings(y), 2.0 * res.flatten_mm);
-            if k == 0 {
-                area += scan.xor_len * row_h;
-            }
-            min_winding = min_winding.min(scan.min_winding_a);
-            crossings_b += scan.boundary_b.len();
-            pts_a.extend(scan.boundary_a.iter().map(|&x| unrotate(x, y)));
-            pts_b.extend(scan.boundary_b.iter().map(|&x| unrotate(x, y)));
-        }
+    for (a, w, cb, pa, pb) in per_direction {
+        area += a;
+        min_winding = min_winding.min(w);
+        crossings_b += cb;
+        pts_a.extend(pa);
+        pts_b.extend(pb);
     }
     // Crofton: L = 1/2 * integral over directions of (crossings x line spacing).
     let perimeter = 0.5 * std::f64::consts::PI / DIRECTIONS as f64 * h * crossings_b as f64;
@@ -357,12 +376,13 @@ pub fn compare(path: &BezPath, reference: &BezPath, res: Resolution) -> Comparis
     let cell = h * 4.0;
     let grid_a = PointGrid::new(pts_a.clone(), cell);
     let grid_b = PointGrid::new(pts_b.clone(), cell);
-    let farthest =
-        |pts: &[Point], grid: &PointGrid| {
-            pts.iter()
-                .map(|&p| (grid.nearest_distance(p), p))
-                .fold((0.0f64, Point::ZERO), |m, v| if v.0 > m.0 { v } else { m })
-        };
+    let farthest = |pts: &[Point], grid: &PointGrid| {
+        // The first farthest point in order, as a sequential fold would pick: rayon's
+        // reduce combines neighbours left before right.
+        pts.par_iter()
+            .map(|&p| (grid.nearest_distance(p), p))
+            .reduce(|| (0.0f64, Point::ZERO), |m, v| if v.0 > m.0 { v } else { m })
+    };
     let (ab, at_a) = farthest(&pts_a, &grid_b);
     // Where hulls of two passes abut along nearly the same line, their union keeps a crack
     // far narrower than any resolution (xopp/synthetic.xopp bristle 0: 40 nm wide, 3 mm
