@@ -106,9 +106,11 @@ fn every_bristle_of_the_small_fixtures_is_exact() {
 /// The long recordings, every pose of a deterministic subset of their bristles: in stroke s,
 /// the bristles with (id + s) % every == 0, so each bristle id is checked in some stroke. The
 /// check costs time in proportion to the stroke's length (dev profile, 16 bristles: about 1 s
-/// per 1000 poses).
+/// per 1000 poses). `BRISTLE_EXACT_ALL=1` checks every bristle (about 10x the work; run it in
+/// release: `BRISTLE_EXACT_ALL=1 cargo test --release --test e2e_vector long_recordings`).
 #[test]
 fn long_recordings_are_exact_on_a_subset_of_bristles() {
+    let all = std::env::var("BRISTLE_EXACT_ALL").as_deref() == Ok("1");
     let tol = bristle::pipeline::DEFAULT_TOLERANCE_MM;
     let mut checked = 0;
     let mut poses = 0;
@@ -119,6 +121,7 @@ fn long_recordings_are_exact_on_a_subset_of_bristles() {
         ("svg/centerlines.svg", 2),
         ("mypaint/painting30sec.dat", 32),
     ] {
+        let every = if all { 1 } else { every };
         let sims = simulate(&recording(&fixture(name)));
         for (s, sim) in sims.iter().enumerate() {
             for b in sim.contacts.bristles.iter().filter(|b| !b.runs.is_empty()) {
