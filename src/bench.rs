@@ -176,8 +176,15 @@ pub struct Row {
     pub wall_s: f64,
     /// CPU time of that run (all threads), s.
     pub cpu_s: f64,
-    /// Largest per-stroke Hausdorff distance to the reference, mm.
+    /// Largest per-stroke Hausdorff distance between the boundaries of the run's and the
+    /// reference's painted regions, mm (the stricter measure: see `region_hausdorff_mm`).
     pub hausdorff_mm: f64,
+    /// Largest per-stroke Hausdorff distance between the painted regions as point sets, mm:
+    /// how far paint of one run lies from paint of the other. The defaults are held to
+    /// [`DEFAULT_ERROR_LIMIT_MM`] in this measure. A sliver left open between two bristle
+    /// tracks in one run and closed in the other costs half its width here, but its distance
+    /// to the outer boundary in `hausdorff_mm`.
+    pub region_hausdorff_mm: f64,
     /// Symmetric-difference area over the reference perimeter, all strokes, mm.
     pub area_error_mm: f64,
     /// RMS distance of the bristle tips to the reference's at fixed arc lengths, mm (absent
@@ -185,6 +192,13 @@ pub struct Row {
     pub tip_rms_mm: Option<f64>,
     pub output_bytes: u64,
     pub curve_segments: u64,
+}
+
+impl Row {
+    /// Whether this row's error is under [`DEFAULT_ERROR_LIMIT_MM`] (region Hausdorff).
+    pub fn within_limit(&self) -> bool {
+        self.region_hausdorff_mm < DEFAULT_ERROR_LIMIT_MM
+    }
 }
 
 /// What one run produced.
@@ -240,6 +254,7 @@ fn envelope_union(sim: &StrokeSimulation) -> BezPath {
 #[derive(Default)]
 struct ErrorSum {
     hausdorff_mm: f64,
+    region_hausdorff_mm: f64,
     xor_mm2: f64,
     perimeter_mm: f64,
 }
@@ -256,15 +271,29 @@ impl ErrorSum {
             .collect();
         for c in comparisons {
             self.hausdorff_mm = self.hausdorff_mm.max(c.hausdorff_mm);
+            self.region_hausdorff_mm = self.region_hausdorff_mm.max(c.region_hausdorff_mm);
             self.xor_mm2 += c.symmetric_difference_mm2;
             self.perimeter_mm += c.reference_perimeter_mm;
         }
     }
 
-    fn result(&self) -> (f64, f64) {
+    fn result(&self, tip_rms_mm: Option<f64>) -> Errors {
         let area = if self.perimeter_mm > 0.0 { self.xor_mm2 / self.perimeter_mm } else { 0.0 };
-        (self.hausdorff_mm, area)
+        Errors {
+            hausdorff_mm: self.hausdorff_mm,
+            region_hausdorff_mm: self.region_hausdorff_mm,
+            area_error_mm: area,
+            tip_rms_mm,
+        }
     }
+}
+
+/// A run's errors against its reference (see [`Row`]).
+struct Errors {
+    hausdorff_mm: f64,
+    region_hausdorff_mm: f64,
+    area_error_mm: f64,
+    tip_rms_mm: Option<f64>,
 }
 
 /// Errors of a run against a reference: (max Hausdorff, area error, tip RMS), between the
@@ -273,7 +302,7 @@ impl ErrorSum {
 /// the sum of the two). Unions, not bristle by bristle: an envelope outline that strays from
 /// its own hulls (issue 5's known case on example.json, about 0.2 mm whatever the knob) is
 /// covered by its neighbours there.
-fn errors(run: &RunOutput, reference: &RunOutput, same_bristles: bool) -> (f64, f64, Option<f64>) {
+fn errors(run: &RunOutput, reference: &RunOutput, same_bristles: bool) -> Errors {
     let mut sum = ErrorSum::default();
     sum.add_all(
         run.sims
@@ -282,9 +311,7 @@ fn errors(run: &RunOutput, reference: &RunOutput, same_bristles: bool) -> (f64, 
             .map(|(a, b)| (envelope_union(a), envelope_union(b)))
             .collect(),
     );
-    let (hausdorff, area_error) = sum.result();
-    let tip_rms = same_bristles.then(|| tip_rms_mm(&run.sims, &reference.sims));
-    (hausdorff, area_error, tip_rms)
+    sum.result(same_bristles.then(|| tip_rms_mm(&run.sims, &reference.sims)))
 }
 
 /// Errors of a run's fitted sweeps against their own exact envelope outlines (the unfitted
@@ -293,7 +320,7 @@ fn errors(run: &RunOutput, reference: &RunOutput, same_bristles: bool) -> (f64, 
 /// bristle by bristle (the tolerance is a promise about each path, and a sliver between two
 /// bristles, open in one union and closed in the other, would put boundary points of one union
 /// far from the other's boundary though the areas differ by a hair).
-fn fit_errors(run: &RunOutput) -> (f64, f64) {
+fn fit_errors(run: &RunOutput) -> Errors {
     let mut pairs = Vec::new();
     for (sim, sweeps) in run.sims.iter().zip(&run.sweeps) {
         for b in sim.contacts.bristles.iter().filter(|b| !b.runs.is_empty()) {
@@ -303,7 +330,7 @@ fn fit_errors(run: &RunOutput) -> (f64, f64) {
     }
     let mut sum = ErrorSum::default();
     sum.add_all(pairs);
-    sum.result()
+    sum.result(Some(0.0))
 }
 
 /// RMS distance between matching tip probes (same stroke, same arc length, same bristle), mm.
@@ -371,12 +398,9 @@ pub fn sweep_knob(
     for &value in &sweep.settings {
         let settings = defaults.with(sweep.knob, value);
         let (out, wall_s, cpu_s) = timed_run(recording, &settings, repeats)?;
-        let (hausdorff_mm, area_error_mm, tip_rms_mm) = match &reference {
+        let e = match &reference {
             Some(r) => errors(&out, r, sweep.knob != Knob::Bristles),
-            None => {
-                let (h, a) = fit_errors(&out);
-                (h, a, Some(0.0))
-            }
+            None => fit_errors(&out),
         };
         rows.push(Row {
             input: input.to_string(),
@@ -386,9 +410,10 @@ pub fn sweep_knob(
             is_default: (value - sweep.default).abs() <= 1e-9 * sweep.default.abs().max(1.0),
             wall_s,
             cpu_s,
-            hausdorff_mm,
-            area_error_mm,
-            tip_rms_mm,
+            hausdorff_mm: e.hausdorff_mm,
+            region_hausdorff_mm: e.region_hausdorff_mm,
+            area_error_mm: e.area_error_mm,
+            tip_rms_mm: e.tip_rms_mm,
             output_bytes: out.output_bytes,
             curve_segments: out.stats.curve_segments,
         });
@@ -403,8 +428,11 @@ pub struct KnobSummary {
     pub accuracy_knob: bool,
     /// The default setting.
     pub setting: f64,
-    /// Largest Hausdorff error of the default over the recordings, mm, and where.
+    /// Largest Hausdorff error (painted regions as point sets) of the default over the
+    /// recordings, mm, and where.
     pub worst_default_hausdorff_mm: f64,
+    /// Largest boundary Hausdorff error of the default over the recordings, mm.
+    pub worst_default_boundary_hausdorff_mm: f64,
     pub worst_input: String,
     /// Recordings measured.
     pub inputs: usize,
@@ -421,18 +449,20 @@ pub fn summarize(rows: &[Row]) -> Vec<KnobSummary> {
             let defaults: Vec<&Row> =
                 rows.iter().filter(|r| r.knob == knob && r.is_default).collect();
             let worst = defaults.iter().copied().reduce(|a, b| {
-                if b.hausdorff_mm > a.hausdorff_mm {
+                if b.region_hausdorff_mm > a.region_hausdorff_mm {
                     b
                 } else {
                     a
                 }
             })?;
-            let under = defaults.iter().all(|r| r.hausdorff_mm < DEFAULT_ERROR_LIMIT_MM);
+            let under = defaults.iter().all(|r| r.within_limit());
+            let boundary = defaults.iter().map(|r| r.hausdorff_mm).fold(0.0, f64::max);
             Some(KnobSummary {
                 knob,
                 accuracy_knob: knob.is_accuracy(),
                 setting: worst.setting,
-                worst_default_hausdorff_mm: worst.hausdorff_mm,
+                worst_default_hausdorff_mm: worst.region_hausdorff_mm,
+                worst_default_boundary_hausdorff_mm: boundary,
                 worst_input: worst.input.clone(),
                 inputs: defaults.len(),
                 under_limit: knob.is_accuracy().then_some(under),
@@ -449,13 +479,13 @@ pub fn pareto_front(rows: &[&Row]) -> Vec<usize> {
         rows[a]
             .wall_s
             .total_cmp(&rows[b].wall_s)
-            .then(rows[a].hausdorff_mm.total_cmp(&rows[b].hausdorff_mm))
+            .then(rows[a].region_hausdorff_mm.total_cmp(&rows[b].region_hausdorff_mm))
     });
     let mut front = Vec::new();
     let mut best = f64::INFINITY;
     for i in order {
-        if rows[i].hausdorff_mm < best {
-            best = rows[i].hausdorff_mm;
+        if rows[i].region_hausdorff_mm < best {
+            best = rows[i].region_hausdorff_mm;
             front.push(i);
         }
     }
@@ -476,6 +506,7 @@ mod tests {
             wall_s,
             cpu_s: wall_s,
             hausdorff_mm,
+            region_hausdorff_mm: hausdorff_mm,
             area_error_mm: 0.0,
             tip_rms_mm: None,
             output_bytes: 0,

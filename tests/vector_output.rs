@@ -2,6 +2,8 @@
 //! overlap rule holds in resvg's render, and the PDF passes qpdf and renders with poppler like
 //! the SVG does (when those tools are on PATH).
 
+mod common;
+mod e2e_support;
 mod vector_support;
 
 use std::path::{Path, PathBuf};
@@ -48,17 +50,9 @@ fn all_cases_drawing() -> Drawing {
     drawing(strokes)
 }
 
-/// Renders SVG text at [`DPI`]: premultiplied RGBA.
+/// Renders SVG text at [`DPI`] with resvg: premultiplied RGBA.
 fn render_svg(svg: &str) -> tiny_skia::Pixmap {
-    let tree = usvg::Tree::from_str(svg, &usvg::Options::default()).expect("usvg parses");
-    // usvg sizes mm at 96 px per inch.
-    let scale = (DPI / 96.0) as f32;
-    let size = tree.size();
-    let w = (size.width() * scale).ceil() as u32;
-    let h = (size.height() * scale).ceil() as u32;
-    let mut pixmap = tiny_skia::Pixmap::new(w.max(1), h.max(1)).expect("pixmap");
-    resvg::render(&tree, tiny_skia::Transform::from_scale(scale, scale), &mut pixmap.as_mut());
-    pixmap
+    e2e_support::resvg_render(svg.as_bytes(), DPI)
 }
 
 #[test]

@@ -146,7 +146,7 @@ fn verdict(r: &Row) -> &'static str {
     match (r.accuracy_knob, r.is_default) {
         (false, _) => "look",
         (true, false) => "",
-        (true, true) if r.hausdorff_mm < DEFAULT_ERROR_LIMIT_MM => "ok",
+        (true, true) if r.within_limit() => "ok",
         (true, true) => "OVER",
     }
 }
@@ -154,7 +154,8 @@ fn verdict(r: &Row) -> &'static str {
 /// Per knob, the default's worst error over the inputs against the limit.
 fn summary_text(summary: &[KnobSummary], all_under: bool) -> String {
     let mut out = format!(
-        "default settings against each knob's reference (Hausdorff, limit {DEFAULT_ERROR_LIMIT_MM} mm):\n"
+        "default settings against each knob's reference (Hausdorff of the painted regions, limit \
+         {DEFAULT_ERROR_LIMIT_MM} mm; boundary Hausdorff beside it):\n"
     );
     for k in summary {
         let verdict = match k.under_limit {
@@ -166,10 +167,11 @@ fn summary_text(summary: &[KnobSummary], all_under: bool) -> String {
         };
         let _ = writeln!(
             out,
-            "  {:<16} {:>6}  worst {:>9.5} mm ({}, {} inputs)  {verdict}",
+            "  {:<16} {:>6}  worst {:>9.5} mm (boundary {:>8.5} mm; {}, {} inputs)  {verdict}",
             k.knob.name(),
             k.setting,
             k.worst_default_hausdorff_mm,
+            k.worst_default_boundary_hausdorff_mm,
             short_name(&k.worst_input),
             k.inputs
         );
@@ -184,13 +186,14 @@ fn summary_text(summary: &[KnobSummary], all_under: bool) -> String {
 
 fn table_line(r: &Row) -> String {
     format!(
-        "{:<28} {:<16} {:>8} {:>9.4} {:>9.4} {:>10.5} {:>10.5} {:>10} {:>10} {:>5}",
+        "{:<28} {:<16} {:>8} {:>9.4} {:>9.4} {:>10.5} {:>10.5} {:>10.5} {:>10} {:>10} {:>5}",
         short_name(&r.input),
         r.knob.name(),
         format!("{}{}", r.setting, if r.is_default { "*" } else { "" }),
         r.wall_s,
         r.cpu_s,
         r.hausdorff_mm,
+        r.region_hausdorff_mm,
         r.area_error_mm,
         r.tip_rms_mm.map(|v| format!("{v:.5}")).unwrap_or_else(|| "-".into()),
         r.output_bytes,
@@ -208,13 +211,14 @@ fn short_name(path: &str) -> String {
 /// The table printed to standard output (also pasted into BENCHMARKS.md).
 fn table(rows: &[Row]) -> String {
     let mut out = format!(
-        "{:<28} {:<16} {:>8} {:>9} {:>9} {:>10} {:>10} {:>10} {:>10} {:>5}\n",
+        "{:<28} {:<16} {:>8} {:>9} {:>9} {:>10} {:>10} {:>10} {:>10} {:>10} {:>5}\n",
         "input",
         "knob",
         "setting",
         "wall_s",
         "cpu_s",
-        "hausdorff",
+        "boundary_h",
+        "region_h",
         "area_err",
         "tip_rms",
         "bytes",
@@ -226,21 +230,24 @@ fn table(rows: &[Row]) -> String {
     }
     out.push_str(
         "(* = default; errors in mm against the knob's finest setting, on the exact unfitted \
-         sweeps, except tolerance_mm: fitted against exact; check: the default against \
-         the limit; look: bristles is not an accuracy knob)\n",
+         sweeps, except tolerance_mm: fitted against exact; boundary_h / region_h: Hausdorff \
+         distance between the painted regions' boundaries / between the regions as point \
+         sets; check: region_h of the default against the limit; look: bristles is not an \
+         accuracy knob)\n",
     );
     out
 }
 
 fn csv(rows: &[Row]) -> String {
     let mut out = String::from(
-        "input,knob,accuracy_knob,setting,is_default,wall_s,cpu_s,hausdorff_mm,area_error_mm,\
+        "input,knob,accuracy_knob,setting,is_default,wall_s,cpu_s,hausdorff_mm,region_hausdorff_mm,\
+         area_error_mm,\
          tip_rms_mm,output_bytes,curve_segments\n",
     );
     for r in rows {
         let _ = writeln!(
             out,
-            "{},{},{},{},{},{:.6},{:.6},{:.6},{:.6},{},{},{}",
+            "{},{},{},{},{},{:.6},{:.6},{:.6},{:.6},{:.6},{},{},{}",
             r.input,
             r.knob.name(),
             r.accuracy_knob,
@@ -249,6 +256,7 @@ fn csv(rows: &[Row]) -> String {
             r.wall_s,
             r.cpu_s,
             r.hausdorff_mm,
+            r.region_hausdorff_mm,
             r.area_error_mm,
             r.tip_rms_mm.map(|v| format!("{v:.6}")).unwrap_or_default(),
             r.output_bytes,
@@ -274,7 +282,7 @@ fn plot_svg(rows: &[Row]) -> String {
         let panel: Vec<&Row> = rows.iter().filter(|r| r.knob == *knob).collect();
         let x0 = i as f64 * pw;
         let floor = 1e-6;
-        let ex: Vec<f64> = panel.iter().map(|r| r.hausdorff_mm.max(floor).log10()).collect();
+        let ex: Vec<f64> = panel.iter().map(|r| r.region_hausdorff_mm.max(floor).log10()).collect();
         let ty: Vec<f64> = panel.iter().map(|r| r.wall_s.max(1e-6).log10()).collect();
         let range = |v: &[f64]| {
             let lo = v.iter().cloned().fold(f64::INFINITY, f64::min);
@@ -291,7 +299,7 @@ fn plot_svg(rows: &[Row]) -> String {
         let _ = writeln!(
             s,
             "<text x=\"{:.1}\" y=\"18\" font-weight=\"bold\">{}</text>\n\
-             <text x=\"{:.1}\" y=\"{:.1}\">Hausdorff error, mm (log: 1e{:.1} .. 1e{:.1})</text>\n\
+             <text x=\"{:.1}\" y=\"{:.1}\">region Hausdorff error, mm (log: 1e{:.1} .. 1e{:.1})</text>\n\
              <text x=\"{:.1}\" y=\"{:.1}\" transform=\"rotate(-90 {:.1} {:.1})\">wall time, s (log: 1e{:.1} .. 1e{:.1})</text>\n\
              <rect x=\"{:.1}\" y=\"{:.1}\" width=\"{:.1}\" height=\"{:.1}\" fill=\"none\" stroke=\"#999\"/>",
             x0 + pad,

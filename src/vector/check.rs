@@ -8,6 +8,12 @@
 //! boundary points about a line spacing apart (for the Hausdorff distance, via a hash grid) and
 //! the perimeter by the Cauchy-Crofton formula. Interior edges (overlapping hulls, loops) are
 //! never boundary points, so these measure the filled regions, not the path data.
+//!
+//! Two Hausdorff distances: between the boundaries (the exactness tests' measure, and the
+//! stricter one), and between the filled regions as point sets (points sampled inside the runs
+//! filled by one region only, against the other's boundary), which is what `bench` compares
+//! runs by: an unfilled sliver between two bristle tracks costs half its width there, and its
+//! distance to the nearest outer boundary in the other.
 
 use std::collections::HashMap;
 
@@ -159,7 +165,10 @@ impl PointGrid {
         ((p.x / cell).floor() as i64, (p.y / cell).floor() as i64)
     }
 
-    fn nearest_distance(&self, q: Point) -> f64 {
+    /// The distance from `q` to the nearest point if it exceeds `floor`, else some distance at
+    /// most `floor` (the search stops at the first point that close): a farthest-point search
+    /// needs exact distances only for the points that could raise its maximum.
+    fn nearest_distance_above(&self, q: Point, floor: f64) -> f64 {
         if self.points.is_empty() {
             return f64::INFINITY;
         }
@@ -183,6 +192,9 @@ impl PointGrid {
                         for p in ps {
                             best = best.min((*p - q).hypot());
                         }
+                        if best <= floor {
+                            return best;
+                        }
                     }
                 }
             }
@@ -191,17 +203,23 @@ impl PointGrid {
             return best;
         }
         let start = self.points.partition_point(|p| p.x < q.x);
-        for p in self.points[start..].iter() {
-            if p.x - q.x >= best {
+        // Both directions at once, nearest x first, so a close point ends the search early.
+        let (mut right, mut left) =
+            (self.points[start..].iter(), self.points[..start].iter().rev());
+        let (mut r, mut l) = (right.next(), left.next());
+        while best > floor {
+            let dr = r.map_or(f64::INFINITY, |p| p.x - q.x);
+            let dl = l.map_or(f64::INFINITY, |p| q.x - p.x);
+            if dr.min(dl) >= best {
                 break;
             }
-            best = best.min((*p - q).hypot());
-        }
-        for p in self.points[..start].iter().rev() {
-            if q.x - p.x >= best {
-                break;
+            if dr <= dl {
+                best = best.min((*r.unwrap_or(&q) - q).hypot());
+                r = right.next();
+            } else {
+                best = best.min((*l.unwrap_or(&q) - q).hypot());
+                l = left.next();
             }
-            best = best.min((*p - q).hypot());
         }
         best
     }
@@ -212,6 +230,11 @@ impl PointGrid {
 pub struct Comparison {
     /// Hausdorff distance between the two regions' boundaries, mm.
     pub hausdorff_mm: f64,
+    /// Hausdorff distance between the two filled regions as point sets, mm: how far a point
+    /// filled by one lies from the other's fill. A sliver left unfilled by one and filled by
+    /// the other costs half its width here, but its distance to the outer boundary in
+    /// `hausdorff_mm`.
+    pub region_hausdorff_mm: f64,
     /// Area filled by exactly one of the two, mm^2.
     pub symmetric_difference_mm2: f64,
     /// Boundary length of the reference region, mm.
@@ -248,6 +271,8 @@ impl Resolution {
 /// winding of `a`, and the x of every boundary point of each (filled on one side only).
 struct RowScan {
     xor_len: f64,
+    /// Runs filled by `a` only (`true`) or by `b` only (`false`): (x0, x1, by_a).
+    xor_runs: Vec<(f64, f64, bool)>,
     min_winding_a: i32,
     boundary_a: Vec<f64>,
     boundary_b: Vec<f64>,
@@ -256,8 +281,13 @@ struct RowScan {
 fn scan_row(a: &[(f64, i32)], b: &[(f64, i32)], min_run: f64) -> RowScan {
     let (mut i, mut j) = (0, 0);
     let (mut wa, mut wb) = (0i32, 0i32);
-    let mut scan =
-        RowScan { xor_len: 0.0, min_winding_a: 0, boundary_a: Vec::new(), boundary_b: Vec::new() };
+    let mut scan = RowScan {
+        xor_len: 0.0,
+        xor_runs: Vec::new(),
+        min_winding_a: 0,
+        boundary_a: Vec::new(),
+        boundary_b: Vec::new(),
+    };
     let mut x_prev = f64::NEG_INFINITY;
     while i < a.len() || j < b.len() {
         let x = match (a.get(i), b.get(j)) {
@@ -268,6 +298,9 @@ fn scan_row(a: &[(f64, i32)], b: &[(f64, i32)], min_run: f64) -> RowScan {
         };
         if (wa != 0) != (wb != 0) && x_prev.is_finite() {
             scan.xor_len += x - x_prev;
+            if x - x_prev >= min_run {
+                scan.xor_runs.push((x_prev, x, wa != 0));
+            }
         }
         // All crossings at this x at once: coincident edges must not leave a false interval.
         let (before_a, before_b) = (wa != 0, wb != 0);
@@ -316,6 +349,9 @@ fn drop_short_runs(xs: &mut Vec<f64>, min_run: f64) {
 /// also give the perimeter by Cauchy-Crofton (exact for circles, within 4% for any segment).
 const DIRECTIONS: usize = 4;
 
+/// Rows and row spacings between the sample points of the region Hausdorff distance.
+const REGION_SAMPLE_STRIDE: usize = 4;
+
 /// Directions probed around a reference boundary point to tell a crack from a boundary.
 const CRACK_DIRECTIONS: usize = 16;
 
@@ -344,30 +380,51 @@ pub fn compare(path: &BezPath, reference: &BezPath, res: Resolution) -> Comparis
             let unrotate = |x: f64, y: f64| Point::new(c * x - s * y, s * x + c * y);
             let (mut area, mut min_winding, mut crossings_b) = (0.0, 0, 0usize);
             let (mut pts_a, mut pts_b) = (Vec::new(), Vec::new());
+            // Points a row spacing apart inside the runs filled by one region only (from the
+            // unrotated rows: they sample the difference sets as a grid).
+            let (mut only_a, mut only_b) = (Vec::new(), Vec::new());
             for r in 0..n_rows {
                 let y = bounds.y0 + (r as f64 + 0.5) * row_h;
                 let scan = scan_row(&ga.crossings(y), &gb.crossings(y), 2.0 * res.flatten_mm);
                 if k == 0 {
                     area += scan.xor_len * row_h;
+                    // Every fourth row, samples four row spacings apart: distances resolve to
+                    // 3 row spacings at a 16th of the cost (a bristle filled in one run only
+                    // would give millions of points).
+                    let runs = if r % REGION_SAMPLE_STRIDE == 0 { &scan.xor_runs[..] } else { &[] };
+                    let spacing = h * REGION_SAMPLE_STRIDE as f64;
+                    for &(x0, x1, by_a) in runs {
+                        let n = ((x1 - x0) / spacing).ceil().max(1.0) as usize;
+                        let samples = (0..n)
+                            .map(|i| Point::new(x0 + (i as f64 + 0.5) * (x1 - x0) / n as f64, y));
+                        if by_a {
+                            only_a.extend(samples);
+                        } else {
+                            only_b.extend(samples);
+                        }
+                    }
                 }
                 min_winding = min_winding.min(scan.min_winding_a);
                 crossings_b += scan.boundary_b.len();
                 pts_a.extend(scan.boundary_a.iter().map(|&x| unrotate(x, y)));
                 pts_b.extend(scan.boundary_b.iter().map(|&x| unrotate(x, y)));
             }
-            (area, min_winding, crossings_b, pts_a, pts_b)
+            (area, min_winding, crossings_b, pts_a, pts_b, only_a, only_b)
         })
         .collect();
     let mut area = 0.0;
     let mut min_winding = 0;
     let mut crossings_b = 0usize;
     let (mut pts_a, mut pts_b) = (Vec::new(), Vec::new());
-    for (a, w, cb, pa, pb) in per_direction {
+    let (mut only_a, mut only_b) = (Vec::new(), Vec::new());
+    for (a, w, cb, pa, pb, oa, ob) in per_direction {
         area += a;
         min_winding = min_winding.min(w);
         crossings_b += cb;
         pts_a.extend(pa);
         pts_b.extend(pb);
+        only_a.extend(oa);
+        only_b.extend(ob);
     }
     // Crofton: L = 1/2 * integral over directions of (crossings x line spacing).
     let perimeter = 0.5 * std::f64::consts::PI / DIRECTIONS as f64 * h * crossings_b as f64;
@@ -376,14 +433,7 @@ pub fn compare(path: &BezPath, reference: &BezPath, res: Resolution) -> Comparis
     let cell = h * 4.0;
     let grid_a = PointGrid::new(pts_a.clone(), cell);
     let grid_b = PointGrid::new(pts_b.clone(), cell);
-    let farthest = |pts: &[Point], grid: &PointGrid| {
-        // The first farthest point in order, as a sequential fold would pick: rayon's
-        // reduce combines neighbours left before right.
-        pts.par_iter()
-            .map(|&p| (grid.nearest_distance(p), p))
-            .reduce(|| (0.0f64, Point::ZERO), |m, v| if v.0 > m.0 { v } else { m })
-    };
-    let (ab, at_a) = farthest(&pts_a, &grid_b);
+    let (ab, at_a) = farthest_point(&pts_a, &grid_b, &|_, _| true);
     // Where hulls of two passes abut along nearly the same line, their union keeps a crack
     // far narrower than any resolution (xopp/synthetic.xopp bristle 0: 40 nm wide, 3 mm
     // long, with pinholes up to 0.6 um) that scanlines running along it still cross as long
@@ -401,19 +451,46 @@ pub fn compare(path: &BezPath, reference: &BezPath, res: Resolution) -> Comparis
             .count();
         4 * both >= 3 * CRACK_DIRECTIONS
     };
-    let (ba, at_b) = pts_b
-        .iter()
-        .map(|&p| (grid_a.nearest_distance(p), p))
-        .filter(|&(d, p)| d <= 2.0 * h || !in_crack(p))
-        .fold((0.0f64, Point::ZERO), |m, v| if v.0 > m.0 { v } else { m });
+    let (ba, at_b) = farthest_point(&pts_b, &grid_a, &|p, d| d <= 2.0 * h || !in_crack(p));
     let (hausdorff, worst_at) = if ab >= ba { (ab, at_a) } else { (ba, at_b) };
+    // A point filled by one region only is outside the other, so its distance to the other's
+    // fill is its distance to the other's boundary.
+    let region_hausdorff = farthest_point(&only_a, &grid_b, &|_, _| true)
+        .0
+        .max(farthest_point(&only_b, &grid_a, &|_, _| true).0);
     Comparison {
         hausdorff_mm: hausdorff,
+        region_hausdorff_mm: region_hausdorff,
         symmetric_difference_mm2: area,
         reference_perimeter_mm: perimeter,
         min_winding,
         worst_at,
     }
+}
+
+/// The farthest of the `pts` that `accept` (given the point and its distance) from the nearest
+/// point of `grid`, and its distance; the first such in order on ties. Chunks in parallel,
+/// each searching with its own running maximum as the floor (points nearer than it cannot
+/// raise it, so only the rest need exact distances): exact, and the same on any number of
+/// threads (rayon's reduce combines neighbours left before right).
+fn farthest_point(
+    pts: &[Point],
+    grid: &PointGrid,
+    accept: &(dyn Fn(Point, f64) -> bool + Sync),
+) -> (f64, Point) {
+    use rayon::prelude::*;
+    pts.par_chunks(4096)
+        .map(|chunk| {
+            chunk.iter().fold((0.0f64, Point::ZERO), |m, &p| {
+                let d = grid.nearest_distance_above(p, m.0);
+                if d > m.0 && accept(p, d) {
+                    (d, p)
+                } else {
+                    m
+                }
+            })
+        })
+        .reduce(|| (0.0f64, Point::ZERO), |m, v| if v.0 > m.0 { v } else { m })
 }
 
 /// Smallest winding number of `path`, sampled on a `step_mm` grid over its bounds.
@@ -449,6 +526,7 @@ mod tests {
         let b = Circle::new((0.05, 0.0), 1.0).to_path(1e-9);
         let c = compare(&a, &b, Resolution::for_tolerance(0.01));
         assert!((c.hausdorff_mm - 0.05).abs() < 0.002, "{c:?}");
+        assert!((c.region_hausdorff_mm - 0.05).abs() < 0.004, "{c:?}");
         // Lune area of two unit circles 0.05 apart: ~ 2 * 2 * 0.05 = 0.2.
         assert!((c.symmetric_difference_mm2 - 0.2).abs() < 0.005, "{c:?}");
         assert!((c.reference_perimeter_mm - std::f64::consts::TAU).abs() < 0.01, "{c:?}");
@@ -466,7 +544,33 @@ mod tests {
             split.extend(Rect::new(1.0 + gap, 0.0, 2.0, 1.0).to_path(1e-9).iter());
             let c = compare(&split, &whole, Resolution::for_tolerance(0.01));
             assert!((c.hausdorff_mm - want).abs() < 0.01, "gap {gap}: {c:?}");
+            // As point sets, the crack's middle is half its width from either side.
+            assert!((c.region_hausdorff_mm - gap / 2.0).abs() < 0.001, "gap {gap}: {c:?}");
         }
+    }
+
+    #[test]
+    fn region_hausdorff_finds_the_farthest_point_inside_a_difference() {
+        use kurbo::Rect;
+        // A square with a 0.4 mm square hole against the whole square: the hole's centre is
+        // 0.2 mm from the holed fill, whose boundary lies 0.8 mm from the whole's boundary.
+        let whole = Rect::new(0.0, 0.0, 2.0, 2.0).to_path(1e-9);
+        let mut holed = whole.clone();
+        holed.extend(
+            kurbo::BezPath::from_vec(
+                Rect::new(0.8, 0.8, 1.2, 1.2).to_path(1e-9).reverse_subpaths().elements().to_vec(),
+            )
+            .iter(),
+        );
+        let c = compare(&holed, &whole, Resolution::for_tolerance(0.01));
+        assert!((c.hausdorff_mm - 0.8).abs() < 0.002, "{c:?}");
+        // Resolved to a few row spacings (0.001 mm here).
+        assert!((c.region_hausdorff_mm - 0.2).abs() < 0.004, "{c:?}");
+        // And a region reaching 0.3 mm past the other: both measures read 0.3.
+        let longer = Rect::new(0.0, 0.0, 2.3, 2.0).to_path(1e-9);
+        let c = compare(&longer, &whole, Resolution::for_tolerance(0.01));
+        assert!((c.region_hausdorff_mm - 0.3).abs() < 0.004, "{c:?}");
+        assert!((c.hausdorff_mm - 0.3).abs() < 0.002, "{c:?}");
     }
 
     #[test]
