@@ -5,7 +5,7 @@
 //! area is the integral over rows of the length where exactly one region is filled, and the
 //! minimum winding is taken over every interval of every line. Region boundary points are where
 //! a line passes between winding 0 and non-zero; four families of lines 45 degrees apart give
-//! boundary points about a line spacing apart (for the Hausdorff distance, via a hash grid) and
+//! boundary points about a line spacing apart (for the Hausdorff distance, via a 2-d tree) and
 //! the perimeter by the Cauchy-Crofton formula. Interior edges (overlapping hulls, loops) are
 //! never boundary points, so these measure the filled regions, not the path data.
 //!
@@ -14,8 +14,6 @@
 //! filled by one region only, against the other's boundary), which is what `bench` compares
 //! runs by: an unfilled sliver between two bristle tracks costs half its width there, and its
 //! distance to the nearest outer boundary in the other.
-
-use std::collections::HashMap;
 
 use kurbo::{BezPath, PathEl, Point, Rect};
 
@@ -140,88 +138,57 @@ impl Flat {
     }
 }
 
-/// Grid rings searched around a query before the sorted band scan.
-const NEAR_RINGS: i64 = 4;
-
-/// Nearest-point queries over a point set.
-struct PointGrid {
-    cell: f64,
-    cells: HashMap<(i64, i64), Vec<Point>>,
+/// Nearest-point queries over a point set: a 2-d tree stored in one array (each range's
+/// median point splits it, on x and y by turns). Exact, and about log2(n) steps for near and
+/// far queries alike: a bristle's region present in one run only puts query points
+/// millimetres from the other run's boundary, where grid rings or band scans read
+/// thousands of points per query.
+struct PointTree {
     points: Vec<Point>,
 }
 
-impl PointGrid {
-    fn new(mut points: Vec<Point>, cell: f64) -> PointGrid {
-        let mut cells: HashMap<(i64, i64), Vec<Point>> = HashMap::new();
-        for &p in &points {
-            cells.entry(Self::key(p, cell)).or_default().push(p);
+impl PointTree {
+    fn new(mut points: Vec<Point>) -> PointTree {
+        fn build(pts: &mut [Point], depth: usize) {
+            if pts.len() <= 1 {
+                return;
+            }
+            let mid = pts.len() / 2;
+            let key = |p: &Point| if depth % 2 == 0 { p.x } else { p.y };
+            pts.select_nth_unstable_by(mid, |a, b| key(a).total_cmp(&key(b)));
+            let (lo, hi) = pts.split_at_mut(mid);
+            build(lo, depth + 1);
+            build(&mut hi[1..], depth + 1);
         }
-        // Sorted by x for the far queries (see nearest_distance).
-        points.sort_by(|a, b| a.x.total_cmp(&b.x));
-        PointGrid { cell, cells, points }
+        build(&mut points, 0);
+        PointTree { points }
     }
 
-    fn key(p: Point, cell: f64) -> (i64, i64) {
-        ((p.x / cell).floor() as i64, (p.y / cell).floor() as i64)
-    }
-
-    /// The distance from `q` to the nearest point if it exceeds `floor`, else some distance at
-    /// most `floor` (the search stops at the first point that close): a farthest-point search
-    /// needs exact distances only for the points that could raise its maximum.
+    /// The distance from `q` to the nearest point if it exceeds `floor`, else some distance
+    /// at most `floor` (the search stops at the first point that close): a farthest-point
+    /// search needs exact distances only for the points that could raise its maximum.
     fn nearest_distance_above(&self, q: Point, floor: f64) -> f64 {
-        if self.points.is_empty() {
-            return f64::INFINITY;
-        }
-        let (cx, cy) = Self::key(q, self.cell);
-        let mut best = f64::INFINITY;
-        // Near points from the grid rings; beyond a few rings, a band scan over the points sorted
-        // by x (regions far apart, e.g. a bristle touching in one run only, made ring searches
-        // of thousands of cells per point and a quadratic fallback).
-        for ring in 0..NEAR_RINGS {
-            // Everything in rings beyond this one is at least (ring - 1) cells away... so stop
-            // once the best found beats that.
-            if best <= (ring - 1).max(0) as f64 * self.cell {
-                return best;
+        fn search(pts: &[Point], depth: usize, q: Point, floor2: f64, best2: &mut f64) {
+            if pts.is_empty() || *best2 <= floor2 {
+                return;
             }
-            for x in cx - ring..=cx + ring {
-                for y in cy - ring..=cy + ring {
-                    if (x - cx).abs() != ring && (y - cy).abs() != ring {
-                        continue;
-                    }
-                    if let Some(ps) = self.cells.get(&(x, y)) {
-                        for p in ps {
-                            best = best.min((*p - q).hypot());
-                        }
-                        if best <= floor {
-                            return best;
-                        }
-                    }
-                }
-            }
-        }
-        if best <= (NEAR_RINGS - 1) as f64 * self.cell {
-            return best;
-        }
-        let start = self.points.partition_point(|p| p.x < q.x);
-        // Both directions at once, nearest x first, so a close point ends the search early.
-        let (mut right, mut left) =
-            (self.points[start..].iter(), self.points[..start].iter().rev());
-        let (mut r, mut l) = (right.next(), left.next());
-        while best > floor {
-            let dr = r.map_or(f64::INFINITY, |p| p.x - q.x);
-            let dl = l.map_or(f64::INFINITY, |p| q.x - p.x);
-            if dr.min(dl) >= best {
-                break;
-            }
-            if dr <= dl {
-                best = best.min((*r.unwrap_or(&q) - q).hypot());
-                r = right.next();
+            let mid = pts.len() / 2;
+            let p = pts[mid];
+            *best2 = best2.min((p - q).hypot2());
+            let diff = if depth % 2 == 0 { q.x - p.x } else { q.y - p.y };
+            let (near, far) = if diff < 0.0 {
+                (&pts[..mid], &pts[mid + 1..])
             } else {
-                best = best.min((*l.unwrap_or(&q) - q).hypot());
-                l = left.next();
+                (&pts[mid + 1..], &pts[..mid])
+            };
+            search(near, depth + 1, q, floor2, best2);
+            if diff * diff < *best2 {
+                search(far, depth + 1, q, floor2, best2);
             }
         }
-        best
+        let mut best2 = f64::INFINITY;
+        search(&self.points, 0, q, floor * floor, &mut best2);
+        best2.sqrt()
     }
 }
 
@@ -428,11 +395,8 @@ pub fn compare(path: &BezPath, reference: &BezPath, res: Resolution) -> Comparis
     }
     // Crofton: L = 1/2 * integral over directions of (crossings x line spacing).
     let perimeter = 0.5 * std::f64::consts::PI / DIRECTIONS as f64 * h * crossings_b as f64;
-    // Cells of a few row spacings: boundary points lie that far apart, so a query reads a
-    // few dozen points (cells as wide as 1/4096 of a long stroke held hundreds each).
-    let cell = h * 4.0;
-    let grid_a = PointGrid::new(pts_a.clone(), cell);
-    let grid_b = PointGrid::new(pts_b.clone(), cell);
+    let grid_a = PointTree::new(pts_a.clone());
+    let grid_b = PointTree::new(pts_b.clone());
     let (ab, at_a) = farthest_point(&pts_a, &grid_b, &|_, _| true);
     // Where hulls of two passes abut along nearly the same line, their union keeps a crack
     // far narrower than any resolution (xopp/synthetic.xopp bristle 0: 40 nm wide, 3 mm
@@ -475,7 +439,7 @@ pub fn compare(path: &BezPath, reference: &BezPath, res: Resolution) -> Comparis
 /// threads (rayon's reduce combines neighbours left before right).
 fn farthest_point(
     pts: &[Point],
-    grid: &PointGrid,
+    grid: &PointTree,
     accept: &(dyn Fn(Point, f64) -> bool + Sync),
 ) -> (f64, Point) {
     use rayon::prelude::*;
