@@ -154,7 +154,7 @@ impl PointTree {
                 return;
             }
             let mid = pts.len() / 2;
-            let key = |p: &Point| if depth % 2 == 0 { p.x } else { p.y };
+            let key = |p: &Point| if depth.is_multiple_of(2) { p.x } else { p.y };
             pts.select_nth_unstable_by(mid, |a, b| key(a).total_cmp(&key(b)));
             let (lo, hi) = pts.split_at_mut(mid);
             build(lo, depth + 1);
@@ -175,7 +175,7 @@ impl PointTree {
             let mid = pts.len() / 2;
             let p = pts[mid];
             *best2 = best2.min((p - q).hypot2());
-            let diff = if depth % 2 == 0 { q.x - p.x } else { q.y - p.y };
+            let diff = if depth.is_multiple_of(2) { q.x - p.x } else { q.y - p.y };
             let (near, far) = if diff < 0.0 {
                 (&pts[..mid], &pts[mid + 1..])
             } else {
