@@ -180,13 +180,12 @@ fn stats_report_size_counters() {
 }
 
 /// Issue 5 "Size": at most 1/5 the segments of the hull representation on the bundled
-/// fixtures (16 bristles), asserted over all of them together, and each fixture held to its
-/// own bound so none can regress. Measured on main after the quasi-static physics and the
-/// touch-down poses: example 0.165, hey 0.177, withDuplicates 0.130, corners 0.152, waves
-/// 0.114, centerlines 0.237, xopp 0.246, painting30sec 0.214; total 0.182. Above 1/5 on their
-/// own: centerlines, xopp and painting30sec, where strokes retrace themselves and the head-on
-/// stretches (fitted within max(gap / 3, tol sin a / 4)) and the pieces near cusps (written
-/// exactly) still dominate.
+/// fixtures (16 bristles), on each of them and over all of them together. Measured after vec8
+/// (multi-pose fishtails cut, pieces near cusps fitted at the exact arcs' accuracy, plain
+/// pieces fitted at 0.9 tolerances with encounters at more than 120 degrees at half): example
+/// 0.137, hey 0.146, withDuplicates 0.101, corners 0.124, waves 0.087, centerlines 0.184, xopp
+/// 0.191, painting30sec 0.197; total 0.157 (before: centerlines 0.237, xopp 0.246,
+/// painting30sec 0.214, total 0.182).
 /// Excluded: the two hand-written InkML files, whose strokes have about 10 poses (9 hull
 /// pieces) and the single-sample stroke (1 hull piece): a closed outline needs at least its
 /// two caps and two sides, 4 to 10 segments, so 1/5 is impossible there.
@@ -199,9 +198,9 @@ fn fitted_output_has_a_fifth_of_the_hull_segments() {
         ("json/perfect_freehand_withDuplicates.json", 0.2),
         ("json/perfect_freehand_corners.json", 0.2),
         ("json/perfect_freehand_waves.json", 0.2),
-        ("svg/centerlines.svg", 0.25),
-        ("xopp/synthetic.xopp", 0.26),
-        ("mypaint/painting30sec.dat", 0.225),
+        ("svg/centerlines.svg", 0.2),
+        ("xopp/synthetic.xopp", 0.2),
+        ("mypaint/painting30sec.dat", 0.2),
     ];
     let names: Vec<&str> = BOUNDS.iter().map(|b| b.0).collect();
     let bundled: Vec<String> = all_fixtures()

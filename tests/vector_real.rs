@@ -130,13 +130,14 @@ fn diagnose_negative_winding() {
 /// and the outline's turn-back arc ran backward within micrometres of the next contact's front
 /// arc: fits swapped them and opened a hairline hole 0.196 mm from the true boundary. The
 /// outline now ends and restarts at such a pose (envelope.rs, `turns_back_closely`): measured
-/// 0.0036 mm.
+/// 0.0036 mm with fits at half the tolerance, 0.0087 mm at 0.9 tolerances (vec8); the bound
+/// (one tolerance) is still 20 times below the hole.
 #[test]
 fn elongated_contact_sliding_along_its_axis_is_exact() {
     for b in &data_poses("example-b20-poses.json").strokes[0].bristles {
         let (sweep, c) = check_exact(&format!("example.json bristle {}", b.id), b, TOL);
         assert_eq!(sweep.hull_pieces, 386);
-        assert!(c.hausdorff_mm < 0.5 * TOL, "{}", c.hausdorff_mm);
+        assert!(c.hausdorff_mm < TOL, "{}", c.hausdorff_mm);
     }
 }
 
@@ -145,13 +146,14 @@ fn elongated_contact_sliding_along_its_axis_is_exact() {
 /// abut along nearly the same line. Their union keeps a crack 40 nm wide and 3 mm long (with
 /// pinholes up to 0.6 um) that the sweep fills: the check counted its sides as boundary
 /// (Hausdorff 3.12 mm). It now skips reference boundary points inside such cracks
-/// (check.rs, `compare`): measured 0.0060 mm.
+/// (check.rs, `compare`): measured 0.0060 mm with fits at half the tolerance, 0.0088 mm at 0.9
+/// tolerances (vec8).
 #[test]
 fn returning_pass_abutting_an_earlier_one_is_exact() {
     for b in &data_poses("xopp-b0-poses.json").strokes[0].bristles {
         let (sweep, c) = check_exact(&format!("synthetic.xopp bristle {}", b.id), b, TOL);
         assert_eq!(sweep.hull_pieces, 534);
-        assert!(c.hausdorff_mm < 0.8 * TOL, "{}", c.hausdorff_mm);
+        assert!(c.hausdorff_mm < TOL, "{}", c.hausdorff_mm);
         assert!(c.area_error_mm() < 0.1 * TOL, "{}", c.area_error_mm());
     }
 }

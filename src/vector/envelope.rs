@@ -263,6 +263,9 @@ fn outline(e: &[Ellipse], steps: &[(f64, f64)], chains: &mut Vec<Chain>) {
             }
         }
     };
+    // The pose whose ellipse carries the arc after tangent `id`: the next pose after a right
+    // tangent (the end cap, a through or split join), the pose itself after a left one.
+    let arc_pose = |id: usize| if id.is_multiple_of(2) { id / 2 + 1 } else { id / 2 };
     let mut visited = vec![false; 2 * m];
     // Start from L_0 so an unsplit outline begins with the start cap's tangent.
     for first in std::iter::once(1).chain(0..2 * m) {
@@ -270,18 +273,23 @@ fn outline(e: &[Ellipse], steps: &[(f64, f64)], chains: &mut Vec<Chain>) {
             continue;
         }
         let mut segs = Vec::new();
+        let mut tags = Vec::new();
         let mut id = first;
         while !visited[id] {
             visited[id] = true;
             segs.push(line(id));
+            tags.push(Tag::Line(id / 2));
             let (arc, next) = after(id);
             segs.push(arc);
+            tags.push(Tag::Arc(arc_pose(id)));
             id = next;
         }
         // End on the first line, so that the arc closing the loop sits between two lines
         // where the fishtail trimming sees it.
         segs.rotate_left(1);
-        trim_fishtails(&mut segs);
+        tags.rotate_left(1);
+        trim_fishtails(&mut segs, &mut tags);
+        trim_spurs(e, steps, &mut segs, &mut tags);
         chains.push(Chain { segs, hull_fallback: false });
     }
 }
@@ -305,8 +313,9 @@ fn crossing(p0: kurbo::Point, p1: kurbo::Point, q0: kurbo::Point, q1: kurbo::Poi
 const NEGLIGIBLE_MM: f64 = 1e-4;
 
 /// Removes the small backward loops of the inner envelope (see the module notes).
-fn trim_fishtails(segs: &mut Vec<Seg>) {
+fn trim_fishtails(segs: &mut Vec<Seg>, tags: &mut Vec<Tag>) {
     let mut out: Vec<Seg> = Vec::with_capacity(segs.len());
+    let mut out_tags: Vec<Tag> = Vec::with_capacity(segs.len());
     let mut i = 0;
     while i < segs.len() {
         let seg = segs[i];
@@ -342,9 +351,272 @@ fn trim_fishtails(segs: &mut Vec<Seg>) {
             }
         }
         out.push(seg);
+        out_tags.push(tags[i]);
         i += 1;
     }
     *segs = out;
+    *tags = out_tags;
+}
+
+/// Where a piece of an outline comes from: a tangent of hull `H_i` (poses i, i+1 of the
+/// stretch) or an arc of pose j's ellipse.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Tag {
+    Line(usize),
+    Arc(usize),
+}
+
+/// Pieces searched before and after a backward arc for crossing tangents.
+const SPUR_REACH: usize = 4;
+
+/// Removes the backward loops that [`trim_fishtails`] leaves because the tangents next to the
+/// backward arc do not cross each other but cross further along: on the inner side of a turn
+/// that comes after a short step (stick-slip contacts: a few short steps, then a long one),
+/// the tangent after the backward arc of `E_m` crosses the tangent before the previous one.
+/// The loop X, ..., arc, ..., X is cut out when it is positively oriented, lies in the two
+/// hulls `H_a`, `H_b` whose tangents cross at X and outside `E_m`, with `E_m` an inner pose of
+/// `H_a .. H_b`: then every point x of the loop has winding at least 2 (if all hulls from
+/// `H_a` to `H_b` contain x, their block counts `b - a + 1` hulls and at most `b - a - 1`
+/// ellipses, `E_m` not being one; otherwise `H_a` and `H_b` are in different blocks, each
+/// counting at least 1), and cutting it leaves winding at least 1: the fishtail argument over
+/// more than one pose. Containment is tested on a polygon enclosing the loop (forward arcs
+/// replaced by their tangent wedges, the backward arc by its chord, which the loop lies
+/// outside of), whose corners must lie in both (convex) hulls.
+fn trim_spurs(e: &[Ellipse], steps: &[(f64, f64)], segs: &mut Vec<Seg>, tags: &mut Vec<Tag>) {
+    let n = segs.len();
+    if n < 6 {
+        return;
+    }
+    let mut keep = vec![true; n];
+    let mut replaced: Vec<Option<Seg>> = vec![None; n];
+    // Pieces up to here belong to a loop already cut (or are its new ends): loops stay apart.
+    let mut used_until = 0;
+    let mut i = 0;
+    while i < n {
+        let found = spur_at(e, steps, segs, tags, i, used_until);
+        let Some((back, fwd, x)) = found else {
+            i += 1;
+            continue;
+        };
+        let (Seg::Line(p0, _), Seg::Line(_, q1)) = (segs[i - back], segs[i + fwd]) else {
+            i += 1;
+            continue;
+        };
+        replaced[i - back] = Some(Seg::Line(p0, x));
+        for k in keep.iter_mut().take(i + fwd).skip(i - back + 1) {
+            *k = false;
+        }
+        replaced[i + fwd] = Some(Seg::Line(x, q1));
+        used_until = i + fwd + 1;
+        i += fwd + 1;
+    }
+    if keep.iter().all(|&k| k) {
+        return;
+    }
+    let mut out = Vec::with_capacity(n);
+    let mut out_tags = Vec::with_capacity(n);
+    for j in 0..n {
+        if keep[j] {
+            out.push(replaced[j].unwrap_or(segs[j]));
+            out_tags.push(tags[j]);
+        }
+    }
+    *segs = out;
+    *tags = out_tags;
+}
+
+/// The spur around backward arc `i` (see [`trim_spurs`]): pieces back to the incoming tangent,
+/// pieces on to the outgoing one, and their crossing X.
+fn spur_at(
+    e: &[Ellipse],
+    steps: &[(f64, f64)],
+    segs: &[Seg],
+    tags: &[Tag],
+    i: usize,
+    used_until: usize,
+) -> Option<(usize, usize, kurbo::Point)> {
+    let n = segs.len();
+    let Seg::Arc { dphi, .. } = segs[i] else {
+        return None;
+    };
+    let Tag::Arc(m) = tags[i] else {
+        return None;
+    };
+    if !(dphi < 0.0 && dphi > -FRAC_PI_2) || i < used_until + 1 || i + 1 >= n {
+        return None;
+    }
+    for back in 1..=SPUR_REACH.min(i - used_until) {
+        let (Seg::Line(p0, p1), Tag::Line(a)) = (segs[i - back], tags[i - back]) else {
+            continue;
+        };
+        for fwd in 1..=SPUR_REACH.min(n - 1 - i) {
+            let (Seg::Line(q0, q1), Tag::Line(b)) = (segs[i + fwd], tags[i + fwd]) else {
+                continue;
+            };
+            if back == 1 && fwd == 1 {
+                // Neighbouring tangents: trim_fishtails' case.
+                continue;
+            }
+            let Some(s) = crossing(p0, p1, q0, q1) else {
+                continue;
+            };
+            let x = p0.lerp(p1, s);
+            let (lo, hi) = (a.min(b), a.max(b));
+            let inner = (i - back + 1..i + fwd).all(|k| k == i || !segs[k].is_reversed_arc());
+            if lo < m && m <= hi && inner && spur_is_cuttable(e, steps, segs, i, back, fwd, x, a, b)
+            {
+                return Some((back, fwd, x));
+            }
+            return None;
+        }
+    }
+    None
+}
+
+/// The containment and orientation tests of [`trim_spurs`] for the loop from X along
+/// `segs[i - back]` to `segs[i + fwd]` back to X.
+#[allow(clippy::too_many_arguments)]
+fn spur_is_cuttable(
+    e: &[Ellipse],
+    steps: &[(f64, f64)],
+    segs: &[Seg],
+    i: usize,
+    back: usize,
+    fwd: usize,
+    x: kurbo::Point,
+    a: usize,
+    b: usize,
+) -> bool {
+    let Seg::Arc { e: em, .. } = segs[i] else {
+        return false;
+    };
+    let Some(m) = (a.min(b) + 1..=a.max(b)).find(|&k| e.get(k) == Some(&em)) else {
+        return false;
+    };
+    // Corners of a polygon around the loop, and the pieces of the loop's boundary other than
+    // the backward arc, as segments (forward arcs as their chord and tangent wedge).
+    let mut corners = vec![x];
+    let mut edges: Vec<(kurbo::Point, kurbo::Point)> = Vec::new();
+    let mut prev = x;
+    for (k, seg) in segs.iter().enumerate().take(i + fwd + 1).skip(i - back) {
+        let end = if k == i + fwd { x } else { seg.end() };
+        match *seg {
+            Seg::Line(..) => {
+                if k != i - back {
+                    corners.push(seg.start());
+                }
+                edges.push((prev, end));
+            }
+            Seg::Arc { .. } if k == i => {
+                corners.push(seg.start());
+            }
+            Seg::Arc { e: ek, .. } => {
+                let beta = seg.turning();
+                if ek.a * ek.a / ek.b * beta * beta / 8.0 <= NEGLIGIBLE_CAP_MM {
+                    // A cap this thin left out of the polygon is a sliver no one sees.
+                    corners.push(seg.start());
+                    edges.push((seg.start(), seg.end()));
+                    prev = end;
+                    continue;
+                }
+                // The tangent wedge of a forward arc turning less than a quarter turn.
+                if beta >= FRAC_PI_2 {
+                    return false;
+                }
+                let (s0, s1) = (seg.start(), seg.end());
+                let (d0, d1) = (seg.deriv(0.0), seg.deriv(1.0));
+                let Some(t) = line_crossing(s0, d0, s1, d1) else {
+                    return false;
+                };
+                let w = s0 + d0 * t;
+                corners.extend([s0, w]);
+                edges.extend([(s0, w), (w, s1), (s0, s1)]);
+            }
+        }
+        prev = end;
+    }
+    // Positively oriented (shoelace area of the pieces, arcs sampled).
+    let mut pts = vec![x];
+    for seg in &segs[i - back..=i + fwd] {
+        pts.extend((1..=8).map(|t| seg.eval(t as f64 / 8.0)));
+    }
+    pts.pop();
+    let area: f64 =
+        (0..pts.len()).map(|k| pts[k].to_vec2().cross(pts[(k + 1) % pts.len()].to_vec2())).sum();
+    if area <= 0.0 {
+        return false;
+    }
+    // Every triangle of a fan over the corners (whose union covers the polygon) in a hull
+    // before pose m and in one from pose m on, from some corner.
+    let (lo, hi) = (a.min(b), a.max(b));
+    let within = |tri: [kurbo::Point; 3], hulls: std::ops::Range<usize>| {
+        hulls.into_iter().any(|k| tri.iter().all(|&p| in_hull(e, steps, k, p)))
+    };
+    let r = corners.len();
+    let fan_fits = |base: usize| {
+        (1..r - 1).all(|j| {
+            let tri = [corners[base], corners[(base + j) % r], corners[(base + j + 1) % r]];
+            within(tri, lo..m) && within(tri, m..hi + 1)
+        })
+    };
+    edges.iter().all(|&(p, q)| !enters(&em, p, q)) && (0..r).any(fan_fits)
+}
+
+/// Sagitta of a joining arc below which [`spur_is_cuttable`] takes its chord, mm.
+const NEGLIGIBLE_CAP_MM: f64 = 1e-5;
+
+/// Parameter t along p + t d where it meets the line q + s f (None if parallel).
+fn line_crossing(p: kurbo::Point, d: kurbo::Vec2, q: kurbo::Point, f: kurbo::Vec2) -> Option<f64> {
+    let denom = d.cross(f);
+    if denom.abs() <= 1e-300 {
+        return None;
+    }
+    Some((q - p).cross(f) / denom)
+}
+
+/// Slack of the containment tests, mm: far below any tolerance (a sliver this thin left with
+/// winding 0 is no hole anyone or the checker sees), above rounding and the tangent wedges
+/// of the tiny joining arcs (a wedge sticks out of its ellipse by about rho beta^2 / 8).
+const CONTAIN_EPS_MM: f64 = 1e-6;
+
+/// Whether `p` lies in the hull of poses i, i+1 (their ellipses and the quadrilateral of the
+/// four tangent points, which together make up the hull).
+fn in_hull(e: &[Ellipse], steps: &[(f64, f64)], i: usize, p: kurbo::Point) -> bool {
+    let (Some(ea), Some(eb), Some(&(right, left))) = (e.get(i), e.get(i + 1), steps.get(i)) else {
+        return false;
+    };
+    if in_ellipse(ea, p) || in_ellipse(eb, p) {
+        return true;
+    }
+    let (nr, nl) = (super::ellipse::normal(right), super::ellipse::normal(left));
+    let quad =
+        [ea.support_point(nr), eb.support_point(nr), eb.support_point(nl), ea.support_point(nl)];
+    // Inside every tangent line and every cap chord, whichever way the quad is oriented.
+    let sides: Vec<f64> =
+        (0..4).map(|k| (quad[(k + 1) % 4] - quad[k]).cross(p - quad[k])).collect();
+    let scale: Vec<f64> = (0..4).map(|k| (quad[(k + 1) % 4] - quad[k]).hypot()).collect();
+    let pos = (0..4).all(|k| sides[k] >= -CONTAIN_EPS_MM * scale[k]);
+    let neg = (0..4).all(|k| sides[k] <= CONTAIN_EPS_MM * scale[k]);
+    pos || neg
+}
+
+fn in_ellipse(e: &Ellipse, p: kurbo::Point) -> bool {
+    let d = p - e.center;
+    let (x, y) = (d.dot(e.u) / e.a, d.dot(e.v()) / e.b);
+    x * x + y * y <= 1.0 + 2.0 * CONTAIN_EPS_MM / e.a
+}
+
+/// Whether the segment p-q enters the interior of `e` (touching its boundary does not count).
+fn enters(e: &Ellipse, p: kurbo::Point, q: kurbo::Point) -> bool {
+    // In the ellipse's frame scaled to the unit circle: distance from the origin to the segment.
+    let to_unit = |r: kurbo::Point| {
+        let d = r - e.center;
+        kurbo::Vec2::new(d.dot(e.u) / e.a, d.dot(e.v()) / e.b)
+    };
+    let (u0, u1) = (to_unit(p), to_unit(q));
+    let d = u1 - u0;
+    let t = if d.hypot2() > 0.0 { (-u0.dot(d) / d.hypot2()).clamp(0.0, 1.0) } else { 0.0 };
+    (u0 + d * t).hypot() < 1.0 - CONTAIN_EPS_MM / e.b
 }
 
 #[cfg(test)]

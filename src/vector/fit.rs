@@ -32,6 +32,17 @@ pub struct FitReport {
     pub exact_ranges: u64,
     /// Segments written as exact pieces (near cusps, where the boundary meets itself head-on).
     pub exact_segments: u64,
+    /// Segments by cause (diagnostics): fitted at the tolerance, fitted finely where the
+    /// boundary meets itself head-on, written exactly near cusps, written exactly because no
+    /// cubic was found, the whole chain written exactly (small, or fewer than the fit).
+    pub plain_segments: u64,
+    pub head_on_segments: u64,
+    pub cusp_segments: u64,
+    pub fallback_segments: u64,
+    pub raw_segments: u64,
+    /// Runs of pieces fitted separately (a new cubic starts at each): plain, head-on.
+    pub plain_runs: u64,
+    pub head_on_runs: u64,
 }
 
 /// Sagitta allowed when flattening arcs for the verification, as a fraction of the fit
@@ -40,7 +51,7 @@ const FLAT_SAGITTA_FRACTION: f64 = 0.05;
 /// Spacing of verification samples along lines, in fit accuracies.
 const LINE_SAMPLE_SPACING: f64 = 16.0;
 /// Probing for the longest cubic stops once the bracket is within this fraction of it.
-const SEARCH_SLACK: f64 = 0.125;
+const SEARCH_SLACK: f64 = 0.03125;
 /// Pieces of the first probe from each knot, at least.
 const MIN_FIRST_PROBE: usize = 8;
 
@@ -511,8 +522,10 @@ fn fit_range(
         return;
     }
     if depth >= MAX_DEPTH {
+        let before = segment_count(path);
         run.append_exact(t0, t1, path, tol * EXACT_ARC_FRACTION);
         report.exact_ranges += 1;
+        report.fallback_segments += segment_count(path) - before;
         return;
     }
     let mid = 0.5 * (t0 + t1);
@@ -530,10 +543,23 @@ fn joint_turn(a: &Seg, b: &Seg) -> f64 {
     da.cross(db).atan2(da.dot(db)).abs()
 }
 
-/// Fit accuracy as a fraction of the tolerance. Where two boundary curves cross at an angle
-/// `a`, moving one by `d` moves the crossing (a corner of the filled region) by `d / sin a`;
-/// half the tolerance keeps corners of crossings down to 30 degrees within it.
+/// Fit accuracy of marked pieces (where the bristle's boundary meets itself at more than 120
+/// degrees, see [`head_on_marks`]) as a fraction of the tolerance, at most. Where the two
+/// sides of an empty wedge of angle `w` both move by `d`, its tip moves by `d / sin(w / 2)`;
+/// wedges narrower than 26 degrees are head-on encounters, fitted finer still.
 const FIT_FRACTION: f64 = 0.5;
+/// Fit accuracy of every other piece as a fraction of the tolerance: the boundary moves at
+/// most that far, and the corners of wedges of 60 degrees or more at most twice that (1.8
+/// tolerances). (Half the tolerance before vec8: centerlines 0.230 -> 0.184 segments per hull
+/// piece, xopp 0.218 -> 0.191, painting30sec 0.191 -> 0.197 with the extra marks.)
+const PLAIN_FIT_FRACTION: f64 = 0.9;
+/// Pieces whose directions are more than 120 degrees apart (cosine below -0.5) and are closer
+/// than [`MEDIUM_NEAR_TOLS`] tolerances (two sides each moving 0.9 tolerances can close a gap
+/// of 1.8) are marked over [`MEDIUM_REACH_TOLS`] tolerances around the encounter and fitted at
+/// [`FIT_FRACTION`].
+const MEDIUM_COS: f64 = 0.5;
+const MEDIUM_NEAR_TOLS: f64 = 2.0;
+const MEDIUM_REACH_TOLS: f64 = 2.0;
 /// Joints turning more than this (rad) are cusps: the boundary doubles back on itself.
 const CUSP_RAD: f64 = 2.5;
 /// Accuracy of exact arcs as a fraction of the tolerance: cubic arcs are nearly free at any
@@ -586,8 +612,10 @@ fn fit_local_chain(segs: &[Seg], head_on: &HeadOn, tol: f64, path: &mut BezPath)
         // A lone ellipse (a single pose, growth in place): kurbo's arc subdivision already
         // meets an accuracy bound; nothing to fit.
         path.move_to(arc.start());
+        let before = segment_count(path);
         arc.append_to(path, tol * FIT_FRACTION);
         path.close_path();
+        report.raw_segments = segment_count(path) - before;
         return report;
     }
     // A cut before piece i when the joint is a corner, or around a backward arc.
@@ -613,6 +641,7 @@ fn fit_local_chain(segs: &[Seg], head_on: &HeadOn, tol: f64, path: &mut BezPath)
     let raw_count = segment_count(&raw);
     if n > 1 && raw_count <= SMALL_CHAIN_SEGMENTS {
         path.extend(raw);
+        report.raw_segments = raw_count;
         return report;
     }
     // How each piece is written: 0 fitted at the tolerance, 1 fitted finely (head-on), 2
@@ -631,10 +660,30 @@ fn fit_local_chain(segs: &[Seg], head_on: &HeadOn, tol: f64, path: &mut BezPath)
                 j += 1;
             }
             let before = fitted.elements().len();
+            let fallback_before = report.fallback_segments;
             if class[i] == 2 {
+                // Near a cusp: fitted at the accuracy of the exact arcs (as exact as writing
+                // the pieces, and one cubic can stand for several short ones), or the exact
+                // pieces where they are fewer.
+                let mut exact = BezPath::new();
+                exact.move_to(rotated[i].start());
                 for seg in &rotated[i..j] {
-                    seg.append_to(&mut fitted, exact_acc);
+                    seg.append_to(&mut exact, exact_acc);
                 }
+                let mut fine = BezPath::new();
+                let mut fine_report = FitReport::default();
+                if j > i + 1 {
+                    fine.move_to(rotated[i].start());
+                    let lengths: Vec<f64> =
+                        rotated[i..j].iter().map(|s| s.length().max(1e-300)).collect();
+                    let run = SmoothRun::new(&rotated[i..j], &lengths, exact_acc);
+                    fit_run(&run, exact_acc, &mut fine, &mut fine_report);
+                }
+                let use_fit = j > i + 1
+                    && fine_report.exact_ranges == 0
+                    && segment_count(&fine) < segment_count(&exact);
+                let chosen = if use_fit { fine } else { exact };
+                fitted.extend(chosen.elements().iter().skip(1).copied());
             } else {
                 // Head-on stretches are fitted at the finest accuracy any encounter along
                 // them allows (see `head_on_marks`), at least that of the exact arcs.
@@ -644,21 +693,44 @@ fn fit_local_chain(segs: &[Seg], head_on: &HeadOn, tol: f64, path: &mut BezPath)
                         .fold(f64::INFINITY, f64::min);
                     finest.clamp(exact_acc, tol * FIT_FRACTION)
                 } else {
-                    tol * FIT_FRACTION
+                    tol * PLAIN_FIT_FRACTION
                 };
                 let lengths: Vec<f64> =
                     rotated[i..j].iter().map(|s| s.length().max(1e-300)).collect();
                 let run = SmoothRun::new(&rotated[i..j], &lengths, accuracy);
                 fit_run(&run, accuracy, &mut fitted, &mut report);
             }
+            let added = (fitted.elements().len() - before) as u64;
             if class[i] != 0 {
-                report.exact_segments += (fitted.elements().len() - before) as u64;
+                report.exact_segments += added;
+            }
+            let own = added - (report.fallback_segments - fallback_before);
+            match class[i] {
+                0 => {
+                    (report.plain_segments, report.plain_runs) =
+                        (report.plain_segments + own, report.plain_runs + 1)
+                }
+                1 => {
+                    (report.head_on_segments, report.head_on_runs) =
+                        (report.head_on_segments + own, report.head_on_runs + 1)
+                }
+                _ => report.cusp_segments += own,
             }
             i = j;
         }
     }
     fitted.close_path();
-    let chosen = if raw_count < segment_count(&fitted) { raw } else { fitted };
+    let chosen = if raw_count < segment_count(&fitted) {
+        report = FitReport {
+            exact_ranges: report.exact_ranges,
+            exact_segments: report.exact_segments,
+            raw_segments: raw_count,
+            ..FitReport::default()
+        };
+        raw
+    } else {
+        fitted
+    };
     path.extend(chosen);
     report
 }
@@ -728,7 +800,8 @@ pub fn head_on_marks(chains: &[Vec<Seg>], tol: f64) -> Vec<HeadOn> {
     // box and its cone of directions (chord angle and half width).
     let step = 4.0 * tol;
     let near = tol;
-    let pad = 0.5 * near;
+    let medium_near = MEDIUM_NEAR_TOLS * tol;
+    let pad = 0.5 * medium_near.max(near);
     let mut pieces: Vec<(Point, Point)> = Vec::new();
     let mut along: Vec<f64> = Vec::new();
     let mut totals: Vec<f64> = Vec::with_capacity(chains.len());
@@ -804,8 +877,9 @@ pub fn head_on_marks(chains: &[Vec<Seg>], tol: f64) -> Vec<HeadOn> {
             }
         }
     }
-    // Pieces this much closer than head-on are never opposite (cos 25.8 degrees = 0.9).
-    let opposite = std::f64::consts::PI - 0.9f64.acos();
+    // Pieces this much closer than 120 degrees apart are never marked (cos 60 degrees = 0.5;
+    // head-on: cos 25.8 degrees = 0.9).
+    let opposite = std::f64::consts::PI - MEDIUM_COS.acos();
     // Per marked chain piece: (reach, accuracy allowed).
     let mut zones: FastMap<(usize, usize), (f64, f64)> = FastMap::default();
     for (&cell_key, members) in &grid {
@@ -840,9 +914,10 @@ pub fn head_on_marks(chains: &[Vec<Seg>], tol: f64) -> Vec<HeadOn> {
                         let (b0, b1) = pieces[pj];
                         let (da, db) = (a1 - a0, b1 - b0);
                         let (la, lb) = (da.hypot(), db.hypot());
-                        if la == 0.0 || lb == 0.0 || da.dot(db) > -0.9 * la * lb {
+                        if la == 0.0 || lb == 0.0 || da.dot(db) > -MEDIUM_COS * la * lb {
                             continue;
                         }
+                        let medium = da.dot(db) > -0.9 * la * lb;
                         if a.chain == b.chain {
                             let gap = (along[pi] - along[pj]).abs();
                             let total = totals[a.chain];
@@ -851,6 +926,20 @@ pub fn head_on_marks(chains: &[Vec<Seg>], tol: f64) -> Vec<HeadOn> {
                             }
                         }
                         let dist = segment_distance(a0, a1, b0, b1);
+                        if medium {
+                            // Sides more than 120 degrees apart (a wedge or gap narrower than
+                            // 60 degrees) within reach of each other: fitted at FIT_FRACTION,
+                            // which keeps the corner they make within tol / (2 sin 13 deg),
+                            // as everywhere before vec8.
+                            if dist <= medium_near {
+                                let reach = MEDIUM_REACH_TOLS * tol;
+                                for k in [(a.chain, a.seg), (b.chain, b.seg)] {
+                                    let r = zones.entry(k).or_insert((0.0, f64::INFINITY));
+                                    *r = (r.0.max(reach), r.1.min(tol * FIT_FRACTION));
+                                }
+                            }
+                            continue;
+                        }
                         if dist > near {
                             continue;
                         }
