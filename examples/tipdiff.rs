@@ -1,7 +1,8 @@
 //! Diagnostics: per-bristle tip differences between two driver settings (env TIPDIFF_A and
 //! TIPDIFF_B as "step,vertices,tau,iters[,tolerance]"; tau 0 = the dynamics; CARRY=1 sets
-//! `carry_contacts`), worst bristles first, and the exact hull-union Hausdorff per stroke.
-//! TIPDIFF_TRACE=stroke,bristle prints that bristle's tips; TIPDIFF_PROBE the probe spacing.
+//! `carry_contacts`, SOLVE=1 `solve_contacts`), worst bristles first, and the exact hull-union Hausdorff per stroke.
+//! TIPDIFF_TRACE=stroke,bristle prints that bristle's tips; TIPDIFF_PROBE the probe spacing;
+//! TIPDIFF_JITTER=1 ranks A's bristles by the roughness of their tip paths.
 
 use bristle::brush::{preset, Brush};
 use bristle::input::read_recording;
@@ -27,6 +28,11 @@ fn settings(var: &str, default: &str) -> DriverSettings {
         } else {
             None
         };
+    }
+    if std::env::var("SOLVE").is_ok() {
+        if let Some(r) = &mut d.relaxation {
+            r.solve_contacts = true;
+        }
     }
     if v.len() >= 5 {
         if let Some(r) = &mut d.relaxation {
@@ -116,6 +122,39 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                     }
                 }
                 worst.push((m.0, k, bi, m.1));
+            }
+        }
+        if std::env::var("TIPDIFF_JITTER").is_ok() {
+            // Roughness of A's tip paths: second differences of the probed tips (with the
+            // probe spacing equal to the physics step, a smooth slide gives ~0 and a
+            // stick-slip sawtooth gives a jump every few probes).
+            let mut rough: Vec<(f64, f64, usize, usize, f64)> = Vec::new();
+            for (k, x) in ra.iter().enumerate() {
+                let nb = x.tip_probes.first().map_or(0, |p| p.tips_mm.len());
+                for bi in 0..nb {
+                    let (mut total, mut max, mut at) = (0.0, 0.0, 0.0);
+                    for w in x.tip_probes.windows(3) {
+                        let t = |j: usize| w[j].tips_mm[bi];
+                        let d2 = (0..3)
+                            .map(|i| (t(2)[i] - 2.0 * t(1)[i] + t(0)[i]).powi(2))
+                            .sum::<f64>()
+                            .sqrt();
+                        total += d2;
+                        if d2 > max {
+                            (max, at) = (d2, w[1].s_mm);
+                        }
+                    }
+                    rough.push((total, max, k, bi, at));
+                }
+            }
+            let sum: f64 = rough.iter().map(|r| r.0).sum();
+            println!("  A tip roughness: sum |second difference| {sum:.3} mm");
+            rough.sort_by(|p, q| q.0.total_cmp(&p.0));
+            for r in rough.iter().take(8) {
+                println!(
+                    "    stroke {} bristle {}: sum {:.3} mm, max {:.4} mm at s = {:.2} mm",
+                    r.2, r.3, r.0, r.1, r.4
+                );
             }
         }
         worst.sort_by(|p, q| q.0.total_cmp(&p.0));

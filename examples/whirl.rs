@@ -18,6 +18,7 @@ fn main() {
         max_iterations: iters,
         tolerance_m: 1e-7,
         carry_contacts: std::env::var("CARRY").is_ok(),
+        solve_contacts: std::env::var("SOLVE").is_ok(),
     };
     let canvas = |z: f64| CanvasPlane {
         point_m: DVec3::new(0.0, 0.0, z),

@@ -76,11 +76,11 @@ fn a_bristle_dragged_sideways_swings_round_to_trail_and_stays() {
     // rotating. That holds with `carry_contacts`; the default canvas-velocity coupling
     // whirls it round and round (checked below, so a fix shows).
     let thick = Material { radius_m: 3e-4, ..NYLON };
-    let run = |step_mm: f64, carry_contacts: bool| {
+    let run = |step_mm: f64, carry_contacts: bool, solve_contacts: bool| {
         let lean = 1f64.to_radians();
         let dir = DVec3::new(lean.sin(), 0.0, -lean.cos());
         let mut rod = Rod::straight(DVec3::ZERO, dir, LENGTH_M, 4, thick).unwrap();
-        let relax = Relaxation { carry_contacts, ..Relaxation::default() };
+        let relax = Relaxation { carry_contacts, solve_contacts, ..Relaxation::default() };
         let env = |z: f64| Environment {
             gravity_m_s2: DVec3::new(0.0, 0.0, -9.81),
             canvas: Some(CanvasPlane {
@@ -110,7 +110,7 @@ fn a_bristle_dragged_sideways_swings_round_to_trail_and_stays() {
         angles
     };
     for step_mm in [0.0625, 0.25] {
-        let angles = run(step_mm, true);
+        let angles = run(step_mm, true, false);
         let widest = angles.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
         let last_half = &angles[angles.len() / 2..];
         let (lo, hi) = last_half
@@ -120,10 +120,21 @@ fn a_bristle_dragged_sideways_swings_round_to_trail_and_stays() {
         // Measured: widest 100.6 and 102.6 degrees, second half within 89-103 degrees.
         assert!(widest < 110.0 && lo > 80.0 && hi < 110.0, "{angles:?}");
     }
-    let whirling = run(0.0625, false);
+    let whirling = run(0.0625, false, false);
     let past = whirling.iter().filter(|a| a.abs() > 120.0).count();
     println!("canvas-velocity coupling: {past} of {} steps beyond 120 degrees", whirling.len());
     assert!(past > 50, "{past}");
+    // `solve_contacts` (friction on the contact reaction) with the default coupling: no whirl,
+    // but the lying part stops short of trailing. Measured: 39.0 and 37.1 degrees at the end
+    // (0.0625, 0.25 mm steps), never decreasing by more than round-off.
+    for step_mm in [0.0625, 0.25] {
+        let angles = run(step_mm, false, true);
+        let widest = angles.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
+        let last = *angles.last().unwrap();
+        println!("solved contacts, step {step_mm} mm: widest {widest:.1}, last {last:.1} deg");
+        assert!(angles.iter().all(|a| (0.0..45.0).contains(a)), "{angles:?}");
+        assert!(last > 33.0 && widest - last < 0.5, "{angles:?}");
+    }
 }
 
 #[test]

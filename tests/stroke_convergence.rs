@@ -122,3 +122,84 @@ fn tips_do_not_depend_on_the_pen_speed() {
     println!("dynamic bristles: tip RMS {rms:.3} mm between 100 and 200 mm/s");
     assert!(rms > 0.01, "{rms}");
 }
+
+/// Per-bristle largest tip distance between two runs of the same path, mm.
+fn per_bristle_max(a: &StrokeSimulation, b: &StrokeSimulation) -> Vec<f64> {
+    let count = a.tip_probes.first().map_or(0, |p| p.tips_mm.len());
+    (0..count)
+        .map(|i| {
+            a.tip_probes
+                .iter()
+                .zip(&b.tip_probes)
+                .map(|(pa, pb)| {
+                    (0..3).map(|k| (pa.tips_mm[i][k] - pb.tips_mm[i][k]).powi(2)).sum::<f64>()
+                })
+                .fold(0.0, f64::max)
+                .sqrt()
+        })
+        .collect()
+}
+
+/// Sum over bristles and probes of |second difference| of the tip path, mm.
+fn roughness(sim: &StrokeSimulation) -> f64 {
+    let count = sim.tip_probes.first().map_or(0, |p| p.tips_mm.len());
+    let mut total = 0.0;
+    for i in 0..count {
+        for w in sim.tip_probes.windows(3) {
+            let t = |j: usize| w[j].tips_mm[i];
+            total +=
+                (0..3).map(|k| (t(2)[k] - 2.0 * t(1)[k] + t(0)[k]).powi(2)).sum::<f64>().sqrt();
+        }
+    }
+    total
+}
+
+#[test]
+fn solved_contacts_slide_smoothly_and_converge_bristle_by_bristle() {
+    // `Relaxation::solve_contacts`: friction decided on the contact reaction instead of the
+    // kick's displacement. Tips then slide without the step-scale stick-slip sawtooth (probed
+    // every physics step), and bristle by bristle the tips at 0.25 mm steps match those at
+    // 0.0625 mm, except the few that flip (snap from leading to trailing) at a place that
+    // moves with the step.
+    let paths = example();
+    let brush = brush();
+    let settings = |step_mm: f64, solve_contacts: bool| {
+        let mut s = DriverSettings { tip_probe_spacing_mm: 0.0625, ..with_step(step_mm) };
+        if let Some(r) = &mut s.relaxation {
+            r.solve_contacts = solve_contacts;
+        }
+        s
+    };
+    let run = |path: &BrushPath, s: &DriverSettings| {
+        simulate_stroke(&brush, path, s, &mut Stats::default())
+    };
+    let (mut rough_old, mut rough_new) = (0.0, 0.0);
+    let (mut maxima, mut maxima_old) = (Vec::new(), Vec::new());
+    for path in &paths {
+        let fine_old = run(path, &settings(0.0625, false));
+        let fine = run(path, &settings(0.0625, true));
+        let coarse = run(path, &settings(0.25, true));
+        rough_old += roughness(&fine_old);
+        rough_new += roughness(&fine);
+        maxima.extend(per_bristle_max(&coarse, &fine));
+        maxima_old.extend(per_bristle_max(&run(path, &settings(0.25, false)), &fine_old));
+    }
+    maxima.sort_by(f64::total_cmp);
+    maxima_old.sort_by(f64::total_cmp);
+    let median = maxima[maxima.len() / 2];
+    let median_old = maxima_old[maxima_old.len() / 2];
+    let within = maxima.iter().filter(|&&m| m < 0.02).count();
+    println!(
+        "tip roughness at 0.0625 mm: {rough_old:.2} mm (kick friction), {rough_new:.2} mm \
+         (solved contacts); per-bristle max tip distance 0.25 vs 0.0625 mm: median {median:.4} \
+         mm (kick friction {median_old:.4} mm), {within} of {} below 0.02 mm, largest {:?}",
+        maxima.len(),
+        &maxima[maxima.len() - 3..]
+    );
+    // Measured 2026-12-13 (24 bristles, both strokes): roughness 25.0 mm (kick friction) and
+    // 14.0 mm (solved contacts); per-bristle max median 0.0031 mm (kick friction 0.0063 mm),
+    // 47 of 48 bristles below 0.02 mm, the last one flipping (6.1 mm).
+    assert!(rough_new < 0.65 * rough_old, "{rough_new} {rough_old}");
+    assert!(median < 0.005 && median < 0.6 * median_old, "{median} {median_old}");
+    assert!(within + 2 >= maxima.len(), "{maxima:?}");
+}

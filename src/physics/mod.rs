@@ -114,11 +114,25 @@ pub struct Relaxation {
     /// dragged sideways from whirling round the clamp, but its tips converge less well
     /// with the physics step on the bundled recordings (docs/PHYSICS.md).
     pub carry_contacts: bool,
+    /// Solve the contacts inside the kick (`false` by default): a vertex the kick would take
+    /// through the canvas is held on it by a reaction found in the linearised system (through
+    /// the edges, like every load), and Coulomb's law is decided on that reaction (stick while
+    /// `|T| <= mu N`, else slip with friction `mu N`). With `false`, the collision phase
+    /// removes the kick's normal component and reduces its tangential one by `mu` times it,
+    /// which makes a slipping contact creep and stick-slip at the step scale
+    /// (docs/PHYSICS.md, "Quasi-static step").
+    pub solve_contacts: bool,
 }
 
 impl Default for Relaxation {
     fn default() -> Self {
-        Self { pseudo_step_s: 0.01, max_iterations: 12, tolerance_m: 1e-7, carry_contacts: false }
+        Self {
+            pseudo_step_s: 0.01,
+            max_iterations: 12,
+            tolerance_m: 1e-7,
+            carry_contacts: false,
+            solve_contacts: false,
+        }
     }
 }
 

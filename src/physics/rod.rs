@@ -20,6 +20,8 @@ pub const SLEEP_ACCELERATION_M_S2: f64 = 1e-4;
 /// Relative mobility, in the position projection of a quasi-static iteration, of a vertex
 /// that touched the canvas in the collision phase (see `Rod::settle`).
 const HELD_CONTACT_MOBILITY: f64 = 1e-3;
+/// Rounds of mode changes (stick, slip, release) in the contact solve of a quasi-static kick.
+const CONTACT_ROUNDS: usize = 8;
 
 /// Jacobian blocks and residual of one bending term at the positions last evaluated.
 #[derive(Debug, Clone, Copy, Default)]
@@ -120,6 +122,140 @@ pub struct Rod {
     free_flight: Vec<f64>,
     accel_loads: (DVec3, DVec3),
     contact: Vec<bool>,
+    /// Inside `settle` with `Relaxation::solve_contacts`: the first kick of each iteration
+    /// solves the contacts with the canvas (see `solve_contacts`) instead of leaving them to
+    /// the collision phase; `solving_contacts` is set during that kick only.
+    contact_solve: bool,
+    solving_contacts: bool,
+    contacts: ContactSolve,
+}
+
+/// How a free vertex meets the canvas in the contact solve of a quasi-static kick.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum ContactMode {
+    Free,
+    /// On the canvas without friction (normal component prescribed): the first solve, which
+    /// finds the normal force that decides between contact and release.
+    Touch,
+    /// Held where the canvas takes it (all three components prescribed).
+    Stick,
+    /// On the canvas (normal component prescribed), pushed by a friction force
+    /// `mu N` along `ContactSolve::friction_dir`.
+    Slip,
+    /// Pulled off the canvas in this kick: left to the collision phase.
+    Released,
+}
+
+/// Scratch of the contact solve (sized once, no allocation per step).
+#[derive(Debug, Clone)]
+struct ContactSolve {
+    mode: Vec<ContactMode>,
+    /// Unit direction of the friction force on a slipping vertex.
+    friction_dir: Vec<DVec3>,
+    /// Reaction (normal + friction) on each vertex, in the units of the kick's right-hand side.
+    reaction: Vec<DVec3>,
+    /// Which vertices have their response columns in `response`.
+    has_response: Vec<bool>,
+    /// `A^-1 e_k` at free block `i - 2` for axis k: free blocks of vertex i, axis k at
+    /// `((i - 2) * 3 + k) * free`.
+    response: Vec<DVec3>,
+    /// The unconstrained kick and the constrained one, per free block.
+    unconstrained: Vec<DVec3>,
+    column: Vec<DVec3>,
+    /// Dense constraint system (row-major) and its right-hand side.
+    dense: Vec<f64>,
+    dense_rhs: Vec<f64>,
+    /// Its normal equations.
+    normal_matrix: Vec<f64>,
+    normal_rhs: Vec<f64>,
+    active: Vec<usize>,
+}
+
+impl ContactSolve {
+    fn new(n: usize) -> Self {
+        let free = n - 2;
+        let rows = 3 * free;
+        ContactSolve {
+            mode: vec![ContactMode::Free; n],
+            friction_dir: vec![DVec3::ZERO; n],
+            reaction: vec![DVec3::ZERO; n],
+            has_response: vec![false; n],
+            response: vec![DVec3::ZERO; rows * free],
+            unconstrained: vec![DVec3::ZERO; free],
+            column: vec![DVec3::ZERO; free],
+            dense: vec![0.0; rows * rows],
+            dense_rhs: vec![0.0; rows],
+            normal_matrix: vec![0.0; rows * rows],
+            normal_rhs: vec![0.0; rows],
+            active: Vec::with_capacity(free),
+        }
+    }
+}
+
+/// Solves the contact system `S lambda = g` (`cs.dense`, `cs.dense_rhs`, m unknowns) in the
+/// least-squares sense with a tiny Tikhonov term, `(S^T S + eps I) lambda = S^T g`: two
+/// neighbouring held vertices prescribe their edge's stretching, which no reaction can change
+/// (the edges carry it), and such a component is then left out instead of blowing up.
+/// `cs.dense_rhs` becomes lambda. False if not finite.
+fn solve_least_squares(cs: &mut ContactSolve, m: usize) -> bool {
+    let (s, g) = (&cs.dense[..m * m], &cs.dense_rhs[..m]);
+    let normal = &mut cs.normal_matrix[..m * m];
+    let rhs = &mut cs.normal_rhs[..m];
+    for r in 0..m {
+        for c in 0..m {
+            normal[r * m + c] = (0..m).map(|k| s[k * m + r] * s[k * m + c]).sum();
+        }
+        rhs[r] = (0..m).map(|k| s[k * m + r] * g[k]).sum();
+    }
+    let largest = (0..m).map(|r| normal[r * m + r]).fold(0.0, f64::max);
+    for r in 0..m {
+        normal[r * m + r] += 1e-12 * largest;
+    }
+    if !solve_dense(normal, rhs, m) {
+        return false;
+    }
+    cs.dense_rhs[..m].copy_from_slice(&cs.normal_rhs[..m]);
+    true
+}
+
+/// Solves the dense `m x m` system `a x = b` (row-major) in place by Gaussian elimination with
+/// partial pivoting; `b` becomes x. False if (numerically) singular.
+fn solve_dense(a: &mut [f64], b: &mut [f64], m: usize) -> bool {
+    let scale = a[..m * m].iter().fold(0.0f64, |s, v| s.max(v.abs()));
+    if !(scale > 0.0 && scale.is_finite()) {
+        return false;
+    }
+    for col in 0..m {
+        let pivot = (col..m).max_by(|&p, &q| a[p * m + col].abs().total_cmp(&a[q * m + col].abs()));
+        let Some(p) = pivot else { return false };
+        if a[p * m + col].abs() <= 1e-14 * scale {
+            return false;
+        }
+        if p != col {
+            for k in 0..m {
+                a.swap(p * m + k, col * m + k);
+            }
+            b.swap(p, col);
+        }
+        let d = a[col * m + col];
+        for r in col + 1..m {
+            let f = a[r * m + col] / d;
+            if f != 0.0 {
+                for k in col..m {
+                    a[r * m + k] -= f * a[col * m + k];
+                }
+                b[r] -= f * b[col];
+            }
+        }
+    }
+    for col in (0..m).rev() {
+        let mut x = b[col];
+        for k in col + 1..m {
+            x -= a[col * m + k] * b[k];
+        }
+        b[col] = x / a[col * m + col];
+    }
+    b[..m].iter().all(|v| v.is_finite())
 }
 
 fn finite3(v: DVec3) -> bool {
@@ -259,6 +395,9 @@ impl Rod {
             free_flight: vec![0.0; n],
             accel_loads: (DVec3::ZERO, DVec3::ZERO),
             contact: vec![false; n],
+            contact_solve: false,
+            solving_contacts: false,
+            contacts: ContactSolve::new(n),
             x,
         })
     }
@@ -552,6 +691,9 @@ impl Rod {
             *r = (f - hv[a] * h) * hh;
         }
         self.system.solve(&mut self.rhs);
+        if self.solving_contacts {
+            self.solve_contacts(n, env, h);
+        }
         // Trust region: one kick may not move a vertex by more than the shortest edge over the
         // step. Only unresolvable steps hit it (kinks the linearisation cannot follow, where the
         // Newton-like kick would otherwise overshoot and feed on itself).
@@ -563,6 +705,176 @@ impl Rod {
             let dv = *dv * scale;
             if dv.is_finite() {
                 *v += dv;
+            }
+        }
+    }
+
+    /// Contacts of a quasi-static kick, solved inside the linearised system (`rhs` holds the
+    /// unconstrained kick `dv = A^-1 b` on entry, the constrained one on return). A free vertex
+    /// whose kick would take it through the canvas is first held where the canvas takes it
+    /// (normal: onto the plane at the end of the step; tangential: the canvas velocity), by a
+    /// reaction `lambda` found from the small dense system `G A^-1 G^T lambda = g - G dv`
+    /// (columns `A^-1 e_k` from the factorisation). Coulomb's law is then checked on the
+    /// reaction: a vertex pulled off the canvas is released, one whose tangential reaction
+    /// exceeds `mu N` slips (normal prescribed, friction force `mu N` opposing its slip), and
+    /// a slipping vertex whose slip would run along the friction force sticks again. A few
+    /// rounds settle the modes. Deciding friction on forces, not on the kick's normal and
+    /// tangential displacements of an unconstrained vertex, is what makes a slipping contact
+    /// land on the friction cone in one Newton-like iteration (docs/PHYSICS.md).
+    fn solve_contacts(&mut self, n: usize, env: &Environment, h: f64) {
+        use ContactMode::{Free, Released, Slip, Stick, Touch};
+        let cs = &mut self.contacts;
+        cs.mode[..n].fill(Free);
+        let Some(canvas) = env.canvas else {
+            return;
+        };
+        let free = n - 2;
+        let nrm = canvas.normal;
+        let mu = canvas.friction;
+        let cv = canvas.velocity_m_s;
+        let cv_t = cv - nrm * nrm.dot(cv);
+        let plane = Plane { point: canvas.point_m, normal: nrm };
+        cs.has_response[..n].fill(false);
+        cs.reaction[..n].fill(DVec3::ZERO);
+        cs.unconstrained[..free].copy_from_slice(&self.rhs[..free]);
+        for pass in 0..CONTACT_ROUNDS {
+            let mut changed = false;
+            if pass > 0 {
+                for i in 2..n {
+                    let lam = cs.reaction[i];
+                    let normal_force = lam.dot(nrm);
+                    let tangential = lam - nrm * normal_force;
+                    // Modes only advance (Touch -> Stick -> Slip -> Released): no cycles.
+                    match cs.mode[i] {
+                        Touch | Slip if normal_force <= 0.0 => {
+                            cs.mode[i] = Released;
+                            changed = true;
+                        }
+                        Touch => {
+                            cs.mode[i] = Stick;
+                            changed = true;
+                        }
+                        Stick if normal_force <= 0.0 || tangential.length() > mu * normal_force => {
+                            cs.mode[i] = Slip;
+                            cs.friction_dir[i] = tangential.normalize_or_zero();
+                            changed = true;
+                        }
+                        Free | Stick | Slip | Released => {}
+                    }
+                }
+            }
+            for i in 2..n {
+                if cs.mode[i] == Free {
+                    let vn = nrm.dot(self.v[i] + self.rhs[i - 2] - cv);
+                    if vn < 0.0 && plane.distance(self.x[i]) + h * vn < 0.0 {
+                        cs.mode[i] = Touch;
+                        changed = true;
+                    }
+                }
+            }
+            if !changed {
+                break;
+            }
+            cs.active.clear();
+            let mut m = 0;
+            for i in 2..n {
+                match cs.mode[i] {
+                    Stick => m += 3,
+                    Slip | Touch => m += 1,
+                    Free | Released => continue,
+                }
+                cs.active.push(i);
+                if !cs.has_response[i] {
+                    for k in 0..3 {
+                        // Like every other load, the reaction first goes through the edges:
+                        // what they carry as tension does not enter the kick (otherwise the
+                        // axial springs would take it, and the projection would have to undo
+                        // their compression by moving the chain sideways).
+                        let a = &mut self.accel_scratch[..n];
+                        a.fill(DVec3::ZERO);
+                        a[i][k] = self.inv_mass[i];
+                        let chain = Chain { rest_len: &self.rest_len, inv_mass: &self.inv_mass };
+                        if !self.projector.project_accelerations(&chain, &self.x[..n], a) {
+                            a.fill(DVec3::ZERO);
+                            a[i][k] = self.inv_mass[i];
+                        }
+                        for ((c, a), m) in cs.column.iter_mut().zip(&a[2..]).zip(&self.mass[2..n]) {
+                            *c = *a * *m;
+                        }
+                        self.system.solve(&mut cs.column[..free]);
+                        let off = ((i - 2) * 3 + k) * free;
+                        cs.response[off..off + free].copy_from_slice(&cs.column[..free]);
+                    }
+                    cs.has_response[i] = true;
+                }
+            }
+            self.rhs[..free].copy_from_slice(&cs.unconstrained[..free]);
+            if m == 0 {
+                continue;
+            }
+            let friction = |mode: ContactMode| if mode == Slip { mu } else { 0.0 };
+            // Response at vertex c to a unit force at vertex d along axis k.
+            let response = |cs: &ContactSolve, c: usize, d: usize, k: usize| {
+                cs.response[((d - 2) * 3 + k) * free + (c - 2)]
+            };
+            cs.dense[..m * m].fill(0.0);
+            let mut row = 0;
+            for &c in &cs.active {
+                let mut col = 0;
+                for &d in &cs.active {
+                    let columns: [DVec3; 3] = std::array::from_fn(|k| response(cs, c, d, k));
+                    let mut put = |col: usize, v: DVec3| match cs.mode[c] {
+                        Stick => {
+                            for a in 0..3 {
+                                cs.dense[(row + a) * m + col] = v[a];
+                            }
+                        }
+                        _ => cs.dense[row * m + col] = nrm.dot(v),
+                    };
+                    if cs.mode[d] == Stick {
+                        for (k, v) in columns.iter().enumerate() {
+                            put(col + k, *v);
+                        }
+                        col += 3;
+                    } else {
+                        let q = nrm + cs.friction_dir[d] * friction(cs.mode[d]);
+                        put(col, columns[0] * q.x + columns[1] * q.y + columns[2] * q.z);
+                        col += 1;
+                    }
+                }
+                let on_plane = nrm * (-plane.distance(self.x[c]) / h);
+                let now = self.v[c] + cs.unconstrained[c - 2];
+                if cs.mode[c] == Stick {
+                    let gap = cv_t + on_plane - now;
+                    for a in 0..3 {
+                        cs.dense_rhs[row + a] = gap[a];
+                    }
+                    row += 3;
+                } else {
+                    cs.dense_rhs[row] = nrm.dot(on_plane - now);
+                    row += 1;
+                }
+            }
+            if !solve_least_squares(cs, m) {
+                cs.mode[..n].fill(Free);
+                return;
+            }
+            let mut at = 0;
+            for &d in &cs.active {
+                let lam = if cs.mode[d] == Stick {
+                    at += 3;
+                    DVec3::new(cs.dense_rhs[at - 3], cs.dense_rhs[at - 2], cs.dense_rhs[at - 1])
+                } else {
+                    at += 1;
+                    (nrm + cs.friction_dir[d] * friction(cs.mode[d])) * cs.dense_rhs[at - 1]
+                };
+                cs.reaction[d] = lam;
+                for k in 0..3 {
+                    let off = ((d - 2) * 3 + k) * free;
+                    for (r, w) in self.rhs[..free].iter_mut().zip(&cs.response[off..off + free]) {
+                        *r += *w * lam[k];
+                    }
+                }
             }
         }
     }
@@ -688,6 +1000,7 @@ impl Rod {
         let tolerance = relaxation.tolerance_m.max(0.0);
         let mut report = SettleReport::default();
         self.holding_contacts = true;
+        self.contact_solve = relaxation.solve_contacts;
         if relaxation.carry_contacts {
             self.carry_contacts(&still, slide);
         }
@@ -715,6 +1028,7 @@ impl Rod {
             }
         }
         self.holding_contacts = false;
+        self.contact_solve = false;
         for v in &mut self.v {
             *v = DVec3::ZERO;
         }
@@ -771,8 +1085,14 @@ impl Rod {
     fn advance_n(&mut self, n: usize, env: &Environment, h: f64) {
         let env = *env;
         let hh = 0.5 * h;
-        // a) implicit half step.
+        // a) implicit half step (inside `settle`, with the contacts solved in it).
+        self.solving_contacts = self.contact_solve;
         self.implicit_half_step(&env, hh, h);
+        self.solving_contacts = false;
+        let solved = |mode: ContactMode| {
+            matches!(mode, ContactMode::Touch | ContactMode::Stick | ContactMode::Slip)
+        };
+        let mut any_solved = false;
 
         // b-d) collision impulses with continuous detection.
         let plane = env.canvas.map(|c| Plane { point: c.point_m, normal: c.normal });
@@ -781,6 +1101,13 @@ impl Rod {
             let v = self.v[i];
             self.contact[i] = false;
             self.free_flight[i] = 0.0;
+            if self.contact_solve && solved(self.contacts.mode[i]) {
+                // The kick already lands it on the canvas with its friction.
+                self.contact[i] = true;
+                any_contact = true;
+                any_solved = true;
+                continue;
+            }
             if let (Some(c), Some(p)) = (env.canvas, plane) {
                 let d = p.distance(self.x[i]);
                 let vn = c.normal.dot(v - c.velocity_m_s);
@@ -798,7 +1125,7 @@ impl Rod {
         // The impulses act on the chain, not on single vertices: pass them on through the
         // edges (velocity projection, contacts sliding in the plane), so that the position
         // update below barely stretches an edge and the projection has little left to do.
-        if any_contact {
+        if any_contact && !any_solved {
             let normal = env.canvas.map_or(DVec3::ZERO, |c| c.normal);
             let chain = Chain { rest_len: &self.rest_len, inv_mass: &self.inv_mass };
             self.projector.project_velocities(&chain, &self.x, &mut self.v, &self.contact, normal);

@@ -335,6 +335,7 @@ fn sanitized(s: &DriverSettings) -> DriverSettings {
                 max_iterations: r.max_iterations.clamp(1, 1000),
                 tolerance_m: pick(r.tolerance_m, dr.tolerance_m, 0.0, 1.0),
                 carry_contacts: r.carry_contacts,
+                solve_contacts: r.solve_contacts,
             }
         }),
     }
