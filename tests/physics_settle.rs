@@ -150,3 +150,37 @@ fn settle_never_produces_nan_and_ignores_garbage() {
     assert!(rod.positions()[2..].iter().all(|x| x.z > CANVAS_Z_M - 1e-9));
     assert!(rod.max_edge_strain() < 1e-6);
 }
+
+#[test]
+fn solved_contacts_keep_the_guarantees() {
+    // `solve_contacts`: a pressed bristle dragged 1 m in one step, by an infinite slide, and
+    // with friction 0 and 100: never NaN, never through the canvas, edges exact, at rest.
+    for friction in [0.0, 0.4, 100.0] {
+        let (mut rod, mut env) = pressed();
+        if let Some(c) = &mut env.canvas {
+            c.friction = friction;
+        }
+        let relax = Relaxation { solve_contacts: true, ..Relaxation::default() };
+        for slide in [DVec3::new(1e-4, 0.0, 0.0), DVec3::splat(f64::INFINITY), DVec3::X] {
+            let report = rod.settle(&env, slide, &relax);
+            assert!(report.iterations >= 1, "{report:?}");
+            assert!(rod.positions().iter().all(|x| x.is_finite()));
+            assert!(rod.positions()[2..].iter().all(|x| x.z > CANVAS_Z_M - 1e-9));
+            assert!(rod.max_edge_strain() < 1e-6, "{}", rod.max_edge_strain());
+            assert!(rod.velocities().iter().all(|v| *v == DVec3::ZERO));
+        }
+        // Settled again without a slide, the pressed rod keeps part of itself on the canvas.
+        let report = rod.settle(&env, DVec3::ZERO, &relax);
+        assert!(report.vertices_in_contact >= 1, "mu {friction}: {report:?}");
+    }
+    // Deterministic: the same drag twice gives the same bits.
+    let drag = || {
+        let (mut rod, env) = pressed();
+        let relax = Relaxation { solve_contacts: true, ..Relaxation::default() };
+        for _ in 0..40 {
+            rod.settle(&env, DVec3::new(0.0, 2.5e-4, 0.0), &relax);
+        }
+        rod.positions().to_vec()
+    };
+    assert_eq!(drag(), drag());
+}
