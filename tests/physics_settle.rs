@@ -124,16 +124,18 @@ fn a_bristle_dragged_sideways_swings_round_to_trail_and_stays() {
     let past = whirling.iter().filter(|a| a.abs() > 120.0).count();
     println!("canvas-velocity coupling: {past} of {} steps beyond 120 degrees", whirling.len());
     assert!(past > 50, "{past}");
-    // `solve_contacts` (friction on the contact reaction) with the default coupling: no whirl,
-    // but the lying part stops short of trailing. Measured: 39.0 and 37.1 degrees at the end
-    // (0.0625, 0.25 mm steps), never decreasing by more than round-off.
+    // `solve_contacts` (friction on the contact reaction, slipping along the direction of
+    // maximum dissipation) with the default coupling: no whirl, the lying part turns steadily
+    // toward trailing. Measured after 25 mm: 69.1 and 65.7 degrees (0.0625, 0.25 mm steps),
+    // never turning back.
     for step_mm in [0.0625, 0.25] {
         let angles = run(step_mm, false, true);
         let widest = angles.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
         let last = *angles.last().unwrap();
         println!("solved contacts, step {step_mm} mm: widest {widest:.1}, last {last:.1} deg");
-        assert!(angles.iter().all(|a| (0.0..45.0).contains(a)), "{angles:?}");
-        assert!(last > 33.0 && widest - last < 0.5, "{angles:?}");
+        assert!(angles.iter().all(|a| (0.0..90.0).contains(a)), "{angles:?}");
+        assert!(last > 50.0 && widest - last < 0.5, "{angles:?}");
+        assert!(angles.windows(2).all(|w| w[1] > w[0] - 1e-9), "{angles:?}");
     }
 }
 

@@ -197,8 +197,8 @@ fn solved_contacts_slide_smoothly_and_converge_bristle_by_bristle() {
         &maxima[maxima.len() - 3..]
     );
     // Measured 2026-12-13 (24 bristles, both strokes): roughness 25.0 mm (kick friction) and
-    // 14.0 mm (solved contacts); per-bristle max median 0.0031 mm (kick friction 0.0063 mm),
-    // 47 of 48 bristles below 0.02 mm, the last one flipping (6.1 mm).
+    // 14.6 mm (solved contacts); per-bristle max median 0.0031 mm (kick friction 0.0063 mm),
+    // 47 of 48 bristles below 0.02 mm, the last one flipping (6.2 mm).
     assert!(rough_new < 0.65 * rough_old, "{rough_new} {rough_old}");
     assert!(median < 0.005 && median < 0.6 * median_old, "{median} {median_old}");
     assert!(within + 2 >= maxima.len(), "{maxima:?}");

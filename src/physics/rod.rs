@@ -192,6 +192,67 @@ impl ContactSolve {
     }
 }
 
+/// Direction of the friction force on a vertex that slips: `lambda_t = mu N u` with the slip
+/// it lets happen, `S (T - lambda_t)` (`S`: the vertex's own tangential response, `T`: the
+/// reaction that would hold it), opposite to `u` (maximum dissipation). That is `lambda_t =
+/// (S + k I)^-1 S T` for the `k > 0` giving `|lambda_t| = mu N` (bisection). A rod is far
+/// stiffer along itself than across, so this differs from `T`'s own direction (the radial
+/// return). Falls back to `T`'s direction when `S` is not usable.
+fn slip_direction(response: &DMat3, n: DVec3, holding: DVec3, limit: f64) -> DVec3 {
+    let fallback = holding.normalize_or_zero();
+    if !(limit > 0.0) || holding.length() <= limit {
+        return fallback;
+    }
+    let (t1, t2) = n.any_orthonormal_pair();
+    let (a, b, c, d) = (
+        t1.dot(*response * t1),
+        t1.dot(*response * t2),
+        t2.dot(*response * t1),
+        t2.dot(*response * t2),
+    );
+    let (p, q) = (t1.dot(holding), t2.dot(holding));
+    let (sp, sq) = (a * p + b * q, c * p + d * q);
+    let solve = |k: f64| {
+        let det = (a + k) * (d + k) - b * c;
+        if !(det.abs() > 0.0) {
+            return None;
+        }
+        Some((((d + k) * sp - b * sq) / det, ((a + k) * sq - c * sp) / det))
+    };
+    let scale = a.abs() + d.abs();
+    if !(scale > 0.0 && scale.is_finite()) {
+        return fallback;
+    }
+    let size = |k: f64| solve(k).map(|(x, y)| x.hypot(y));
+    let (mut lo, mut hi) = (0.0, scale);
+    for _ in 0..60 {
+        match size(hi) {
+            Some(s) if s > limit => hi *= 4.0,
+            Some(_) => break,
+            None => return fallback,
+        }
+    }
+    for _ in 0..60 {
+        let mid = 0.5 * (lo + hi);
+        match size(mid) {
+            Some(s) if s > limit => lo = mid,
+            Some(_) => hi = mid,
+            None => return fallback,
+        }
+    }
+    match solve(hi) {
+        Some((x, y)) if x.is_finite() && y.is_finite() => {
+            let dir = (t1 * x + t2 * y).normalize_or_zero();
+            if dir == DVec3::ZERO {
+                fallback
+            } else {
+                dir
+            }
+        }
+        _ => fallback,
+    }
+}
+
 /// Solves the contact system `S lambda = g` (`cs.dense`, `cs.dense_rhs`, m unknowns) in the
 /// least-squares sense with a tiny Tikhonov term, `(S^T S + eps I) lambda = S^T g`: two
 /// neighbouring held vertices prescribe their edge's stretching, which no reaction can change
@@ -756,7 +817,10 @@ impl Rod {
                         }
                         Stick if normal_force <= 0.0 || tangential.length() > mu * normal_force => {
                             cs.mode[i] = Slip;
-                            cs.friction_dir[i] = tangential.normalize_or_zero();
+                            let own = |k: usize| cs.response[((i - 2) * 3 + k) * free + (i - 2)];
+                            let own = DMat3::from_cols(own(0), own(1), own(2));
+                            cs.friction_dir[i] =
+                                slip_direction(&own, nrm, tangential, mu * normal_force);
                             changed = true;
                         }
                         Free | Stick | Slip | Released => {}
