@@ -200,7 +200,7 @@ impl ContactSolve {
 /// return). Falls back to `T`'s direction when `S` is not usable.
 fn slip_direction(response: &DMat3, n: DVec3, holding: DVec3, limit: f64) -> DVec3 {
     let fallback = holding.normalize_or_zero();
-    if !(limit > 0.0) || holding.length() <= limit {
+    if limit.is_nan() || limit <= 0.0 || holding.length() <= limit {
         return fallback;
     }
     let (t1, t2) = n.any_orthonormal_pair();
@@ -214,7 +214,7 @@ fn slip_direction(response: &DMat3, n: DVec3, holding: DVec3, limit: f64) -> DVe
     let (sp, sq) = (a * p + b * q, c * p + d * q);
     let solve = |k: f64| {
         let det = (a + k) * (d + k) - b * c;
-        if !(det.abs() > 0.0) {
+        if det == 0.0 || det.is_nan() {
             return None;
         }
         Some((((d + k) * sp - b * sq) / det, ((a + k) * sq - c * sp) / det))
