@@ -76,11 +76,11 @@ fn a_bristle_dragged_sideways_swings_round_to_trail_and_stays() {
     // rotating. That holds with `carry_contacts`; the default canvas-velocity coupling
     // whirls it round and round (checked below, so a fix shows).
     let thick = Material { radius_m: 3e-4, ..NYLON };
-    let run = |step_mm: f64, carry_contacts: bool| {
+    let run = |step_mm: f64, carry_contacts: bool, solve_contacts: bool| {
         let lean = 1f64.to_radians();
         let dir = DVec3::new(lean.sin(), 0.0, -lean.cos());
         let mut rod = Rod::straight(DVec3::ZERO, dir, LENGTH_M, 4, thick).unwrap();
-        let relax = Relaxation { carry_contacts, ..Relaxation::default() };
+        let relax = Relaxation { carry_contacts, solve_contacts, ..Relaxation::default() };
         let env = |z: f64| Environment {
             gravity_m_s2: DVec3::new(0.0, 0.0, -9.81),
             canvas: Some(CanvasPlane {
@@ -110,7 +110,7 @@ fn a_bristle_dragged_sideways_swings_round_to_trail_and_stays() {
         angles
     };
     for step_mm in [0.0625, 0.25] {
-        let angles = run(step_mm, true);
+        let angles = run(step_mm, true, false);
         let widest = angles.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
         let last_half = &angles[angles.len() / 2..];
         let (lo, hi) = last_half
@@ -120,10 +120,23 @@ fn a_bristle_dragged_sideways_swings_round_to_trail_and_stays() {
         // Measured: widest 100.6 and 102.6 degrees, second half within 89-103 degrees.
         assert!(widest < 110.0 && lo > 80.0 && hi < 110.0, "{angles:?}");
     }
-    let whirling = run(0.0625, false);
+    let whirling = run(0.0625, false, false);
     let past = whirling.iter().filter(|a| a.abs() > 120.0).count();
     println!("canvas-velocity coupling: {past} of {} steps beyond 120 degrees", whirling.len());
     assert!(past > 50, "{past}");
+    // `solve_contacts` (friction on the contact reaction, slipping along the direction of
+    // maximum dissipation) with the default coupling: no whirl, the lying part turns steadily
+    // toward trailing. Measured after 25 mm: 69.1 and 65.7 degrees (0.0625, 0.25 mm steps),
+    // never turning back.
+    for step_mm in [0.0625, 0.25] {
+        let angles = run(step_mm, false, true);
+        let widest = angles.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
+        let last = *angles.last().unwrap();
+        println!("solved contacts, step {step_mm} mm: widest {widest:.1}, last {last:.1} deg");
+        assert!(angles.iter().all(|a| (0.0..90.0).contains(a)), "{angles:?}");
+        assert!(last > 50.0 && widest - last < 0.5, "{angles:?}");
+        assert!(angles.windows(2).all(|w| w[1] > w[0] - 1e-9), "{angles:?}");
+    }
 }
 
 #[test]
@@ -138,4 +151,38 @@ fn settle_never_produces_nan_and_ignores_garbage() {
     assert!(rod.positions().iter().all(|x| x.is_finite()));
     assert!(rod.positions()[2..].iter().all(|x| x.z > CANVAS_Z_M - 1e-9));
     assert!(rod.max_edge_strain() < 1e-6);
+}
+
+#[test]
+fn solved_contacts_keep_the_guarantees() {
+    // `solve_contacts`: a pressed bristle dragged 1 m in one step, by an infinite slide, and
+    // with friction 0 and 100: never NaN, never through the canvas, edges exact, at rest.
+    for friction in [0.0, 0.4, 100.0] {
+        let (mut rod, mut env) = pressed();
+        if let Some(c) = &mut env.canvas {
+            c.friction = friction;
+        }
+        let relax = Relaxation { solve_contacts: true, ..Relaxation::default() };
+        for slide in [DVec3::new(1e-4, 0.0, 0.0), DVec3::splat(f64::INFINITY), DVec3::X] {
+            let report = rod.settle(&env, slide, &relax);
+            assert!(report.iterations >= 1, "{report:?}");
+            assert!(rod.positions().iter().all(|x| x.is_finite()));
+            assert!(rod.positions()[2..].iter().all(|x| x.z > CANVAS_Z_M - 1e-9));
+            assert!(rod.max_edge_strain() < 1e-6, "{}", rod.max_edge_strain());
+            assert!(rod.velocities().iter().all(|v| *v == DVec3::ZERO));
+        }
+        // Settled again without a slide, the pressed rod keeps part of itself on the canvas.
+        let report = rod.settle(&env, DVec3::ZERO, &relax);
+        assert!(report.vertices_in_contact >= 1, "mu {friction}: {report:?}");
+    }
+    // Deterministic: the same drag twice gives the same bits.
+    let drag = || {
+        let (mut rod, env) = pressed();
+        let relax = Relaxation { solve_contacts: true, ..Relaxation::default() };
+        for _ in 0..40 {
+            rod.settle(&env, DVec3::new(0.0, 2.5e-4, 0.0), &relax);
+        }
+        rod.positions().to_vec()
+    };
+    assert_eq!(drag(), drag());
 }
