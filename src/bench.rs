@@ -177,7 +177,8 @@ pub struct Row {
     /// CPU time of that run (all threads), s.
     pub cpu_s: f64,
     /// Largest per-stroke Hausdorff distance between the boundaries of the run's and the
-    /// reference's painted regions, mm (the stricter measure: see `region_hausdorff_mm`).
+    /// reference's painted regions, mm (a sliver or hole counts by its distance to the
+    /// outline: see `region_hausdorff_mm`).
     pub hausdorff_mm: f64,
     /// Largest per-stroke Hausdorff distance between the painted regions as point sets, mm:
     /// how far paint of one run lies from paint of the other. The defaults are held to

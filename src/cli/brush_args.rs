@@ -121,6 +121,11 @@ pub struct DriverArgs {
     /// Vertices per bristle (two root vertices included), 3..64.
     #[arg(long, value_name = "N", default_value_t = 6)]
     pub vertices: usize,
+    /// Experimental: solve bristle-canvas contacts inside each relaxation iteration, with
+    /// Coulomb friction on forces (smooth sliding, no step-scale stick-slip; pressed
+    /// footprints grow less with pressure). See docs/PHYSICS.md.
+    #[arg(long)]
+    pub solve_contacts: bool,
 }
 
 impl DriverArgs {
@@ -138,11 +143,16 @@ impl DriverArgs {
                 self.vertices
             )));
         }
+        let defaults = bristle::stroke::DriverSettings::default();
+        let relaxation = defaults
+            .relaxation
+            .map(|r| bristle::physics::Relaxation { solve_contacts: self.solve_contacts, ..r });
         Ok(bristle::stroke::DriverSettings {
             physics_step_mm: positive(self.physics_step, "physics-step")?,
             stamp_spacing: positive(self.stamp_spacing, "stamp-spacing")?,
             vertices_per_bristle: self.vertices,
-            ..Default::default()
+            relaxation,
+            ..defaults
         })
     }
 }

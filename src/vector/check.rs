@@ -9,8 +9,8 @@
 //! the perimeter by the Cauchy-Crofton formula. Interior edges (overlapping hulls, loops) are
 //! never boundary points, so these measure the filled regions, not the path data.
 //!
-//! Two Hausdorff distances: between the boundaries (the exactness tests' measure, and the
-//! stricter one), and between the filled regions as point sets (points sampled inside the runs
+//! Two Hausdorff distances: between the boundaries (the exactness tests' measure, which
+//! counts a hole or crack by its distance to the outline), and between the filled regions as point sets (points sampled inside the runs
 //! filled by one region only, against the other's boundary), which is what `bench` compares
 //! runs by: an unfilled sliver between two bristle tracks costs half its width there, and its
 //! distance to the nearest outer boundary in the other.
