@@ -50,8 +50,11 @@ pub struct FitReport {
 const FLAT_SAGITTA_FRACTION: f64 = 0.05;
 /// Spacing of verification samples along lines, in fit accuracies.
 const LINE_SAMPLE_SPACING: f64 = 16.0;
-/// Probing for the longest cubic stops once the bracket is within this fraction of it.
-const SEARCH_SLACK: f64 = 0.03125;
+/// Probing for the longest cubic stops once the bracket is within this fraction of it. (1/32,
+/// tried in vec8, saved about 1% of segments but probed ranges where kurbo's fit measures a
+/// cusped candidate by arc length at 1e-9 and recurses 2^20 deep: perfect_freehand_
+/// withDuplicates at --stamp-spacing 0.0625 went from 0.24 s to more than 10 minutes.)
+const SEARCH_SLACK: f64 = 0.125;
 /// Pieces of the first probe from each knot, at least.
 const MIN_FIRST_PROBE: usize = 8;
 
