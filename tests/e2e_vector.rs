@@ -222,6 +222,29 @@ fn fitted_output_has_a_fifth_of_the_hull_segments() {
 }
 
 /// Are the PDF tools there? Missing tools skip, unless `BRISTLE_REQUIRE_PDF_TOOLS=1`.
+/// Loose tolerances on the small fixtures: every render finishes and writes no more segments
+/// than at the default 0.01 mm. (withDuplicates at --tolerance 0.05 and 0.1 once never
+/// finished: kurbo measured candidates for half-turn ranges by arc length at 1e-9.)
+#[test]
+fn loose_tolerances_finish_and_never_write_more_segments() {
+    let dir = scratch_dir("e2e_loose");
+    // The default 64 bristles: the case that hung.
+    for name in ["json/perfect_freehand_withDuplicates.json"] {
+        let f = fixture(name);
+        let segments = |tol: &str| {
+            let svg = dir.join("out.svg");
+            let args = [f.to_str().unwrap(), "--tolerance", tol, "-o", svg.to_str().unwrap()];
+            count(&render_stats(&args, &dir), "curve_segments")
+        };
+        let fine = segments("0.01");
+        for tol in ["0.02", "0.05", "0.1", "0.2"] {
+            let loose = segments(tol);
+            println!("{name}: {loose} segments at {tol} mm, {fine} at 0.01 mm");
+            assert!(loose <= fine, "{name} at {tol}: {loose} > {fine} segments");
+        }
+    }
+}
+
 fn pdf_tools_present() -> bool {
     let ok = |tool: &str| Command::new(tool).arg("-v").output().is_ok();
     let present = ok("qpdf") && ok("pdftoppm");

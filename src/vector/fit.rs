@@ -22,6 +22,9 @@ pub const CORNER_RAD: f64 = 0.3;
 const SMALL_CHAIN_SEGMENTS: u64 = 8;
 /// Ranges turning more than this (rad) are split without trying a cubic.
 const MAX_CUBIC_TURN_RAD: f64 = 3.3;
+/// Fit accuracies above this (mm) attempt at most [`LOOSE_MAX_CUBIC_TURN_RAD`] of turning.
+const LOOSE_FIT_ACCURACY_MM: f64 = 0.0095;
+const LOOSE_MAX_CUBIC_TURN_RAD: f64 = 2.9;
 /// Halvings before a range is written exactly.
 const MAX_DEPTH: u32 = 12;
 
@@ -432,6 +435,12 @@ fn candidate(run: &SmoothRun, t0: f64, t1: f64, tol: f64) -> Option<Fitted> {
     // A cubic cannot follow more than about a half turn; skip hopeless (and slow) attempts.
     let source_turning = run.turning_between(t0, t1);
     if source_turning > MAX_CUBIC_TURN_RAD {
+        return None;
+    }
+    // At loose accuracies, kurbo's candidates for a range turning about half a turn can take
+    // minutes to measure (arc lengths at 1e-9 on a cubic with a tight bend: withDuplicates at
+    // --tolerance 0.05 and 0.1 never finished); such ranges are left to shorter cubics there.
+    if tol > LOOSE_FIT_ACCURACY_MM && source_turning > LOOSE_MAX_CUBIC_TURN_RAD {
         return None;
     }
     let tame = |c: &CubicBez| cubic_turning(c) <= source_turning + EXTRA_TURN_RAD;
