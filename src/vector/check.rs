@@ -395,9 +395,9 @@ pub fn compare(path: &BezPath, reference: &BezPath, res: Resolution) -> Comparis
     }
     // Crofton: L = 1/2 * integral over directions of (crossings x line spacing).
     let perimeter = 0.5 * std::f64::consts::PI / DIRECTIONS as f64 * h * crossings_b as f64;
-    let grid_a = PointTree::new(pts_a.clone());
-    let grid_b = PointTree::new(pts_b.clone());
-    let (ab, at_a) = farthest_point(&pts_a, &grid_b, &|_, _| true);
+    let tree_a = PointTree::new(pts_a.clone());
+    let tree_b = PointTree::new(pts_b.clone());
+    let (ab, at_a) = farthest_point(&pts_a, &tree_b, &|_, _| true);
     // Where hulls of two passes abut along nearly the same line, their union keeps a crack
     // far narrower than any resolution (xopp/synthetic.xopp bristle 0: 40 nm wide, 3 mm
     // long, with pinholes up to 0.6 um) that scanlines running along it still cross as long
@@ -415,13 +415,13 @@ pub fn compare(path: &BezPath, reference: &BezPath, res: Resolution) -> Comparis
             .count();
         4 * both >= 3 * CRACK_DIRECTIONS
     };
-    let (ba, at_b) = farthest_point(&pts_b, &grid_a, &|p, d| d <= 2.0 * h || !in_crack(p));
+    let (ba, at_b) = farthest_point(&pts_b, &tree_a, &|p, d| d <= 2.0 * h || !in_crack(p));
     let (hausdorff, worst_at) = if ab >= ba { (ab, at_a) } else { (ba, at_b) };
     // A point filled by one region only is outside the other, so its distance to the other's
     // fill is its distance to the other's boundary.
-    let region_hausdorff = farthest_point(&only_a, &grid_b, &|_, _| true)
+    let region_hausdorff = farthest_point(&only_a, &tree_b, &|_, _| true)
         .0
-        .max(farthest_point(&only_b, &grid_a, &|_, _| true).0);
+        .max(farthest_point(&only_b, &tree_a, &|_, _| true).0);
     Comparison {
         hausdorff_mm: hausdorff,
         region_hausdorff_mm: region_hausdorff,
@@ -433,20 +433,20 @@ pub fn compare(path: &BezPath, reference: &BezPath, res: Resolution) -> Comparis
 }
 
 /// The farthest of the `pts` that `accept` (given the point and its distance) from the nearest
-/// point of `grid`, and its distance; the first such in order on ties. Chunks in parallel,
+/// point of `tree`, and its distance; the first such in order on ties. Chunks in parallel,
 /// each searching with its own running maximum as the floor (points nearer than it cannot
 /// raise it, so only the rest need exact distances): exact, and the same on any number of
 /// threads (rayon's reduce combines neighbours left before right).
 fn farthest_point(
     pts: &[Point],
-    grid: &PointTree,
+    tree: &PointTree,
     accept: &(dyn Fn(Point, f64) -> bool + Sync),
 ) -> (f64, Point) {
     use rayon::prelude::*;
     pts.par_chunks(4096)
         .map(|chunk| {
             chunk.iter().fold((0.0f64, Point::ZERO), |m, &p| {
-                let d = grid.nearest_distance_above(p, m.0);
+                let d = tree.nearest_distance_above(p, m.0);
                 if d > m.0 && accept(p, d) {
                     (d, p)
                 } else {
