@@ -79,9 +79,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             }
             let res = bristle::vector::check::Resolution { flatten_mm: 0.001, row_mm: 0.01 };
             let c = bristle::vector::check::compare(&pa, &pb, res);
-            let w = c.worst_at;
-            // The poses nearest the worst point, in A and B.
-            let nearest = |sim: &bristle::stroke::StrokeSimulation| {
+            // The poses nearest a worst point, in A and B.
+            let nearest = |sim: &bristle::stroke::StrokeSimulation, w: kurbo::Point| {
                 let mut best = (f64::INFINITY, 0, 0);
                 for b in &sim.contacts.bristles {
                     for run in &b.runs {
@@ -96,14 +95,23 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 }
                 best
             };
+            let (w, r) = (c.worst_at, c.region_worst_at);
             println!(
                 "  stroke {k}: exact-union hausdorff {:.4} mm area {:.5} at ({:.2}, {:.2}); nearest A {:?} B {:?}",
                 c.hausdorff_mm,
                 c.area_error_mm(),
                 w.x,
                 w.y,
-                nearest(x),
-                nearest(y)
+                nearest(x, w),
+                nearest(y, w)
+            );
+            println!(
+                "  stroke {k}: region hausdorff {:.4} mm at ({:.2}, {:.2}); nearest A {:?} B {:?}",
+                c.region_hausdorff_mm,
+                r.x,
+                r.y,
+                nearest(x, r),
+                nearest(y, r)
             );
         }
         let mut worst: Vec<(f64, usize, usize, f64)> = Vec::new();

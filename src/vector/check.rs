@@ -210,6 +210,8 @@ pub struct Comparison {
     pub min_winding: i32,
     /// A boundary point where the Hausdorff distance is attained.
     pub worst_at: Point,
+    /// A point filled by one region only where the region Hausdorff distance is attained.
+    pub region_worst_at: Point,
 }
 
 impl Comparison {
@@ -419,9 +421,10 @@ pub fn compare(path: &BezPath, reference: &BezPath, res: Resolution) -> Comparis
     let (hausdorff, worst_at) = if ab >= ba { (ab, at_a) } else { (ba, at_b) };
     // A point filled by one region only is outside the other, so its distance to the other's
     // fill is its distance to the other's boundary.
-    let region_hausdorff = farthest_point(&only_a, &tree_b, &|_, _| true)
-        .0
-        .max(farthest_point(&only_b, &tree_a, &|_, _| true).0);
+    let (region_a, region_at_a) = farthest_point(&only_a, &tree_b, &|_, _| true);
+    let (region_b, region_at_b) = farthest_point(&only_b, &tree_a, &|_, _| true);
+    let (region_hausdorff, region_worst_at) =
+        if region_a >= region_b { (region_a, region_at_a) } else { (region_b, region_at_b) };
     Comparison {
         hausdorff_mm: hausdorff,
         region_hausdorff_mm: region_hausdorff,
@@ -429,6 +432,7 @@ pub fn compare(path: &BezPath, reference: &BezPath, res: Resolution) -> Comparis
         reference_perimeter_mm: perimeter,
         min_winding,
         worst_at,
+        region_worst_at,
     }
 }
 
