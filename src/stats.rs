@@ -19,6 +19,12 @@ pub struct Stats {
     pub resting_brush_steps_skipped: u64,
     /// Contact tests skipped because the bristle could not reach the canvas.
     pub contact_tests_skipped: u64,
+    /// Contact tests half way between two stamps at neither of which a bristle touched (a
+    /// touch between them would be missed).
+    pub half_way_contact_tests: u64,
+    /// Such half-way tests skipped because the bristle's heights at the two stamps ruled a
+    /// touch out.
+    pub half_way_contact_tests_skipped: u64,
     /// Stamps placed along the strokes.
     pub stamps: u64,
     /// Contact ellipses produced (bristle x stamp in contact).
@@ -59,6 +65,8 @@ impl Stats {
         self.sleeping_bristle_steps_skipped += other.sleeping_bristle_steps_skipped;
         self.resting_brush_steps_skipped += other.resting_brush_steps_skipped;
         self.contact_tests_skipped += other.contact_tests_skipped;
+        self.half_way_contact_tests += other.half_way_contact_tests;
+        self.half_way_contact_tests_skipped += other.half_way_contact_tests_skipped;
         self.stamps += other.stamps;
         self.contacts += other.contacts;
         self.hull_pieces += other.hull_pieces;

@@ -472,3 +472,49 @@ fn runs_start_and_end_at_the_touch_down_and_lift_off_instants() {
     assert!(compared >= 10 && late_starts >= 10, "{compared} runs, {late_starts} start mid-stroke");
     assert!(worst < 0.05 * stamp_s, "{worst} s apart, stamp interval {stamp_s} s");
 }
+
+#[test]
+fn a_touch_between_two_stamps_that_touch_nowhere_gets_a_run() {
+    let b = brush("round-point", |_| {});
+    // A drag at 50 mm/s with the brush just off the canvas (pressure 0: tips 1.05 radii
+    // up), and one sample pressed down half way between two stamps. Physics instants are
+    // 0.25 mm apart with n stamps each; samples every half stamp (h), so the press sits
+    // exactly at the half-way sample of the stamp interval from 5 mm to 5 mm + 2h, and the
+    // pressure is 0 at every stamp.
+    let n = (0.25 / (0.5 * b.max_bristle_diameter_mm())).ceil() as usize;
+    let h = 0.25 / (2 * n) as f64;
+    let pressed = (5.0 / h).round() as usize + 1;
+    let samples = (0..=(10.0 / h).round() as usize)
+        .map(|i| {
+            let x = i as f64 * h;
+            sample(x / 50.0, 10.0 + x, 50.0, if i == pressed { 0.4 } else { 0.0 })
+        })
+        .collect();
+    let (sim, stats) = run(&b, &Stroke { samples });
+    let runs: Vec<&Vec<ContactPose>> = sim.contacts.bristles.iter().flat_map(|b| &b.runs).collect();
+    println!("{n} stamps per step; {} runs; {stats:?}", runs.len());
+    assert!(runs.len() >= 8, "{} bristles touch", runs.len());
+    // Stamp k - 1 at 5 mm (20 physics steps in), stamp k at 5 mm + 2h.
+    let k = 20 * n as u32 + 1;
+    let (t0, t1, t_mid) = (5.0 / 50.0, (5.0 + 2.0 * h) / 50.0, (5.0 + h) / 50.0);
+    for run in &runs {
+        // The press lowers the brush steeply: each contact grows from nothing and back.
+        assert_eq!(run.len(), 3, "{run:?}");
+        assert!(run[0].t_s < t_mid && run[2].t_s > t_mid, "{run:?}");
+        for pose in run.iter() {
+            assert!(pose.t_s > t0 && pose.t_s < t1, "{pose:?} outside {t0}..{t1}");
+        }
+        // The touch-down (labelled k - 1), the half-way pose and the lift-off (k).
+        assert!((run[1].t_s - t_mid).abs() < 1e-9, "{run:?}");
+        let labels: Vec<u32> = run.iter().map(|p| p.stamp).collect();
+        assert_eq!(labels, [k - 1, k, k]);
+    }
+    // No stamp touches; every bristle at every stamp after the first is tested half way
+    // or skipped by its heights, and only that interval's drop can make it touch.
+    assert_eq!(stats.contacts, runs.iter().map(|r| r.len() as u64).sum::<u64>());
+    assert_eq!(
+        stats.half_way_contact_tests + stats.half_way_contact_tests_skipped,
+        (stats.stamps - 1) * 48
+    );
+    assert!(stats.half_way_contact_tests <= 48, "{}", stats.half_way_contact_tests);
+}

@@ -74,6 +74,32 @@ struct Sample {
     index: u32,
 }
 
+/// The half-way sample of a stamp interval, with what a bristle needs to bound its height
+/// there from its heights at the two stamps (see [`BristleState::may_touch_half_way`]).
+#[derive(Clone, Copy)]
+struct HalfWay {
+    sample: Sample,
+    /// How far the ferrule at the half-way sample is below the mean of its heights at the two
+    /// stamps, mm (>= 0).
+    ferrule_drop_mm: f64,
+    /// Half the sum of the distances of the brush-frame up direction at the half-way sample
+    /// from that at either stamp (unit vectors; zero when the pen does not tilt).
+    tilt: f64,
+}
+
+impl HalfWay {
+    fn new(a: &Sample, m: Sample, b: &Sample) -> HalfWay {
+        let up = |s: &Sample| s.pose.direction_to_brush(DVec3::Z);
+        let ferrule_z = |s: &Sample| s.pose.position_mm.z;
+        let up_m = up(&m);
+        HalfWay {
+            sample: m,
+            ferrule_drop_mm: (0.5 * (ferrule_z(a) + ferrule_z(b)) - ferrule_z(&m)).max(0.0),
+            tilt: 0.5 * ((up_m - up(a)).length() + (up_m - up(b)).length()),
+        }
+    }
+}
+
 /// The stroke's brush and path, for samples between stamps.
 struct StrokeGeometry<'a> {
     brush: &'a Brush,
@@ -135,6 +161,12 @@ struct BristleState {
     last_stamp_mm: Option<Vec<DVec3>>,
     /// The last stamp recorded (its `alpha` relative to the interval it was in).
     last_stamp: Option<Sample>,
+    /// A lower bound of the bristle's height over the contact band at the last stamp, mm;
+    /// `None` where it touched there (or before the first stamp).
+    last_clearance_mm: Option<f64>,
+    /// Farthest any vertex can be from the ferrule (brush-frame origin), mm, with the
+    /// stretch allowance of [`BristleState::can_reach`].
+    extent_mm: f64,
     own_motion_mm: Vec<f64>,
     /// Scratch: the shape at a stamp, document space, mm.
     shape_mm: Vec<DVec3>,
@@ -149,6 +181,8 @@ struct Counters {
     relaxation_iterations: u64,
     sleeping_skipped: u64,
     contact_tests_skipped: u64,
+    half_way_tests: u64,
+    half_way_tests_skipped: u64,
     contacts: u64,
 }
 
@@ -200,7 +234,7 @@ pub fn simulate_stroke(
     plan.push(Planned {
         input: None,
         stamps: vec![first()],
-        mids: vec![first()],
+        mids: vec![HalfWay { sample: first(), ferrule_drop_mm: 0.0, tilt: 0.0 }],
         probes: first_probes,
     });
     let geometry = StrokeGeometry { brush, path };
@@ -212,7 +246,10 @@ pub fn simulate_stroke(
         let mut before = Sample { alpha: 0.0, ..last_stamp };
         let mids = stamps
             .iter()
-            .map(|stamp| geometry.between(&std::mem::replace(&mut before, *stamp), stamp, 0.5))
+            .map(|stamp| {
+                let a = std::mem::replace(&mut before, *stamp);
+                HalfWay::new(&a, geometry.between(&a, stamp, 0.5), stamp)
+            })
             .collect();
         last_stamp = *stamps.last().unwrap_or(&last_stamp);
         plan.push(Planned {
@@ -274,6 +311,8 @@ pub fn simulate_stroke(
         stats.relaxation_iterations += b.counters.relaxation_iterations;
         sleeping_skipped += b.counters.sleeping_skipped;
         stats.contact_tests_skipped += b.counters.contact_tests_skipped;
+        stats.half_way_contact_tests += b.counters.half_way_tests;
+        stats.half_way_contact_tests_skipped += b.counters.half_way_tests_skipped;
         stats.contacts += b.counters.contacts;
         for (probe, tip) in tip_probes.iter_mut().zip(&b.probe_tips) {
             probe.tips_mm.push(*tip);
@@ -295,8 +334,9 @@ struct Planned {
     input: Option<StepInput>,
     stamps: Vec<Sample>,
     /// Per stamp, the sample half way from the previous stamp (shared by all bristles: the
-    /// first test of [`BristleState::refine`]).
-    mids: Vec<Sample>,
+    /// first test of [`BristleState::refine`], and the test for a touch between two stamps
+    /// neither of which touches).
+    mids: Vec<HalfWay>,
     probes: Vec<Sample>,
 }
 
@@ -574,6 +614,8 @@ impl BristleState {
             probe_tips: Vec::new(),
             last_stamp_mm: None,
             last_stamp: None,
+            last_clearance_mm: None,
+            extent_mm: root.length() / MM + spec.rest_length_mm + spec.diameter_mm,
             own_motion_mm: Vec::new(),
             shape_mm: Vec::new(),
             skipped_runs: Vec::new(),
@@ -775,8 +817,11 @@ impl BristleState {
     /// Contact poses at this plan entry's stamps, and tip probes. A run starts and ends at
     /// the instant the bristle touches down or lifts off (found between the stamps around it),
     /// not up to a whole stamp late or early, and gets extra poses where its motion between
-    /// stamps is not straight (see [`BristleState::refine`]). A pose between stamps k-1 and k
-    /// is labelled k, except a touch-down, labelled k-1 (the stamp it follows).
+    /// stamps is not straight (see [`BristleState::refine`]). A bristle touching at neither of
+    /// two consecutive stamps is tested half way between them (unless its heights at the
+    /// stamps rule a touch out there, see [`BristleState::may_touch_half_way`]); touching
+    /// there, it gets a short run of its own. A pose between stamps k-1 and k is labelled k,
+    /// except a touch-down, labelled k-1 (the stamp it follows).
     fn record(&mut self, planned: &Planned, motion: bool, geometry: &StrokeGeometry) {
         let mut shape = std::mem::take(&mut self.shape_mm);
         // The previous stamp and pose, at the start of this entry's interval.
@@ -784,73 +829,23 @@ impl BristleState {
         if let Some((s, e)) = self.last_pose {
             self.last_pose = Some((Sample { alpha: 0.0, ..s }, e));
         }
-        let tol = CROSSING_FRACTION * self.radius_mm;
-        for (stamp, mid) in planned.stamps.iter().zip(&planned.mids) {
+        for (stamp, half_way) in planned.stamps.iter().zip(&planned.mids) {
             if motion {
                 self.note_motion(stamp.alpha);
             }
-            let contact = if self.can_reach(&stamp.pose) {
-                self.contact_at(stamp, &mut shape)
+            let (contact, clearance_mm) = if self.can_reach(&stamp.pose) {
+                let contact = self.contact_at(stamp, &mut shape);
+                (contact, contact.is_none().then(|| self.clearance_mm(&shape)))
             } else {
                 self.counters.contact_tests_skipped += 1;
-                None
+                (None, Some(self.clearance_out_of_reach_mm(&stamp.pose)))
             };
-            let mut mid = Some(mid);
-            match (&contact, before) {
-                (Some(ek), Some(a)) if !self.in_run => {
-                    // A touch-down pose inside the stamp's own (to within CROSSING_FRACTION)
-                    // adds no area, only a growth-in-place step for the envelope.
-                    let crossing = self.crossing(&a, stamp, false, geometry, &mut shape);
-                    if let Some((s, e)) = crossing.filter(|(_, e)| protrusion_mm(e, ek) > tol) {
-                        self.push_pose(&s, &e, a.index);
-                        mid = None;
-                    }
-                }
-                (None, Some(a)) if self.in_run => {
-                    let crossing = self.crossing(&a, stamp, true, geometry, &mut shape);
-                    let last = self.last_pose;
-                    let outside =
-                        |e: &Ellipse| last.is_none_or(|(_, pe)| protrusion_mm(e, &pe) > tol);
-                    if let Some((s, e)) = crossing.filter(|(_, e)| outside(e)) {
-                        if let Some((pa, pe)) = self.last_pose {
-                            let depth = REFINE_DEPTH;
-                            self.refine(
-                                &pa,
-                                &pe,
-                                &s,
-                                &e,
-                                None,
-                                stamp.index,
-                                depth,
-                                geometry,
-                                &mut shape,
-                            );
-                        }
-                        self.push_pose(&s, &e, stamp.index);
-                    }
-                }
-                _ => {}
+            if let (Some(a), Some(ca), Some(cb)) = (before, self.last_clearance_mm, clearance_mm) {
+                // Neither stamp touches: a touch between them would be missed.
+                self.touch_between(&a, half_way, stamp, [ca, cb], geometry, &mut shape);
             }
-            match contact {
-                Some(e) => {
-                    if let Some((pa, pe)) = self.last_pose {
-                        let depth = REFINE_DEPTH;
-                        self.refine(
-                            &pa,
-                            &pe,
-                            stamp,
-                            &e,
-                            mid,
-                            stamp.index,
-                            depth,
-                            geometry,
-                            &mut shape,
-                        );
-                    }
-                    self.push_pose(stamp, &e, stamp.index);
-                }
-                None => self.end_run(),
-            }
+            self.visit(before, stamp, contact, Some(&half_way.sample), geometry, &mut shape);
+            self.last_clearance_mm = clearance_mm;
             before = Some(*stamp);
         }
         self.last_stamp = before;
@@ -860,5 +855,108 @@ impl BristleState {
             self.probe_tips.push(tip.to_array());
         }
         self.shape_mm = shape;
+    }
+
+    /// Moves the bristle's run on from sample `before` to `sample`, where its contact is
+    /// `contact`: a touch-down or lift-off pose between them where contact starts or ends,
+    /// extra poses where the run's motion is not straight (`mid`: the half-way sample, if
+    /// known), and the pose at `sample`, or the end of the run.
+    fn visit(
+        &mut self,
+        before: Option<Sample>,
+        sample: &Sample,
+        contact: Option<Ellipse>,
+        mut mid: Option<&Sample>,
+        geometry: &StrokeGeometry,
+        shape: &mut Vec<DVec3>,
+    ) {
+        let tol = CROSSING_FRACTION * self.radius_mm;
+        match (&contact, before) {
+            (Some(ek), Some(a)) if !self.in_run => {
+                // A touch-down pose inside the stamp's own (to within CROSSING_FRACTION)
+                // adds no area, only a growth-in-place step for the envelope.
+                let crossing = self.crossing(&a, sample, false, geometry, shape);
+                if let Some((s, e)) = crossing.filter(|(_, e)| protrusion_mm(e, ek) > tol) {
+                    self.push_pose(&s, &e, a.index);
+                    mid = None;
+                }
+            }
+            (None, Some(a)) if self.in_run => {
+                let crossing = self.crossing(&a, sample, true, geometry, shape);
+                let last = self.last_pose;
+                let outside = |e: &Ellipse| last.is_none_or(|(_, pe)| protrusion_mm(e, &pe) > tol);
+                if let Some((s, e)) = crossing.filter(|(_, e)| outside(e)) {
+                    if let Some((pa, pe)) = self.last_pose {
+                        let depth = REFINE_DEPTH;
+                        self.refine(&pa, &pe, &s, &e, None, sample.index, depth, geometry, shape);
+                    }
+                    self.push_pose(&s, &e, sample.index);
+                }
+            }
+            _ => {}
+        }
+        match contact {
+            Some(e) => {
+                if let Some((pa, pe)) = self.last_pose {
+                    let depth = REFINE_DEPTH;
+                    self.refine(&pa, &pe, sample, &e, mid, sample.index, depth, geometry, shape);
+                }
+                self.push_pose(sample, &e, sample.index);
+            }
+            None => self.end_run(),
+        }
+    }
+
+    /// A touch between stamps `a` and `b`, neither of which touches (`clearance_mm`: lower
+    /// bounds of the bristle's height over the contact band at each): tested at the half-way
+    /// sample; touching there, the bristle gets a run of its own, from the touch-down between
+    /// `a` and the half-way sample to the lift-off before `b`.
+    fn touch_between(
+        &mut self,
+        a: &Sample,
+        half_way: &HalfWay,
+        b: &Sample,
+        clearance_mm: [f64; 2],
+        geometry: &StrokeGeometry,
+        shape: &mut Vec<DVec3>,
+    ) {
+        let m = &half_way.sample;
+        if !self.may_touch_half_way(half_way, clearance_mm) || !self.can_reach(&m.pose) {
+            self.counters.half_way_tests_skipped += 1;
+            return;
+        }
+        self.counters.half_way_tests += 1;
+        let Some(em) = self.contact_at(m, shape) else {
+            return;
+        };
+        self.visit(Some(*a), m, Some(em), None, geometry, shape);
+        self.visit(Some(*m), b, None, None, geometry, shape);
+    }
+
+    /// Whether the bristle can touch at the half-way sample of `half_way`, from lower bounds
+    /// of its clearance at the stamps around it. Half way, the brush-frame shape is the mean of
+    /// those at the stamps (it is interpolated linearly in a physics interval), so a vertex `p`
+    /// there is at height `z_m + up_m . (p_a + p_b) / 2`, which is at least the mean of its
+    /// heights at the two stamps less the ferrule's drop below the mean of its heights and
+    /// the change of the up direction times the vertex's distance from the ferrule.
+    fn may_touch_half_way(&self, half_way: &HalfWay, clearance_mm: [f64; 2]) -> bool {
+        let lowest = 0.5 * (clearance_mm[0] + clearance_mm[1])
+            - half_way.ferrule_drop_mm
+            - half_way.tilt * self.extent_mm;
+        lowest <= 0.0
+    }
+
+    /// Height of the lowest vertex of `shape` (document space; roots excluded) over the
+    /// contact band, mm (> 0: no contact).
+    fn clearance_mm(&self, shape: &[DVec3]) -> f64 {
+        shape[1..].iter().map(|p| p.z).fold(f64::INFINITY, f64::min) - self.radius_mm
+    }
+
+    /// A lower bound of the clearance at ferrule pose `f` where [`BristleState::can_reach`]
+    /// says the bristle cannot touch, by the same allowance (no vertex lower than a radius
+    /// below the root's height less the bristle's length).
+    fn clearance_out_of_reach_mm(&self, f: &FerrulePose) -> f64 {
+        let root_z = f.to_document(DVec3::from_array(self.spec.root_mm)).z;
+        root_z - self.spec.rest_length_mm - 2.0 * self.radius_mm
     }
 }
