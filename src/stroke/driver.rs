@@ -15,7 +15,9 @@
 //! Skips: a sleeping (or motionless, out-of-reach) bristle is not stepped until the canvas
 //! comes within its reach or gravity turns in the brush frame; a step every bristle skips is a
 //! resting brush and counts as no physics step; a bristle whose root is further above the
-//! canvas than its length is not tested for contact.
+//! canvas than its length is not tested for contact. A bristle touching at neither of two
+//! consecutive stamps is tested half way between them (a touch there would be missed) unless
+//! its heights at the two stamps bound it off the canvas half way.
 //!
 //! Bristles are independent: the stroke's plan (steps, stamps, probes) is built once, then
 //! each bristle runs it on its own, in parallel with rayon for brushes of at least
@@ -940,10 +942,14 @@ impl BristleState {
     /// heights at the two stamps less the ferrule's drop below the mean of its heights and
     /// the change of the up direction times the vertex's distance from the ferrule.
     fn may_touch_half_way(&self, half_way: &HalfWay, clearance_mm: [f64; 2]) -> bool {
-        let lowest = 0.5 * (clearance_mm[0] + clearance_mm[1])
+        self.half_way_clearance_bound_mm(half_way, clearance_mm) <= 0.0
+    }
+
+    /// The lower bound of the clearance half way of [`BristleState::may_touch_half_way`], mm.
+    fn half_way_clearance_bound_mm(&self, half_way: &HalfWay, clearance_mm: [f64; 2]) -> f64 {
+        0.5 * (clearance_mm[0] + clearance_mm[1])
             - half_way.ferrule_drop_mm
-            - half_way.tilt * self.extent_mm;
-        lowest <= 0.0
+            - half_way.tilt * self.extent_mm
     }
 
     /// Height of the lowest vertex of `shape` (document space; roots excluded) over the
@@ -958,5 +964,81 @@ impl BristleState {
     fn clearance_out_of_reach_mm(&self, f: &FerrulePose) -> f64 {
         let root_z = f.to_document(DVec3::from_array(self.spec.root_mm)).z;
         root_z - self.spec.rest_length_mm - 2.0 * self.radius_mm
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::brush::preset;
+    use glam::DQuat;
+
+    /// The half-way bound is a true lower bound: over bent shapes and ferrule poses moved,
+    /// lowered and tilted at random between two stamps, the clearance half way is never
+    /// below it (so a skipped half-way test never misses a touch), and it is tight enough to
+    /// skip a bristle hanging straight a millimetre above the canvas.
+    #[test]
+    fn half_way_clearance_bound_holds_for_bent_shapes_and_moving_poses() {
+        let mut params = preset("round-point").unwrap_or_else(|| unreachable!("preset exists"));
+        params.bristles = 8;
+        let brush = Brush::build(&params).unwrap_or_else(|_| unreachable!("preset builds"));
+        let settings = DriverSettings::default();
+        let mut seed = 0x2545_f491_4f6c_dd1d_u64;
+        // xorshift64: a value in [-1, 1).
+        let mut random = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        };
+        let reach = brush.reach_along_axis_mm();
+        for trial in 0..400 {
+            let spec = &brush.bristles[trial % brush.bristles.len()];
+            let mut state = BristleState::new(&brush, spec, &settings);
+            // One trial in four: a straight bristle 1 mm up, the pose only shifted and
+            // twisted (the bound must skip it); one in four: straight, no tilt, lowered
+            // half way (the bound is exact); else bent, tilted, lowered or raised.
+            let (still, lowered) = (trial % 4 == 0, trial % 4 == 1);
+            let (wiggle, tilt, drop, height) = if still {
+                (0.0, 0.0, 0.0, reach + 1.0)
+            } else if lowered {
+                (0.0, 0.0, 0.1 + 0.1 * random().abs(), reach + 0.3 * random())
+            } else {
+                (0.3, 0.05, 0.1 * random(), reach + 0.3 * random())
+            };
+            for (p, q) in state.previous_mm.iter_mut().zip(state.current_mm.iter_mut()).skip(1) {
+                *p += DVec3::new(random(), random(), random()) * wiggle;
+                *q += DVec3::new(random(), random(), random()) * wiggle;
+            }
+            let mut sample = |alpha: f64, height_mm: f64| Sample {
+                alpha,
+                pose: FerrulePose {
+                    position_mm: DVec3::new(random(), random(), height_mm + 0.05 * random()),
+                    orientation: DQuat::from_rotation_x(std::f64::consts::PI + tilt * random())
+                        * DQuat::from_rotation_y(tilt * random())
+                        * DQuat::from_rotation_z(random()),
+                },
+                t_s: alpha,
+                s_mm: alpha,
+                index: 1,
+            };
+            let (a, b) = (sample(0.0, height), sample(1.0, height));
+            let m = sample(0.5, height - drop);
+            let mut shape = Vec::new();
+            let mut clearance = |s: &Sample| {
+                state.shape_at(s, &mut shape);
+                state.clearance_mm(&shape)
+            };
+            let (ca, cm, cb) = (clearance(&a), clearance(&m), clearance(&b));
+            let half_way = HalfWay::new(&a, m, &b);
+            let bound = state.half_way_clearance_bound_mm(&half_way, [ca, cb]);
+            assert!(bound <= cm + 1e-12, "trial {trial}: bound {bound} above clearance {cm}");
+            if still {
+                assert!(!state.may_touch_half_way(&half_way, [ca, cb]), "trial {trial}");
+            }
+            if lowered {
+                assert!((cm - bound).abs() < 1e-9, "trial {trial}: {bound} against {cm}");
+            }
+        }
     }
 }
