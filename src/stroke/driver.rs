@@ -86,7 +86,7 @@ struct HalfWay {
     ferrule_drop_mm: f64,
     /// Half the sum of the distances of the brush-frame up direction at the half-way sample
     /// from that at either stamp (unit vectors; zero when the pen does not tilt).
-    tilt: f64,
+    up_change: f64,
 }
 
 impl HalfWay {
@@ -97,7 +97,7 @@ impl HalfWay {
         HalfWay {
             sample: m,
             ferrule_drop_mm: (0.5 * (ferrule_z(a) + ferrule_z(b)) - ferrule_z(&m)).max(0.0),
-            tilt: 0.5 * ((up_m - up(a)).length() + (up_m - up(b)).length()),
+            up_change: 0.5 * ((up_m - up(a)).length() + (up_m - up(b)).length()),
         }
     }
 }
@@ -236,7 +236,7 @@ pub fn simulate_stroke(
     plan.push(Planned {
         input: None,
         stamps: vec![first()],
-        mids: vec![HalfWay { sample: first(), ferrule_drop_mm: 0.0, tilt: 0.0 }],
+        mids: vec![HalfWay { sample: first(), ferrule_drop_mm: 0.0, up_change: 0.0 }],
         probes: first_probes,
     });
     let geometry = StrokeGeometry { brush, path };
@@ -949,7 +949,7 @@ impl BristleState {
     fn half_way_clearance_bound_mm(&self, half_way: &HalfWay, clearance_mm: [f64; 2]) -> f64 {
         0.5 * (clearance_mm[0] + clearance_mm[1])
             - half_way.ferrule_drop_mm
-            - half_way.tilt * self.extent_mm
+            - half_way.up_change * self.extent_mm
     }
 
     /// Height of the lowest vertex of `shape` (document space; roots excluded) over the
