@@ -15,7 +15,9 @@
 //! Skips: a sleeping (or motionless, out-of-reach) bristle is not stepped until the canvas
 //! comes within its reach or gravity turns in the brush frame; a step every bristle skips is a
 //! resting brush and counts as no physics step; a bristle whose root is further above the
-//! canvas than its length is not tested for contact.
+//! canvas than its length is not tested for contact. A bristle touching at neither of two
+//! consecutive stamps is tested half way between them (a touch there would be missed) unless
+//! its heights at the two stamps bound it off the canvas half way.
 //!
 //! Bristles are independent: the stroke's plan (steps, stamps, probes) is built once, then
 //! each bristle runs it on its own, in parallel with rayon for brushes of at least
@@ -72,6 +74,32 @@ struct Sample {
     /// Arc length of the path at the sample, mm.
     s_mm: f64,
     index: u32,
+}
+
+/// The half-way sample of a stamp interval, with what a bristle needs to bound its height
+/// there from its heights at the two stamps (see [`BristleState::may_touch_half_way`]).
+#[derive(Clone, Copy)]
+struct HalfWay {
+    sample: Sample,
+    /// How far the ferrule at the half-way sample is below the mean of its heights at the two
+    /// stamps, mm (>= 0).
+    ferrule_drop_mm: f64,
+    /// Half the sum of the distances of the brush-frame up direction at the half-way sample
+    /// from that at either stamp (unit vectors; zero when the pen does not tilt).
+    up_change: f64,
+}
+
+impl HalfWay {
+    fn new(a: &Sample, m: Sample, b: &Sample) -> HalfWay {
+        let up = |s: &Sample| s.pose.direction_to_brush(DVec3::Z);
+        let ferrule_z = |s: &Sample| s.pose.position_mm.z;
+        let up_m = up(&m);
+        HalfWay {
+            sample: m,
+            ferrule_drop_mm: (0.5 * (ferrule_z(a) + ferrule_z(b)) - ferrule_z(&m)).max(0.0),
+            up_change: 0.5 * ((up_m - up(a)).length() + (up_m - up(b)).length()),
+        }
+    }
 }
 
 /// The stroke's brush and path, for samples between stamps.
@@ -135,6 +163,12 @@ struct BristleState {
     last_stamp_mm: Option<Vec<DVec3>>,
     /// The last stamp recorded (its `alpha` relative to the interval it was in).
     last_stamp: Option<Sample>,
+    /// A lower bound of the bristle's height over the contact band at the last stamp, mm;
+    /// `None` where it touched there (or before the first stamp).
+    last_clearance_mm: Option<f64>,
+    /// Farthest any vertex can be from the ferrule (brush-frame origin), mm, with the
+    /// stretch allowance of [`BristleState::can_reach`].
+    extent_mm: f64,
     own_motion_mm: Vec<f64>,
     /// Scratch: the shape at a stamp, document space, mm.
     shape_mm: Vec<DVec3>,
@@ -149,6 +183,8 @@ struct Counters {
     relaxation_iterations: u64,
     sleeping_skipped: u64,
     contact_tests_skipped: u64,
+    half_way_tests: u64,
+    half_way_tests_skipped: u64,
     contacts: u64,
 }
 
@@ -200,7 +236,7 @@ pub fn simulate_stroke(
     plan.push(Planned {
         input: None,
         stamps: vec![first()],
-        mids: vec![first()],
+        mids: vec![HalfWay { sample: first(), ferrule_drop_mm: 0.0, up_change: 0.0 }],
         probes: first_probes,
     });
     let geometry = StrokeGeometry { brush, path };
@@ -212,7 +248,10 @@ pub fn simulate_stroke(
         let mut before = Sample { alpha: 0.0, ..last_stamp };
         let mids = stamps
             .iter()
-            .map(|stamp| geometry.between(&std::mem::replace(&mut before, *stamp), stamp, 0.5))
+            .map(|stamp| {
+                let a = std::mem::replace(&mut before, *stamp);
+                HalfWay::new(&a, geometry.between(&a, stamp, 0.5), stamp)
+            })
             .collect();
         last_stamp = *stamps.last().unwrap_or(&last_stamp);
         plan.push(Planned {
@@ -274,6 +313,8 @@ pub fn simulate_stroke(
         stats.relaxation_iterations += b.counters.relaxation_iterations;
         sleeping_skipped += b.counters.sleeping_skipped;
         stats.contact_tests_skipped += b.counters.contact_tests_skipped;
+        stats.half_way_contact_tests += b.counters.half_way_tests;
+        stats.half_way_contact_tests_skipped += b.counters.half_way_tests_skipped;
         stats.contacts += b.counters.contacts;
         for (probe, tip) in tip_probes.iter_mut().zip(&b.probe_tips) {
             probe.tips_mm.push(*tip);
@@ -295,8 +336,9 @@ struct Planned {
     input: Option<StepInput>,
     stamps: Vec<Sample>,
     /// Per stamp, the sample half way from the previous stamp (shared by all bristles: the
-    /// first test of [`BristleState::refine`]).
-    mids: Vec<Sample>,
+    /// first test of [`BristleState::refine`], and the test for a touch between two stamps
+    /// neither of which touches).
+    mids: Vec<HalfWay>,
     probes: Vec<Sample>,
 }
 
@@ -574,6 +616,8 @@ impl BristleState {
             probe_tips: Vec::new(),
             last_stamp_mm: None,
             last_stamp: None,
+            last_clearance_mm: None,
+            extent_mm: root.length() / MM + spec.rest_length_mm + spec.diameter_mm,
             own_motion_mm: Vec::new(),
             shape_mm: Vec::new(),
             skipped_runs: Vec::new(),
@@ -775,8 +819,11 @@ impl BristleState {
     /// Contact poses at this plan entry's stamps, and tip probes. A run starts and ends at
     /// the instant the bristle touches down or lifts off (found between the stamps around it),
     /// not up to a whole stamp late or early, and gets extra poses where its motion between
-    /// stamps is not straight (see [`BristleState::refine`]). A pose between stamps k-1 and k
-    /// is labelled k, except a touch-down, labelled k-1 (the stamp it follows).
+    /// stamps is not straight (see [`BristleState::refine`]). A bristle touching at neither of
+    /// two consecutive stamps is tested half way between them (unless its heights at the
+    /// stamps rule a touch out there, see [`BristleState::may_touch_half_way`]); touching
+    /// there, it gets a short run of its own. A pose between stamps k-1 and k is labelled k,
+    /// except a touch-down, labelled k-1 (the stamp it follows).
     fn record(&mut self, planned: &Planned, motion: bool, geometry: &StrokeGeometry) {
         let mut shape = std::mem::take(&mut self.shape_mm);
         // The previous stamp and pose, at the start of this entry's interval.
@@ -784,73 +831,23 @@ impl BristleState {
         if let Some((s, e)) = self.last_pose {
             self.last_pose = Some((Sample { alpha: 0.0, ..s }, e));
         }
-        let tol = CROSSING_FRACTION * self.radius_mm;
-        for (stamp, mid) in planned.stamps.iter().zip(&planned.mids) {
+        for (stamp, half_way) in planned.stamps.iter().zip(&planned.mids) {
             if motion {
                 self.note_motion(stamp.alpha);
             }
-            let contact = if self.can_reach(&stamp.pose) {
-                self.contact_at(stamp, &mut shape)
+            let (contact, clearance_mm) = if self.can_reach(&stamp.pose) {
+                let contact = self.contact_at(stamp, &mut shape);
+                (contact, contact.is_none().then(|| self.clearance_mm(&shape)))
             } else {
                 self.counters.contact_tests_skipped += 1;
-                None
+                (None, Some(self.clearance_out_of_reach_mm(&stamp.pose)))
             };
-            let mut mid = Some(mid);
-            match (&contact, before) {
-                (Some(ek), Some(a)) if !self.in_run => {
-                    // A touch-down pose inside the stamp's own (to within CROSSING_FRACTION)
-                    // adds no area, only a growth-in-place step for the envelope.
-                    let crossing = self.crossing(&a, stamp, false, geometry, &mut shape);
-                    if let Some((s, e)) = crossing.filter(|(_, e)| protrusion_mm(e, ek) > tol) {
-                        self.push_pose(&s, &e, a.index);
-                        mid = None;
-                    }
-                }
-                (None, Some(a)) if self.in_run => {
-                    let crossing = self.crossing(&a, stamp, true, geometry, &mut shape);
-                    let last = self.last_pose;
-                    let outside =
-                        |e: &Ellipse| last.is_none_or(|(_, pe)| protrusion_mm(e, &pe) > tol);
-                    if let Some((s, e)) = crossing.filter(|(_, e)| outside(e)) {
-                        if let Some((pa, pe)) = self.last_pose {
-                            let depth = REFINE_DEPTH;
-                            self.refine(
-                                &pa,
-                                &pe,
-                                &s,
-                                &e,
-                                None,
-                                stamp.index,
-                                depth,
-                                geometry,
-                                &mut shape,
-                            );
-                        }
-                        self.push_pose(&s, &e, stamp.index);
-                    }
-                }
-                _ => {}
+            if let (Some(a), Some(ca), Some(cb)) = (before, self.last_clearance_mm, clearance_mm) {
+                // Neither stamp touches: a touch between them would be missed.
+                self.touch_between(&a, half_way, stamp, [ca, cb], geometry, &mut shape);
             }
-            match contact {
-                Some(e) => {
-                    if let Some((pa, pe)) = self.last_pose {
-                        let depth = REFINE_DEPTH;
-                        self.refine(
-                            &pa,
-                            &pe,
-                            stamp,
-                            &e,
-                            mid,
-                            stamp.index,
-                            depth,
-                            geometry,
-                            &mut shape,
-                        );
-                    }
-                    self.push_pose(stamp, &e, stamp.index);
-                }
-                None => self.end_run(),
-            }
+            self.visit(before, stamp, contact, Some(&half_way.sample), geometry, &mut shape);
+            self.last_clearance_mm = clearance_mm;
             before = Some(*stamp);
         }
         self.last_stamp = before;
@@ -860,5 +857,188 @@ impl BristleState {
             self.probe_tips.push(tip.to_array());
         }
         self.shape_mm = shape;
+    }
+
+    /// Moves the bristle's run on from sample `before` to `sample`, where its contact is
+    /// `contact`: a touch-down or lift-off pose between them where contact starts or ends,
+    /// extra poses where the run's motion is not straight (`mid`: the half-way sample, if
+    /// known), and the pose at `sample`, or the end of the run.
+    fn visit(
+        &mut self,
+        before: Option<Sample>,
+        sample: &Sample,
+        contact: Option<Ellipse>,
+        mut mid: Option<&Sample>,
+        geometry: &StrokeGeometry,
+        shape: &mut Vec<DVec3>,
+    ) {
+        let tol = CROSSING_FRACTION * self.radius_mm;
+        match (&contact, before) {
+            (Some(ek), Some(a)) if !self.in_run => {
+                // A touch-down pose inside the stamp's own (to within CROSSING_FRACTION)
+                // adds no area, only a growth-in-place step for the envelope.
+                let crossing = self.crossing(&a, sample, false, geometry, shape);
+                if let Some((s, e)) = crossing.filter(|(_, e)| protrusion_mm(e, ek) > tol) {
+                    self.push_pose(&s, &e, a.index);
+                    mid = None;
+                }
+            }
+            (None, Some(a)) if self.in_run => {
+                let crossing = self.crossing(&a, sample, true, geometry, shape);
+                let last = self.last_pose;
+                let outside = |e: &Ellipse| last.is_none_or(|(_, pe)| protrusion_mm(e, &pe) > tol);
+                if let Some((s, e)) = crossing.filter(|(_, e)| outside(e)) {
+                    if let Some((pa, pe)) = self.last_pose {
+                        let depth = REFINE_DEPTH;
+                        self.refine(&pa, &pe, &s, &e, None, sample.index, depth, geometry, shape);
+                    }
+                    self.push_pose(&s, &e, sample.index);
+                }
+            }
+            _ => {}
+        }
+        match contact {
+            Some(e) => {
+                if let Some((pa, pe)) = self.last_pose {
+                    let depth = REFINE_DEPTH;
+                    self.refine(&pa, &pe, sample, &e, mid, sample.index, depth, geometry, shape);
+                }
+                self.push_pose(sample, &e, sample.index);
+            }
+            None => self.end_run(),
+        }
+    }
+
+    /// A touch between stamps `a` and `b`, neither of which touches (`clearance_mm`: lower
+    /// bounds of the bristle's height over the contact band at each): tested at the half-way
+    /// sample; touching there, the bristle gets a run of its own, from the touch-down between
+    /// `a` and the half-way sample to the lift-off before `b`.
+    fn touch_between(
+        &mut self,
+        a: &Sample,
+        half_way: &HalfWay,
+        b: &Sample,
+        clearance_mm: [f64; 2],
+        geometry: &StrokeGeometry,
+        shape: &mut Vec<DVec3>,
+    ) {
+        let m = &half_way.sample;
+        if !self.may_touch_half_way(half_way, clearance_mm) || !self.can_reach(&m.pose) {
+            self.counters.half_way_tests_skipped += 1;
+            return;
+        }
+        self.counters.half_way_tests += 1;
+        let Some(em) = self.contact_at(m, shape) else {
+            return;
+        };
+        self.visit(Some(*a), m, Some(em), None, geometry, shape);
+        self.visit(Some(*m), b, None, None, geometry, shape);
+    }
+
+    /// Whether the bristle can touch at the half-way sample of `half_way`, from lower bounds
+    /// of its clearance at the stamps around it. Half way, the brush-frame shape is the mean of
+    /// those at the stamps (it is interpolated linearly in a physics interval), so a vertex `p`
+    /// there is at height `z_m + up_m . (p_a + p_b) / 2`, which is at least the mean of its
+    /// heights at the two stamps less the ferrule's drop below the mean of its heights and
+    /// the change of the up direction times the vertex's distance from the ferrule.
+    fn may_touch_half_way(&self, half_way: &HalfWay, clearance_mm: [f64; 2]) -> bool {
+        self.half_way_clearance_bound_mm(half_way, clearance_mm) <= 0.0
+    }
+
+    /// The lower bound of the clearance half way of [`BristleState::may_touch_half_way`], mm.
+    fn half_way_clearance_bound_mm(&self, half_way: &HalfWay, clearance_mm: [f64; 2]) -> f64 {
+        0.5 * (clearance_mm[0] + clearance_mm[1])
+            - half_way.ferrule_drop_mm
+            - half_way.up_change * self.extent_mm
+    }
+
+    /// Height of the lowest vertex of `shape` (document space; roots excluded) over the
+    /// contact band, mm (> 0: no contact).
+    fn clearance_mm(&self, shape: &[DVec3]) -> f64 {
+        shape[1..].iter().map(|p| p.z).fold(f64::INFINITY, f64::min) - self.radius_mm
+    }
+
+    /// A lower bound of the clearance at ferrule pose `f` where [`BristleState::can_reach`]
+    /// says the bristle cannot touch, by the same allowance (no vertex lower than a radius
+    /// below the root's height less the bristle's length).
+    fn clearance_out_of_reach_mm(&self, f: &FerrulePose) -> f64 {
+        let root_z = f.to_document(DVec3::from_array(self.spec.root_mm)).z;
+        root_z - self.spec.rest_length_mm - 2.0 * self.radius_mm
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::brush::preset;
+    use glam::DQuat;
+
+    /// The half-way bound is a true lower bound: over bent shapes and ferrule poses moved,
+    /// lowered and tilted at random between two stamps, the clearance half way is never
+    /// below it (so a skipped half-way test never misses a touch), and it is tight enough to
+    /// skip a bristle hanging straight a millimetre above the canvas.
+    #[test]
+    fn half_way_clearance_bound_holds_for_bent_shapes_and_moving_poses() {
+        let mut params = preset("round-point").unwrap_or_else(|| unreachable!("preset exists"));
+        params.bristles = 8;
+        let brush = Brush::build(&params).unwrap_or_else(|_| unreachable!("preset builds"));
+        let settings = DriverSettings::default();
+        let mut seed = 0x2545_f491_4f6c_dd1d_u64;
+        // xorshift64: a value in [-1, 1).
+        let mut random = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        };
+        let reach = brush.reach_along_axis_mm();
+        for trial in 0..400 {
+            let spec = &brush.bristles[trial % brush.bristles.len()];
+            let mut state = BristleState::new(&brush, spec, &settings);
+            // One trial in four: a straight bristle 1 mm up, the pose only shifted and
+            // twisted (the bound must skip it); one in four: straight, no tilt, lowered
+            // half way (the bound is exact); else bent, tilted, lowered or raised.
+            let (still, lowered) = (trial % 4 == 0, trial % 4 == 1);
+            let (wiggle, tilt, drop, height) = if still {
+                (0.0, 0.0, 0.0, reach + 1.0)
+            } else if lowered {
+                (0.0, 0.0, 0.1 + 0.1 * random().abs(), reach + 0.3 * random())
+            } else {
+                (0.3, 0.05, 0.1 * random(), reach + 0.3 * random())
+            };
+            for (p, q) in state.previous_mm.iter_mut().zip(state.current_mm.iter_mut()).skip(1) {
+                *p += DVec3::new(random(), random(), random()) * wiggle;
+                *q += DVec3::new(random(), random(), random()) * wiggle;
+            }
+            let mut sample = |alpha: f64, height_mm: f64| Sample {
+                alpha,
+                pose: FerrulePose {
+                    position_mm: DVec3::new(random(), random(), height_mm + 0.05 * random()),
+                    orientation: DQuat::from_rotation_x(std::f64::consts::PI + tilt * random())
+                        * DQuat::from_rotation_y(tilt * random())
+                        * DQuat::from_rotation_z(random()),
+                },
+                t_s: alpha,
+                s_mm: alpha,
+                index: 1,
+            };
+            let (a, b) = (sample(0.0, height), sample(1.0, height));
+            let m = sample(0.5, height - drop);
+            let mut shape = Vec::new();
+            let mut clearance = |s: &Sample| {
+                state.shape_at(s, &mut shape);
+                state.clearance_mm(&shape)
+            };
+            let (ca, cm, cb) = (clearance(&a), clearance(&m), clearance(&b));
+            let half_way = HalfWay::new(&a, m, &b);
+            let bound = state.half_way_clearance_bound_mm(&half_way, [ca, cb]);
+            assert!(bound <= cm + 1e-12, "trial {trial}: bound {bound} above clearance {cm}");
+            if still {
+                assert!(!state.may_touch_half_way(&half_way, [ca, cb]), "trial {trial}");
+            }
+            if lowered {
+                assert!((cm - bound).abs() < 1e-9, "trial {trial}: {bound} against {cm}");
+            }
+        }
     }
 }
