@@ -221,10 +221,11 @@ fn fitted_output_has_a_fifth_of_the_hull_segments() {
     assert!(total <= 0.2, "all bundled fixtures: curve_segments / hull_pieces = {total:.3} > 0.2");
 }
 
-/// Are the PDF tools there? Missing tools skip, unless `BRISTLE_REQUIRE_PDF_TOOLS=1`.
-/// Loose tolerances on the small fixtures: every render finishes and writes no more segments
-/// than at the default 0.01 mm. (withDuplicates at --tolerance 0.05 and 0.1 once never
-/// finished: kurbo measured candidates for half-turn ranges by arc length at 1e-9.)
+/// Loose tolerances and fine stamps: every render finishes, and a looser tolerance writes no
+/// more segments than the default 0.01 mm. (withDuplicates at --tolerance 0.05 and 0.1, and at
+/// --stamp-spacing 0.0625 with a finer fit search, once never finished: kurbo's root finder
+/// looped forever on candidate cubics with huge arms, linebender/kurbo#602; fixed in
+/// vendor/kurbo.)
 #[test]
 fn loose_tolerances_finish_and_never_write_more_segments() {
     let dir = scratch_dir("e2e_loose");
@@ -242,9 +243,13 @@ fn loose_tolerances_finish_and_never_write_more_segments() {
             println!("{name}: {loose} segments at {tol} mm, {fine} at 0.01 mm");
             assert!(loose <= fine, "{name} at {tol}: {loose} > {fine} segments");
         }
+        let svg = dir.join("fine-stamps.svg");
+        let args = [f.to_str().unwrap(), "--stamp-spacing", "0.0625", "-o", svg.to_str().unwrap()];
+        assert!(count(&render_stats(&args, &dir), "curve_segments") > 0);
     }
 }
 
+/// Are the PDF tools there? Missing tools skip, unless `BRISTLE_REQUIRE_PDF_TOOLS=1`.
 fn pdf_tools_present() -> bool {
     let ok = |tool: &str| Command::new(tool).arg("-v").output().is_ok();
     let present = ok("qpdf") && ok("pdftoppm");

@@ -22,9 +22,6 @@ pub const CORNER_RAD: f64 = 0.3;
 const SMALL_CHAIN_SEGMENTS: u64 = 8;
 /// Ranges turning more than this (rad) are split without trying a cubic.
 const MAX_CUBIC_TURN_RAD: f64 = 3.3;
-/// Fit accuracies above this (mm) attempt at most [`LOOSE_MAX_CUBIC_TURN_RAD`] of turning.
-const LOOSE_FIT_ACCURACY_MM: f64 = 0.0095;
-const LOOSE_MAX_CUBIC_TURN_RAD: f64 = 2.9;
 /// Halvings before a range is written exactly.
 const MAX_DEPTH: u32 = 12;
 
@@ -53,11 +50,11 @@ pub struct FitReport {
 const FLAT_SAGITTA_FRACTION: f64 = 0.05;
 /// Spacing of verification samples along lines, in fit accuracies.
 const LINE_SAMPLE_SPACING: f64 = 16.0;
-/// Probing for the longest cubic stops once the bracket is within this fraction of it. (1/32,
-/// tried in vec8, saved about 1% of segments but probed ranges where kurbo's fit measures a
-/// cusped candidate by arc length at 1e-9 and recurses 2^20 deep: perfect_freehand_
-/// withDuplicates at --stamp-spacing 0.0625 went from 0.24 s to more than 10 minutes.)
-const SEARCH_SLACK: f64 = 0.125;
+/// Probing for the longest cubic stops once the bracket is within this fraction of it: 1/32
+/// writes 1-4 % fewer segments than 1/8 (painting30sec 98532 -> 96783 with the default brush)
+/// for 6-10 % more sweep time. (It once made perfect_freehand_withDuplicates at
+/// --stamp-spacing 0.0625 run for more than 10 minutes: kurbo#602, patched in vendor/kurbo.)
+const SEARCH_SLACK: f64 = 0.03125;
 /// Pieces of the first probe from each knot, at least.
 const MIN_FIRST_PROBE: usize = 8;
 
@@ -435,12 +432,6 @@ fn candidate(run: &SmoothRun, t0: f64, t1: f64, tol: f64) -> Option<Fitted> {
     // A cubic cannot follow more than about a half turn; skip hopeless (and slow) attempts.
     let source_turning = run.turning_between(t0, t1);
     if source_turning > MAX_CUBIC_TURN_RAD {
-        return None;
-    }
-    // At loose accuracies, kurbo's candidates for a range turning about half a turn can take
-    // minutes to measure (arc lengths at 1e-9 on a cubic with a tight bend: withDuplicates at
-    // --tolerance 0.05 and 0.1 never finished); such ranges are left to shorter cubics there.
-    if tol > LOOSE_FIT_ACCURACY_MM && source_turning > LOOSE_MAX_CUBIC_TURN_RAD {
         return None;
     }
     let tame = |c: &CubicBez| cubic_turning(c) <= source_turning + EXTRA_TURN_RAD;
@@ -1103,6 +1094,26 @@ mod tests {
     use super::*;
     use crate::vector::ellipse::Ellipse;
     use kurbo::Shape;
+
+    /// kurbo#602: fitting a fold (out along +x, back past the start) at a loose accuracy
+    /// made kurbo's ITP root finder loop forever on a candidate with huge arms; our fit hit
+    /// the same loop (withDuplicates at --tolerance 0.1). vendor/kurbo bounds it. Run on a
+    /// thread so that a regression fails the test instead of hanging it.
+    #[test]
+    fn kurbo_fit_of_a_fold_returns() {
+        let (done, finished) = std::sync::mpsc::channel();
+        std::thread::spawn(move || {
+            let mut path = BezPath::new();
+            path.move_to(Point::new(10.0, 2.0));
+            path.line_to(Point::new(20.0, 0.0));
+            path.line_to(Point::new(0.0, 0.0));
+            let source = kurbo::simplify::SimplifyBezPath::new(path);
+            let fitted = kurbo::fit_to_bezpath_opt(&source, 2.0);
+            let _ = done.send(fitted.elements().len());
+        });
+        let elements = finished.recv_timeout(std::time::Duration::from_secs(30));
+        assert!(matches!(elements, Ok(n) if n >= 2), "{elements:?}");
+    }
 
     #[test]
     fn full_circle_fits_in_few_cubics_and_keeps_area() {
