@@ -382,6 +382,11 @@ fn timed_run(
     Ok(runs.swap_remove(mid))
 }
 
+/// A recording's run at the default settings, timed once and shared by every knob whose
+/// sweep includes the default (all of them): `sweep_knob_with` fills it on first use.
+#[derive(Default)]
+pub struct DefaultRun(Option<(RunOutput, f64, f64)>);
+
 /// Sweeps one knob on one recording: the rows, coarse to fine.
 pub fn sweep_knob(
     input: &str,
@@ -390,6 +395,19 @@ pub fn sweep_knob(
     sweep: &KnobSweep,
     repeats: usize,
 ) -> Result<Vec<Row>> {
+    sweep_knob_with(input, recording, defaults, sweep, repeats, &mut DefaultRun::default())
+}
+
+/// [`sweep_knob`], with the default settings' run taken from (or kept in) `default_run`, so
+/// that benching several knobs on one recording renders the defaults once, not once per knob.
+pub fn sweep_knob_with(
+    input: &str,
+    recording: &Recording,
+    defaults: &Settings,
+    sweep: &KnobSweep,
+    repeats: usize,
+    default_run: &mut DefaultRun,
+) -> Result<Vec<Row>> {
     let reference = if sweep.knob == Knob::Tolerance {
         None
     } else {
@@ -397,18 +415,30 @@ pub fn sweep_knob(
     };
     let mut rows = Vec::new();
     for &value in &sweep.settings {
-        let settings = defaults.with(sweep.knob, value);
-        let (out, wall_s, cpu_s) = timed_run(recording, &settings, repeats)?;
+        let is_default = (value - sweep.default).abs() <= 1e-9 * sweep.default.abs().max(1.0);
+        let fresh;
+        let (out, wall_s, cpu_s) = if is_default {
+            if default_run.0.is_none() {
+                default_run.0 = Some(timed_run(recording, defaults, repeats)?);
+            }
+            let Some((out, wall_s, cpu_s)) = &default_run.0 else {
+                unreachable!("the default run was just made")
+            };
+            (out, *wall_s, *cpu_s)
+        } else {
+            fresh = timed_run(recording, &defaults.with(sweep.knob, value), repeats)?;
+            (&fresh.0, fresh.1, fresh.2)
+        };
         let e = match &reference {
-            Some(r) => errors(&out, r, sweep.knob != Knob::Bristles),
-            None => fit_errors(&out),
+            Some(r) => errors(out, r, sweep.knob != Knob::Bristles),
+            None => fit_errors(out),
         };
         rows.push(Row {
             input: input.to_string(),
             knob: sweep.knob,
             accuracy_knob: sweep.knob.is_accuracy(),
             setting: value,
-            is_default: (value - sweep.default).abs() <= 1e-9 * sweep.default.abs().max(1.0),
+            is_default,
             wall_s,
             cpu_s,
             hausdorff_mm: e.hausdorff_mm,

@@ -4,7 +4,10 @@
 
 mod common;
 
-use bristle::bench::{knob_sweeps, pareto_front, summarize, sweep_knob, Knob, KnobSweep, Settings};
+use bristle::bench::{
+    knob_sweeps, pareto_front, summarize, sweep_knob, sweep_knob_with, DefaultRun, Knob, KnobSweep,
+    Settings,
+};
 use bristle::brush::preset;
 use bristle::input::read_recording;
 use bristle::stroke::DriverSettings;
@@ -183,4 +186,32 @@ fn looser_tolerance_writes_fewer_segments() {
         assert!(w[0].curve_segments <= w[1].curve_segments, "{rows:?}");
     }
     assert!(rows[0].curve_segments < rows[4].curve_segments, "{rows:?}");
+}
+
+#[test]
+fn the_default_run_is_rendered_once_and_shared_by_every_knob() {
+    // Knobs benched on one recording with one `DefaultRun` share the default settings' run:
+    // their default rows carry the same timing (one measurement) and the same output, and
+    // each knob's rows are those it gets on its own, timings apart.
+    let rec = read_recording(TINY.as_bytes(), "tiny.json", None).unwrap();
+    let sweeps: Vec<KnobSweep> = knob_sweeps(&defaults(), true)
+        .into_iter()
+        .filter(|s| matches!(s.knob, Knob::StampSpacing | Knob::Tolerance))
+        .collect();
+    let mut shared = DefaultRun::default();
+    let mut defaults_seen = Vec::new();
+    for sweep in &sweeps {
+        let with = sweep_knob_with("tiny", &rec, &defaults(), sweep, 1, &mut shared).unwrap();
+        let alone = sweep_knob("tiny", &rec, &defaults(), sweep, 1).unwrap();
+        assert_eq!(with.len(), alone.len());
+        for (a, b) in with.iter().zip(&alone) {
+            let untimed = |r: &bristle::bench::Row| (r.setting, r.hausdorff_mm, r.output_bytes);
+            assert_eq!(untimed(a), untimed(b));
+            assert_eq!(a.region_hausdorff_mm, b.region_hausdorff_mm);
+        }
+        defaults_seen.extend(with.into_iter().filter(|r| r.is_default));
+    }
+    assert_eq!(defaults_seen.len(), 2);
+    assert_eq!(defaults_seen[0].wall_s, defaults_seen[1].wall_s);
+    assert_eq!(defaults_seen[0].output_bytes, defaults_seen[1].output_bytes);
 }

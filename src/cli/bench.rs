@@ -4,8 +4,8 @@
 use std::fmt::Write as _;
 
 use bristle::bench::{
-    knob_sweeps, pareto_front, summarize, sweep_knob, Knob, KnobSummary, Row, Settings,
-    DEFAULT_ERROR_LIMIT_MM,
+    knob_sweeps, pareto_front, summarize, sweep_knob_with, DefaultRun, Knob, KnobSummary, Row,
+    Settings, DEFAULT_ERROR_LIMIT_MM,
 };
 use bristle::error::{BristleError, Result};
 use bristle::input::read_recording;
@@ -107,8 +107,10 @@ pub fn run(args: BenchArgs) -> Result<i32> {
     let mut rows = Vec::new();
     for input in &inputs {
         let recording = read_recording(&read_input(input)?, input, None)?;
+        let mut default_run = DefaultRun::default();
         for sweep in &sweeps {
-            let knob_rows = sweep_knob(input, &recording, &defaults, sweep, repeats)?;
+            let knob_rows =
+                sweep_knob_with(input, &recording, &defaults, sweep, repeats, &mut default_run)?;
             for row in &knob_rows {
                 eprintln!("{}", table_line(row));
             }
