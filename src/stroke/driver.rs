@@ -627,7 +627,16 @@ impl BristleState {
 
     /// Whether the bristle could touch the canvas (within its radius) at ferrule pose `f`.
     fn can_reach(&self, f: &FerrulePose) -> bool {
-        let root_z = f.to_document(DVec3::from_array(self.spec.root_mm)).z;
+        self.reaches_from(self.root_height_mm(f))
+    }
+
+    /// Height of the bristle's root over the canvas at ferrule pose `f`, mm.
+    fn root_height_mm(&self, f: &FerrulePose) -> f64 {
+        f.to_document(DVec3::from_array(self.spec.root_mm)).z
+    }
+
+    /// [`BristleState::can_reach`] from the root's height.
+    fn reaches_from(&self, root_z: f64) -> bool {
         root_z - self.spec.rest_length_mm <= 2.0 * self.radius_mm
     }
 
@@ -835,12 +844,13 @@ impl BristleState {
             if motion {
                 self.note_motion(stamp.alpha);
             }
-            let (contact, clearance_mm) = if self.can_reach(&stamp.pose) {
+            let root_z = self.root_height_mm(&stamp.pose);
+            let (contact, clearance_mm) = if self.reaches_from(root_z) {
                 let contact = self.contact_at(stamp, &mut shape);
                 (contact, contact.is_none().then(|| self.clearance_mm(&shape)))
             } else {
                 self.counters.contact_tests_skipped += 1;
-                (None, Some(self.clearance_out_of_reach_mm(&stamp.pose)))
+                (None, Some(self.clearance_out_of_reach_mm(root_z)))
             };
             if let (Some(a), Some(ca), Some(cb)) = (before, self.last_clearance_mm, clearance_mm) {
                 // Neither stamp touches: a touch between them would be missed.
@@ -958,11 +968,10 @@ impl BristleState {
         shape[1..].iter().map(|p| p.z).fold(f64::INFINITY, f64::min) - self.radius_mm
     }
 
-    /// A lower bound of the clearance at ferrule pose `f` where [`BristleState::can_reach`]
-    /// says the bristle cannot touch, by the same allowance (no vertex lower than a radius
-    /// below the root's height less the bristle's length).
-    fn clearance_out_of_reach_mm(&self, f: &FerrulePose) -> f64 {
-        let root_z = f.to_document(DVec3::from_array(self.spec.root_mm)).z;
+    /// A lower bound of the clearance where [`BristleState::can_reach`] says the bristle
+    /// cannot touch (its root `root_z` mm up), by the same allowance (no vertex lower than a
+    /// radius below the root's height less the bristle's length).
+    fn clearance_out_of_reach_mm(&self, root_z: f64) -> f64 {
         root_z - self.spec.rest_length_mm - 2.0 * self.radius_mm
     }
 }
