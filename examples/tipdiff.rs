@@ -2,6 +2,8 @@
 //! TIPDIFF_B as "step,vertices,tau,iters[,tolerance]"; tau 0 = the dynamics; CARRY=1 sets
 //! `carry_contacts`, SOLVE=1 `solve_contacts`), worst bristles first, and the exact hull-union Hausdorff per stroke.
 //! TIPDIFF_TRACE=stroke,bristle prints that bristle's tips; TIPDIFF_PROBE the probe spacing;
+//! TIPDIFF_B_NOISE_MM=EPS moves every sample of B's recording by a fixed pseudo-random offset of
+//! at most EPS mm in x and y (how much the physics amplifies a tiny change of the input);
 //! TIPDIFF_JITTER=1 ranks A's bristles by the roughness of their tip paths.
 
 use bristle::brush::{preset, Brush};
@@ -42,15 +44,39 @@ fn settings(var: &str, default: &str) -> DriverSettings {
     d
 }
 
+/// Moves every sample by a pseudo-random offset in [-eps, eps] mm in x and y (splitmix64 from a
+/// fixed seed: the same offsets every run).
+fn perturb(rec: &mut bristle::input::Recording, eps: f64) {
+    let mut state = 0x9e37_79b9_7f4a_7c15u64;
+    let mut uniform = || {
+        state = state.wrapping_add(0x9e37_79b9_7f4a_7c15);
+        let mut z = state;
+        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+        z ^= z >> 31;
+        (z >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+    };
+    for stroke in &mut rec.strokes {
+        for s in &mut stroke.samples {
+            s.x_mm += eps * uniform();
+            s.y_mm += eps * uniform();
+        }
+    }
+}
+
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let brush = Brush::build(&preset("round-point").ok_or("preset")?)?;
     let a = settings("TIPDIFF_A", "0.25,6");
     let b = settings("TIPDIFF_B", "0.0625,6");
     for input in std::env::args().skip(1) {
         let rec = read_recording(&std::fs::read(&input)?, &input, None)?;
+        let mut rec_b = rec.clone();
+        if let Some(noise) = std::env::var("TIPDIFF_B_NOISE_MM").ok().and_then(|s| s.parse().ok()) {
+            perturb(&mut rec_b, noise);
+        }
         let (mut sa, mut sb) = (Stats::default(), Stats::default());
         let ra = bristle::pipeline::simulate_recording(&rec, &brush, &a, &mut sa);
-        let rb = bristle::pipeline::simulate_recording(&rec, &brush, &b, &mut sb);
+        let rb = bristle::pipeline::simulate_recording(&rec_b, &brush, &b, &mut sb);
         println!(
             "{input}: A {} bristle steps, {} iterations ({:.2}/step), {} contacts, {:.3} s; B {} steps {} it ({:.2}/step), {} contacts, {:.3} s",
             sa.bristle_steps,

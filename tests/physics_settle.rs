@@ -186,3 +186,73 @@ fn solved_contacts_keep_the_guarantees() {
     };
     assert_eq!(drag(), drag());
 }
+
+/// The pressed bristle of [`pressed`] with `vertices` vertices, dragged 4 mm sideways (the
+/// canvas slides along +y) in steps of `step_mm`: the tip (mm) after each mm.
+fn sideways_drag(vertices: usize, step_mm: f64, relax: &Relaxation) -> Vec<DVec3> {
+    let lean = DVec3::new(-0.5, 0.0, -0.75f64.sqrt());
+    let mut rod = Rod::straight(DVec3::ZERO, lean, LENGTH_M, vertices - 2, NYLON).unwrap();
+    let (_, env) = pressed();
+    let press = Relaxation { max_iterations: 200, ..Relaxation::default() };
+    for _ in 0..10 {
+        rod.settle(&env, DVec3::ZERO, &press);
+    }
+    let per_mm = (1.0 / step_mm).round() as usize;
+    let mut tips = Vec::new();
+    for k in 1..=4 * per_mm {
+        rod.settle(&env, DVec3::new(0.0, step_mm * 1e-3, 0.0), relax);
+        if k % per_mm == 0 {
+            tips.push(*rod.positions().last().unwrap() * 1e3);
+        }
+    }
+    tips
+}
+
+#[test]
+fn a_sideways_drag_converges_with_the_step_only_where_friction_is_consistent() {
+    // The physics-step knob's error (BENCHMARKS.md) needs a model whose result has a limit as
+    // the step shrinks. On the simplest drag, measured (tip y after 1, 2, 3, 4 mm; steps 0.25
+    // .. 0.015625 mm; `cargo test --release --test physics_settle drag -- --nocapture`):
+    // - `carry_contacts`: tip y within 0.04 mm at every step (1.001-1.003 / 1.982-1.995 /
+    //   2.874-2.898 / 3.669-3.705 mm), the whole tip within 0.08 mm.
+    // - `solve_contacts`: first order in the step, 0.659 / 0.733 / 0.771 / 0.790 / 0.800 mm after
+    //   1 mm; after 4 mm all within 0.004 mm (1.098-1.102).
+    // - The default: no limit. The finer the step, the less the canvas drags the tip: 0.991 /
+    //   0.988 / 0.967 / -0.137 / -0.340 mm after 1 mm (friction is decided on each step's
+    //   kicks, not on forces; which part of that depends on the step is not traced). Checked,
+    //   so that a fix shows.
+    // With 12 vertices (printed only) `solve_contacts` converges to 1.49 mm after 4 mm against
+    // 1.10 mm with 6: the vertex count changes the drag by 0.4 mm even where the step does not.
+    let steps = [0.25, 0.125, 0.0625, 0.03125, 0.015625];
+    let models = [
+        ("default", Relaxation::default()),
+        ("carry_contacts", Relaxation { carry_contacts: true, ..Relaxation::default() }),
+        ("solve_contacts", Relaxation { solve_contacts: true, ..Relaxation::default() }),
+    ];
+    let mut runs = Vec::new();
+    for vertices in [6, 12] {
+        for (name, relax) in &models {
+            let tips: Vec<Vec<DVec3>> =
+                steps.iter().map(|&s| sideways_drag(vertices, s, relax)).collect();
+            for (step, t) in steps.iter().zip(&tips) {
+                let ys: Vec<String> = t.iter().map(|p| format!("{:.3}", p.y)).collect();
+                println!("{vertices} vertices, {name}, step {step} mm: tip y {}", ys.join(" "));
+            }
+            runs.push(tips);
+        }
+    }
+    let (default, carry, solve) = (&runs[0], &runs[1], &runs[2]);
+    let finest = |tips: &[Vec<DVec3>], mm: usize| tips[steps.len() - 1][mm];
+    for tips in carry {
+        for (mm, tip) in tips.iter().enumerate() {
+            assert!((*tip - finest(carry, mm)).length() < 0.1, "carry: {carry:?}");
+        }
+    }
+    let gaps: Vec<f64> = solve[..4].iter().map(|t| (t[0] - finest(solve, 0)).length()).collect();
+    assert!(gaps.windows(2).all(|w| w[1] < 0.6 * w[0]), "solve after 1 mm: {gaps:?}");
+    for tips in solve {
+        assert!((tips[3] - finest(solve, 3)).length() < 0.01, "solve: {solve:?}");
+    }
+    assert!(default[0][0].y > 0.9 && finest(default, 0).y < 0.0, "default: {default:?}");
+    assert!((runs[5][4][3].y - solve[4][3].y).abs() > 0.3, "12 against 6 vertices");
+}
