@@ -218,9 +218,12 @@ fn a_sideways_drag_converges_with_the_step_only_where_friction_is_consistent() {
     // - `solve_contacts`: first order in the step, 0.659 / 0.733 / 0.771 / 0.790 / 0.800 mm after
     //   1 mm; after 4 mm all within 0.004 mm (1.098-1.102).
     // - The default: no limit. The finer the step, the less the canvas drags the tip: 0.991 /
-    //   0.988 / 0.967 / -0.137 / -0.340 mm after 1 mm (friction is decided on each step's
-    //   kicks, not on forces; which part of that depends on the step is not traced). Checked,
-    //   so that a fix shows.
+    //   0.988 / 0.967 / -0.137 / -0.340 mm after 1 mm. Traced: the kick of the vertex next to
+    //   the tip, both lying on the canvas, is mostly along their edge; Coulomb's budget is
+    //   spent on that, the projection then removes it, and the small sideways rest slips
+    //   freely, by an amount per iteration rather than per mm of travel. Spending the budget
+    //   after the projection fixes it (branch experiment/feasible-friction, docs/PHYSICS.md).
+    //   Checked, so that a fix shows.
     // With 12 vertices (printed only) `solve_contacts` converges to 1.49 mm after 4 mm against
     // 1.10 mm with 6: the vertex count changes the drag by 0.4 mm even where the step does not.
     let steps = [0.25, 0.125, 0.0625, 0.03125, 0.015625];
