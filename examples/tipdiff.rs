@@ -4,6 +4,7 @@
 //! TIPDIFF_TRACE=stroke,bristle prints that bristle's tips; TIPDIFF_PROBE the probe spacing;
 //! TIPDIFF_B_NOISE_MM=EPS moves every sample of B's recording by a fixed pseudo-random offset of
 //! at most EPS mm in x and y (how much the physics amplifies a tiny change of the input);
+//! TIPDIFF_BRISTLES=N uses the round-point preset with N bristles;
 //! TIPDIFF_JITTER=1 ranks A's bristles by the roughness of their tip paths.
 
 use bristle::brush::{preset, Brush};
@@ -65,7 +66,12 @@ fn perturb(rec: &mut bristle::input::Recording, eps: f64) {
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let brush = Brush::build(&preset("round-point").ok_or("preset")?)?;
+    let mut params = preset("round-point").ok_or("preset")?;
+    // TIPDIFF_BRISTLES=N: the preset with N bristles (coverage-preserving diameter).
+    if let Some(n) = std::env::var("TIPDIFF_BRISTLES").ok().and_then(|s| s.parse().ok()) {
+        params.bristles = n;
+    }
+    let brush = Brush::build(&params)?;
     let a = settings("TIPDIFF_A", "0.25,6");
     let b = settings("TIPDIFF_B", "0.0625,6");
     for input in std::env::args().skip(1) {
