@@ -42,22 +42,27 @@ const CANVAS_Z_M: f64 = -0.6 * LENGTH_M;
 fn pressed() -> (Rod, Environment) {
     let lean = DVec3::new(-0.5, 0.0, -0.75f64.sqrt());
     let mut rod = Rod::straight(DVec3::ZERO, lean, LENGTH_M, 4, NYLON).unwrap();
+    let env = pressing_env();
+    let relax = Relaxation { max_iterations: 200, ..Relaxation::default() };
+    for _ in 0..10 {
+        rod.settle(&env, DVec3::ZERO, &relax);
+    }
+    (rod, env)
+}
+
+/// Gravity and the canvas of [`pressed`] (0.6 bristle lengths below the clamp, mu = 0.4).
+fn pressing_env() -> Environment {
     let canvas = CanvasPlane {
         point_m: DVec3::new(0.0, 0.0, CANVAS_Z_M),
         normal: DVec3::Z,
         friction: 0.4,
         velocity_m_s: DVec3::ZERO,
     };
-    let env = Environment {
+    Environment {
         gravity_m_s2: DVec3::new(0.0, 0.0, -9.81),
         canvas: Some(canvas),
         ..Default::default()
-    };
-    let relax = Relaxation { max_iterations: 200, ..Relaxation::default() };
-    for _ in 0..10 {
-        rod.settle(&env, DVec3::ZERO, &relax);
     }
-    (rod, env)
 }
 
 /// Tip angle about the clamp, degrees from +x toward +y, of a rod whose free part lies on
@@ -192,7 +197,7 @@ fn solved_contacts_keep_the_guarantees() {
 fn sideways_drag(vertices: usize, step_mm: f64, relax: &Relaxation) -> Vec<DVec3> {
     let lean = DVec3::new(-0.5, 0.0, -0.75f64.sqrt());
     let mut rod = Rod::straight(DVec3::ZERO, lean, LENGTH_M, vertices - 2, NYLON).unwrap();
-    let (_, env) = pressed();
+    let env = pressing_env();
     let press = Relaxation { max_iterations: 200, ..Relaxation::default() };
     for _ in 0..10 {
         rod.settle(&env, DVec3::ZERO, &press);
