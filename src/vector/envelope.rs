@@ -23,6 +23,8 @@
 
 use std::f64::consts::{FRAC_PI_2, TAU};
 
+use kurbo::Point;
+
 use super::ellipse::{wrap_pi, Ellipse, Seg};
 use super::hull::{hull_chain, pair_hull, PairHull};
 
@@ -366,22 +368,28 @@ enum Tag {
     Arc(usize),
 }
 
-/// Pieces searched before and after a backward arc for crossing tangents.
+/// Pieces searched before and after a backward arc for crossing pieces.
 const SPUR_REACH: usize = 4;
 
 /// Removes the backward loops that [`trim_fishtails`] leaves because the tangents next to the
-/// backward arc do not cross each other but cross further along: on the inner side of a turn
-/// that comes after a short step (stick-slip contacts: a few short steps, then a long one),
-/// the tangent after the backward arc of `E_m` crosses the tangent before the previous one.
-/// The loop X, ..., arc, ..., X is cut out when it is positively oriented, lies in the two
-/// hulls `H_a`, `H_b` whose tangents cross at X and outside `E_m`, with `E_m` an inner pose of
-/// `H_a .. H_b`: then every point x of the loop has winding at least 2 (if all hulls from
-/// `H_a` to `H_b` contain x, their block counts `b - a + 1` hulls and at most `b - a - 1`
-/// ellipses, `E_m` not being one; otherwise `H_a` and `H_b` are in different blocks, each
-/// counting at least 1), and cutting it leaves winding at least 1: the fishtail argument over
-/// more than one pose. Containment is tested on a polygon enclosing the loop (forward arcs
-/// replaced by their tangent wedges, the backward arc by its chord, which the loop lies
-/// outside of), whose corners must lie in both (convex) hulls.
+/// backward arc do not cross each other but pieces further along do. On the inner side of a
+/// turn that comes after a short step (stick-slip contacts: a few short steps, then a long
+/// one), the tangent after the backward arc of `E_m` crosses the tangent before the previous
+/// one. Where the contact creeps while it turns (steps shorter than half the backward arc),
+/// the tangents are shorter than the arc and it is the arcs on either side that cross: the
+/// backward arc then runs between two forward ones a few nanometres from each, which any
+/// flattening swaps into winding -1 (perfect_freehand_corners.json stroke 0 bristle 0, five
+/// stamps of 1.5 micrometres before a U-turn: a backward arc of 30 micrometres on a 0.614 mm
+/// circle, 70 nm from its neighbours' arcs, read as winding -1 at the checker's tol / 50).
+/// The loop X, ..., arc, ..., X is cut out when it is positively oriented, and every point x
+/// of it lies in a hull `H_k` with `k < m`, in one `H_l` with `l >= m`, and outside `E_m`:
+/// then x has winding at least 2 (if all hulls from `H_k` to `H_l` contain x, their block
+/// counts `l - k + 1` hulls and at most `l - k - 1` ellipses, `E_m` not being one; otherwise
+/// `H_k` and `H_l` are in different blocks, each counting at least 1), and cutting it leaves
+/// winding at least 1: the fishtail argument over more than one pose. Containment is tested
+/// on a polygon enclosing the loop (forward arcs replaced by tangent wedges, the backward arc
+/// by its chord, which the loop lies outside of), whose corners must lie in the (convex)
+/// hulls.
 fn trim_spurs(e: &[Ellipse], steps: &[(f64, f64)], segs: &mut Vec<Seg>, tags: &mut Vec<Tag>) {
     let n = segs.len();
     if n < 6 {
@@ -393,20 +401,19 @@ fn trim_spurs(e: &[Ellipse], steps: &[(f64, f64)], segs: &mut Vec<Seg>, tags: &m
     let mut used_until = 0;
     let mut i = 0;
     while i < n {
-        let found = spur_at(e, steps, segs, tags, i, used_until);
-        let Some((back, fwd, x)) = found else {
+        let Some((back, fwd, s, t)) = spur_at(e, steps, segs, tags, i, used_until) else {
             i += 1;
             continue;
         };
-        let (Seg::Line(p0, _), Seg::Line(_, q1)) = (segs[i - back], segs[i + fwd]) else {
-            i += 1;
-            continue;
-        };
-        replaced[i - back] = Some(Seg::Line(p0, x));
+        replaced[i - back] = Some(segs[i - back].sub(0.0, s));
         for k in keep.iter_mut().take(i + fwd).skip(i - back + 1) {
             *k = false;
         }
-        replaced[i + fwd] = Some(Seg::Line(x, q1));
+        // A tangent after the loop starts exactly where the piece before it now ends.
+        replaced[i + fwd] = Some(match segs[i + fwd] {
+            Seg::Line(_, q1) => Seg::Line(segs[i - back].eval(s), q1),
+            arc => arc.sub(t, 1.0),
+        });
         used_until = i + fwd + 1;
         i += fwd + 1;
     }
@@ -425,8 +432,19 @@ fn trim_spurs(e: &[Ellipse], steps: &[(f64, f64)], segs: &mut Vec<Seg>, tags: &m
     *tags = out_tags;
 }
 
-/// The spur around backward arc `i` (see [`trim_spurs`]): pieces back to the incoming tangent,
-/// pieces on to the outgoing one, and their crossing X.
+/// The hulls (first, last) whose boundaries a loop's end piece lies on, for the tests of
+/// [`trim_spurs`]: a tangent's own hull; both hulls through a forward arc's pose (`hulls` of
+/// them in the stretch). None for a backward arc.
+fn piece_hulls(seg: &Seg, tag: Tag, hulls: usize) -> Option<(usize, usize)> {
+    match tag {
+        Tag::Line(a) => Some((a, a)),
+        Tag::Arc(_) if seg.is_reversed_arc() => None,
+        Tag::Arc(k) => Some((k.saturating_sub(1), k.min(hulls.checked_sub(1)?))),
+    }
+}
+
+/// The spur around backward arc `i` (see [`trim_spurs`]): pieces back to the first piece of
+/// its loop, pieces on to the last, and the parameters along those two of their crossing X.
 fn spur_at(
     e: &[Ellipse],
     steps: &[(f64, f64)],
@@ -434,122 +452,273 @@ fn spur_at(
     tags: &[Tag],
     i: usize,
     used_until: usize,
-) -> Option<(usize, usize, kurbo::Point)> {
+) -> Option<(usize, usize, f64, f64)> {
     let n = segs.len();
     let Seg::Arc { dphi, .. } = segs[i] else {
-        return None;
-    };
-    let Tag::Arc(m) = tags[i] else {
         return None;
     };
     if !(dphi < 0.0 && dphi > -FRAC_PI_2) || i < used_until + 1 || i + 1 >= n {
         return None;
     }
+    // Tangents crossing first (a stick-slip contact's spurs), the search ending at the first
+    // crossing; where that leaves the loop, crossings with the arcs at either end too (a
+    // creeping contact's), the search going on past loops that fail the tests.
+    spur_search(e, steps, segs, tags, i, used_until, false)
+        .or_else(|| spur_search(e, steps, segs, tags, i, used_until, true))
+}
+
+/// [`spur_at`]'s search over the pieces before and after backward arc `i`: pairs of tangents,
+/// or (`arcs`) pairs with an arc at either end.
+fn spur_search(
+    e: &[Ellipse],
+    steps: &[(f64, f64)],
+    segs: &[Seg],
+    tags: &[Tag],
+    i: usize,
+    used_until: usize,
+    arcs: bool,
+) -> Option<(usize, usize, f64, f64)> {
+    let n = segs.len();
+    let Tag::Arc(m) = tags[i] else {
+        return None;
+    };
     for back in 1..=SPUR_REACH.min(i - used_until) {
-        let (Seg::Line(p0, p1), Tag::Line(a)) = (segs[i - back], tags[i - back]) else {
+        let Some((lo_a, hi_a)) = piece_hulls(&segs[i - back], tags[i - back], steps.len()) else {
             continue;
         };
         for fwd in 1..=SPUR_REACH.min(n - 1 - i) {
-            let (Seg::Line(q0, q1), Tag::Line(b)) = (segs[i + fwd], tags[i + fwd]) else {
-                continue;
-            };
             if back == 1 && fwd == 1 {
                 // Neighbouring tangents: trim_fishtails' case.
                 continue;
             }
-            let Some(s) = crossing(p0, p1, q0, q1) else {
+            let lines = matches!((segs[i - back], segs[i + fwd]), (Seg::Line(..), Seg::Line(..)));
+            if lines == arcs {
+                continue;
+            }
+            let Some((lo_b, hi_b)) = piece_hulls(&segs[i + fwd], tags[i + fwd], steps.len()) else {
                 continue;
             };
-            let x = p0.lerp(p1, s);
-            let (lo, hi) = (a.min(b), a.max(b));
+            let Some((s, t)) = piece_crossing(&segs[i - back], &segs[i + fwd]) else {
+                continue;
+            };
+            let (lo, hi) = (lo_a.min(lo_b), hi_a.max(hi_b));
             let inner = (i - back + 1..i + fwd).all(|k| k == i || !segs[k].is_reversed_arc());
-            if lo < m && m <= hi && inner && spur_is_cuttable(e, steps, segs, i, back, fwd, x, a, b)
+            if lo < m
+                && m <= hi
+                && inner
+                && spur_is_cuttable(e, steps, segs, i, (back, fwd), (s, t), (lo, m, hi))
             {
-                return Some((back, fwd, x));
+                return Some((back, fwd, s, t));
             }
-            return None;
+            if !arcs {
+                return None;
+            }
         }
     }
     None
 }
 
-/// The containment and orientation tests of [`trim_spurs`] for the loop from X along
-/// `segs[i - back]` to `segs[i + fwd]` back to X.
-#[allow(clippy::too_many_arguments)]
+/// Where piece `p` crosses piece `q`: the parameters along each of the crossing nearest the
+/// end of `p` (the smallest loop through the pieces between), if any. Arcs are searched for
+/// sign changes of the other piece's implicit function (samples at most 0.01 rad apart, so
+/// two crossings closer than that can be missed: no loop is cut there) and refined by
+/// bisection.
+fn piece_crossing(p: &Seg, q: &Seg) -> Option<(f64, f64)> {
+    if let (Seg::Line(p0, p1), Seg::Line(q0, q1)) = (*p, *q) {
+        let s = crossing(p0, p1, q0, q1)?;
+        let d = q1 - q0;
+        return Some((s, ((p0.lerp(p1, s) - q0).dot(d) / d.hypot2()).clamp(0.0, 1.0)));
+    }
+    if let (Seg::Line(..), Seg::Arc { .. }) = (*p, *q) {
+        // Search along the arc, then take the crossing nearest p's end.
+        return crossings_along(q, p)
+            .into_iter()
+            .map(|(t, s)| (s, t))
+            .max_by(|a, b| a.0.total_cmp(&b.0));
+    }
+    crossings_along(p, q).into_iter().max_by(|a, b| a.0.total_cmp(&b.0))
+}
+
+/// Every crossing of `p` (an arc) with `q` found by [`piece_crossing`]'s search: parameters
+/// along `p` and along `q`.
+fn crossings_along(p: &Seg, q: &Seg) -> Vec<(f64, f64)> {
+    // Signed: negative inside q's ellipse or to the left of q's line.
+    let implicit = |pt: kurbo::Point| match *q {
+        Seg::Line(q0, q1) => (q1 - q0).cross(pt - q0) / (q1 - q0).hypot().max(1e-300),
+        Seg::Arc { e, .. } => {
+            let d = pt - e.center;
+            let (x, y) = (d.dot(e.u) / e.a, d.dot(e.v()) / e.b);
+            x * x + y * y - 1.0
+        }
+    };
+    // The parameter along q of a point on it, if within q.
+    let along_q = |pt: kurbo::Point| match *q {
+        Seg::Line(q0, q1) => {
+            let d = q1 - q0;
+            let t = (pt - q0).dot(d) / d.hypot2().max(1e-300);
+            (-1e-9..=1.0 + 1e-9).contains(&t).then_some(t.clamp(0.0, 1.0))
+        }
+        Seg::Arc { e, phi0, dphi } => {
+            let d = pt - e.center;
+            let phi = (d.dot(e.v()) / e.b).atan2(d.dot(e.u) / e.a);
+            // Turned from phi0 in the arc's direction, in [0, 2 pi); just before phi0 is its
+            // start.
+            let turned = ((phi - phi0) * dphi.signum()).rem_euclid(TAU);
+            let turned = if TAU - turned < 1e-9 { 0.0 } else { turned };
+            let t = turned / dphi.abs().max(1e-300);
+            (t <= 1.0 + 1e-9).then_some(t.min(1.0))
+        }
+    };
+    if let (Seg::Arc { e: a, .. }, Seg::Arc { e: b, .. }) = (*p, *q) {
+        if a == b {
+            return Vec::new();
+        }
+    }
+    let samples = ((p.turning() / 0.01).ceil() as usize).clamp(16, 4096);
+    let mut out = Vec::new();
+    let mut prev = implicit(p.eval(0.0));
+    for k in 1..=samples {
+        let (mut lo, mut hi) = ((k - 1) as f64 / samples as f64, k as f64 / samples as f64);
+        let f = implicit(p.eval(hi));
+        if (prev > 0.0) != (f > 0.0) {
+            let rising = f > 0.0;
+            for _ in 0..64 {
+                let mid = 0.5 * (lo + hi);
+                if (implicit(p.eval(mid)) > 0.0) == rising {
+                    hi = mid;
+                } else {
+                    lo = mid;
+                }
+            }
+            let s = 0.5 * (lo + hi);
+            if let Some(t) = along_q(p.eval(s)) {
+                out.push((s, t));
+            }
+        }
+        prev = f;
+    }
+    out
+}
+
+/// Sub-wedges per forward arc of a loop, at most, in [`spur_is_cuttable`]'s fine polygon.
+const MAX_FINE_WEDGES: usize = 64;
+
+/// The containment and orientation tests of [`trim_spurs`] for the loop from X (parameter
+/// `s` along `segs[i - back]`) to parameter `t` along `segs[i + fwd]`, whose backward arc
+/// `segs[i]` is on `E_m`, with `lo < m <= hi` the hulls its end pieces bound.
 fn spur_is_cuttable(
     e: &[Ellipse],
     steps: &[(f64, f64)],
     segs: &[Seg],
     i: usize,
-    back: usize,
-    fwd: usize,
-    x: kurbo::Point,
-    a: usize,
-    b: usize,
+    (back, fwd): (usize, usize),
+    (s, t): (f64, f64),
+    (lo, m, hi): (usize, usize, usize),
 ) -> bool {
     let Seg::Arc { e: em, .. } = segs[i] else {
         return false;
     };
-    let Some(m) = (a.min(b) + 1..=a.max(b)).find(|&k| e.get(k) == Some(&em)) else {
+    if e.get(m) != Some(&em) {
         return false;
-    };
-    // Corners of a polygon around the loop, and the pieces of the loop's boundary other than
-    // the backward arc, as segments (forward arcs as their chord and tangent wedge).
-    let mut corners = vec![x];
-    let mut edges: Vec<(kurbo::Point, kurbo::Point)> = Vec::new();
-    let mut prev = x;
-    for (k, seg) in segs.iter().enumerate().take(i + fwd + 1).skip(i - back) {
-        let end = if k == i + fwd { x } else { seg.end() };
-        match *seg {
-            Seg::Line(..) => {
-                if k != i - back {
-                    corners.push(seg.start());
-                }
-                edges.push((prev, end));
-            }
-            Seg::Arc { .. } if k == i => {
-                corners.push(seg.start());
-            }
-            Seg::Arc { e: ek, .. } => {
-                let beta = seg.turning();
-                if ek.a * ek.a / ek.b * beta * beta / 8.0 <= NEGLIGIBLE_CAP_MM {
-                    // A cap this thin left out of the polygon is a sliver no one sees.
-                    corners.push(seg.start());
-                    edges.push((seg.start(), seg.end()));
-                    prev = end;
-                    continue;
-                }
-                // The tangent wedge of a forward arc turning less than a quarter turn.
-                if beta >= FRAC_PI_2 {
-                    return false;
-                }
-                let (s0, s1) = (seg.start(), seg.end());
-                let (d0, d1) = (seg.deriv(0.0), seg.deriv(1.0));
-                let Some(t) = line_crossing(s0, d0, s1, d1) else {
-                    return false;
-                };
-                let w = s0 + d0 * t;
-                corners.extend([s0, w]);
-                edges.extend([(s0, w), (w, s1), (s0, s1)]);
-            }
-        }
-        prev = end;
     }
-    // Positively oriented (shoelace area of the pieces, arcs sampled).
-    let mut pts = vec![x];
-    for seg in &segs[i - back..=i + fwd] {
-        pts.extend((1..=8).map(|t| seg.eval(t as f64 / 8.0)));
+    let mut pieces = vec![segs[i - back].sub(s, 1.0)];
+    pieces.extend_from_slice(&segs[i - back + 1..i + fwd]);
+    pieces.push(segs[i + fwd].sub(0.0, t));
+    let x = pieces[0].start();
+    // Positively oriented (shoelace area of the pieces, arcs sampled, relative to X so that
+    // a thin loop far from the origin keeps its digits).
+    let mut pts = vec![kurbo::Vec2::ZERO];
+    for seg in &pieces {
+        pts.extend((1..=8).map(|k| seg.eval(k as f64 / 8.0) - x));
     }
     pts.pop();
-    let area: f64 =
-        (0..pts.len()).map(|k| pts[k].to_vec2().cross(pts[(k + 1) % pts.len()].to_vec2())).sum();
+    let area: f64 = (0..pts.len()).map(|k| pts[k].cross(pts[(k + 1) % pts.len()])).sum();
     if area <= 0.0 {
         return false;
     }
-    // Every triangle of a fan over the corners (whose union covers the polygon) in a hull
-    // before pose m and in one from pose m on, from some corner.
-    let (lo, hi) = (a.min(b), a.max(b));
-    let within = |tri: [kurbo::Point; 3], hulls: std::ops::Range<usize>| {
+    // One tangent wedge per forward arc first; where the loop is thinner than those stick out
+    // of their arcs (a creeping contact's: a wedge over 0.024 rad of a 0.614 mm circle sticks
+    // out 44 nm, the loop is 70 nm thick), wedges that stick out at most a quarter of the
+    // containment slack.
+    [false, true].into_iter().any(|fine| {
+        loop_polygon(&pieces, back, fine).is_some_and(|(corners, edges)| {
+            polygon_is_cuttable(e, steps, &em, &corners, &edges, (lo, m, hi))
+        })
+    })
+}
+
+/// A loop's enclosing polygon: its corners and the loop's boundary as segments.
+type LoopPolygon = (Vec<Point>, Vec<(Point, Point)>);
+
+/// A polygon around the loop made of `pieces` (`pieces[backward]` the backward arc, taken as
+/// its chord): its corners, and the pieces of the loop's boundary other than the backward
+/// arc as segments (forward arcs as chords and tangent wedges: one wedge per arc, or with
+/// `fine` as many as keep each within a quarter of [`CONTAIN_EPS_MM`] of its arc). None where
+/// the wedges would not do (an arc turning a quarter turn, or needing too many).
+fn loop_polygon(
+    pieces: &[Seg],
+    backward: usize,
+    fine: bool,
+) -> Option<LoopPolygon> {
+    let mut corners = Vec::new();
+    let mut edges = Vec::new();
+    for (k, seg) in pieces.iter().enumerate() {
+        match *seg {
+            Seg::Line(p, q) => {
+                corners.push(p);
+                edges.push((p, q));
+            }
+            Seg::Arc { .. } if k == backward => corners.push(seg.start()),
+            Seg::Arc { e: ek, .. } => {
+                let beta = seg.turning();
+                let rho = ek.a * ek.a / ek.b;
+                if rho * beta * beta / 8.0 <= NEGLIGIBLE_CAP_MM {
+                    // A cap this thin left out of the polygon is a sliver no one sees.
+                    corners.push(seg.start());
+                    edges.push((seg.start(), seg.end()));
+                    continue;
+                }
+                let wedges = if fine {
+                    // A wedge over a turn b sticks out of its arc by at most rho b^2 / 8.
+                    let most = (2.0 * CONTAIN_EPS_MM / rho).sqrt();
+                    let count = (beta / most).ceil() as usize;
+                    if count > MAX_FINE_WEDGES {
+                        return None;
+                    }
+                    count.max(1)
+                } else {
+                    1
+                };
+                if beta / wedges as f64 >= FRAC_PI_2 {
+                    return None;
+                }
+                for w in 0..wedges {
+                    let sub = seg.sub(w as f64 / wedges as f64, (w + 1) as f64 / wedges as f64);
+                    let (s0, s1) = (sub.start(), sub.end());
+                    let (d0, d1) = (sub.deriv(0.0), sub.deriv(1.0));
+                    let apex = s0 + d0 * line_crossing(s0, d0, s1, d1)?;
+                    corners.extend([s0, apex]);
+                    edges.extend([(s0, apex), (apex, s1), (s0, s1)]);
+                }
+            }
+        }
+    }
+    Some((corners, edges))
+}
+
+/// Whether the polygon with `corners` (and loop boundary `edges`) passes the tests of
+/// [`trim_spurs`]: no edge enters `E_m`, and every triangle of a fan over the corners (whose
+/// union covers the polygon), from some corner, lies in a hull before pose m and in one from
+/// pose m on.
+fn polygon_is_cuttable(
+    e: &[Ellipse],
+    steps: &[(f64, f64)],
+    em: &Ellipse,
+    corners: &[Point],
+    edges: &[(Point, Point)],
+    (lo, m, hi): (usize, usize, usize),
+) -> bool {
+    let within = |tri: [Point; 3], hulls: std::ops::Range<usize>| {
         hulls.into_iter().any(|k| tri.iter().all(|&p| in_hull(e, steps, k, p)))
     };
     let r = corners.len();
@@ -559,7 +728,7 @@ fn spur_is_cuttable(
             within(tri, lo..m) && within(tri, m..hi + 1)
         })
     };
-    edges.iter().all(|&(p, q)| !enters(&em, p, q)) && (0..r).any(fan_fits)
+    r >= 3 && edges.iter().all(|&(p, q)| !enters(em, p, q)) && (0..r).any(fan_fits)
 }
 
 /// Sagitta of a joining arc below which [`spur_is_cuttable`] takes its chord, mm.
@@ -637,5 +806,145 @@ mod tests {
         let (r, l) = joining_sweeps((-FRAC_PI_2, FRAC_PI_2), (FRAC_PI_2, -FRAC_PI_2));
         assert!((r + l).abs() < 1e-12, "{r} {l}");
         assert!((r.abs() - std::f64::consts::PI).abs() < 1e-12);
+    }
+
+    /// Poses (t_s, stamp, centre, radii, angle) of perfect_freehand_corners.json stroke 0
+    /// bristle 0, mm and rad.
+    type Row = (f64, u32, [f64; 2], [f64; 2], f64);
+
+    /// Stamps 275-281: five steps of 1.5 micrometres turning by up to 0.05 rad, then the
+    /// U-turn. At stamp 276 the fishtail's tangents (1.5 micrometres) do not cross: its
+    /// backward arc (30 micrometres) ran between the forward arcs of stamps 275 and 277, 70 nm
+    /// from each, and the checker's flattening (tol / 50) read winding -1 there.
+    const CREEP_THEN_U_TURN: [Row; 7] = [
+        (0.366822101587341, 275, [42.13503926722923, 33.28105617786766], [R, R], 2.285581545811871),
+        (
+            0.3751554349206744,
+            276,
+            [42.13622076772229, 33.28029336262236],
+            [R, R],
+            2.286851809262195,
+        ),
+        (
+            0.38348876825400774,
+            277,
+            [42.13743708165691, 33.27942163617102],
+            [R, R],
+            2.2879822700880386,
+        ),
+        (
+            0.3918221015873411,
+            278,
+            [42.13876739595056, 33.27848907695269],
+            [R, R],
+            2.2892682627572714,
+        ),
+        (
+            0.40015543492067446,
+            279,
+            [42.14009013328203, 33.2776072188327],
+            [R, R],
+            2.2906452023999124,
+        ),
+        (
+            0.4084887682540078,
+            280,
+            [42.141326395127265, 33.27683843928576],
+            [R, R],
+            2.292047560752698,
+        ),
+        (
+            0.4125532646071991,
+            281,
+            [42.058013169446994, 33.38127770122196],
+            [R, R],
+            2.308869835598807,
+        ),
+    ];
+
+    /// Stamps 998-1004 of the same bristle: a U-turn almost exactly onto itself.
+    const U_TURN: [Row; 7] = [
+        (
+            0.6513164669495576,
+            998,
+            [80.45955599255271, 4.588831893544465],
+            [R, R],
+            2.3353837565013356,
+        ),
+        (
+            0.6518725807734588,
+            999,
+            [80.61750537890579, 4.446330001627755],
+            [R, R],
+            2.3544234307562073,
+        ),
+        (0.65785776981441, 1000, [80.7673490589969, 4.318631883681188], [R, R], 2.376986047734207),
+        (0.6632543446192722, 1001, [80.845015817532, 4.263406110886402], [R, R], 2.410842415451358),
+        (
+            0.6650948060611117,
+            1002,
+            [80.83972427129135, 4.280939310234598],
+            [R, R],
+            2.442822037690343,
+        ),
+        (
+            0.6665111615029979,
+            1003,
+            [80.70006767084885, 4.411203312785866],
+            [R, R],
+            2.467524955875148,
+        ),
+        (
+            0.6678021402750547,
+            1004,
+            [80.54862619749355, 4.544782552638539],
+            [R, R],
+            2.490003095034474,
+        ),
+    ];
+
+    /// The bristle's contact radius, mm (round contacts).
+    const R: f64 = 0.6141219703577347;
+
+    fn contacts(rows: &[Row]) -> crate::stroke::BristleContacts {
+        let run = rows
+            .iter()
+            .map(|&(t_s, stamp, center_mm, radii_mm, angle_rad)| crate::stroke::ContactPose {
+                t_s,
+                stamp,
+                center_mm,
+                radii_mm,
+                angle_rad,
+            })
+            .collect();
+        crate::stroke::BristleContacts { id: 0, diameter_mm: 2.0 * R, runs: vec![run] }
+    }
+
+    #[test]
+    fn creeping_fishtail_is_cut_where_the_neighbouring_arcs_cross() {
+        let c = contacts(&CREEP_THEN_U_TURN[..3]);
+        let e = crate::vector::hull::run_ellipses(&c.runs[0]);
+        let chains = run_chains(&e, 0.01);
+        assert_eq!(chains.len(), 1);
+        let segs = &chains[0].segs;
+        assert!(segs.iter().all(|s| !s.is_reversed_arc()), "{segs:?}");
+    }
+
+    #[test]
+    fn creep_and_u_turns_have_no_negative_winding() {
+        use crate::vector::check::{compare, Resolution};
+        let tol = 0.01;
+        for rows in [&CREEP_THEN_U_TURN[..3], &CREEP_THEN_U_TURN[..], &U_TURN[..]] {
+            let c = contacts(rows);
+            let Some(sweep) = crate::vector::sweep_bristle(&c, tol) else {
+                panic!("no sweep");
+            };
+            let reference = crate::vector::hull_union_path(&c);
+            let cmp = compare(&sweep.path, &reference, Resolution::for_tolerance(tol));
+            let stamp = rows[0].1;
+            assert!(cmp.min_winding >= 0, "from stamp {stamp}: {cmp:?}");
+            assert!(cmp.hausdorff_mm <= 2.0 * tol, "from stamp {stamp}: {cmp:?}");
+            assert!(cmp.area_error_mm() <= tol, "from stamp {stamp}: {cmp:?}");
+        }
     }
 }

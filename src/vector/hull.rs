@@ -144,6 +144,45 @@ pub fn run_ellipses(run: &[crate::stroke::ContactPose]) -> Vec<Ellipse> {
     run.iter().filter_map(Ellipse::from_pose).collect()
 }
 
+/// The ellipses of a run without those within `slack_mm` (Hausdorff) of the last one kept;
+/// the first and the last are always kept. The sweep of what is left lies within `slack_mm`
+/// of the sweep of all: a dropped pose and the hulls through it lie within `slack_mm` of the
+/// kept pose before it and the hull from that pose to the next kept one, and back.
+pub fn thin_ellipses(ellipses: &[Ellipse], slack_mm: f64) -> Vec<Ellipse> {
+    let Some((last, rest)) = ellipses.split_last() else {
+        return Vec::new();
+    };
+    if slack_mm.is_nan() || slack_mm <= 0.0 {
+        return ellipses.to_vec();
+    }
+    let mut kept: Vec<Ellipse> = Vec::with_capacity(ellipses.len());
+    for e in rest {
+        match kept.last() {
+            Some(k) if hausdorff_bound(k, e) <= slack_mm => {}
+            _ => kept.push(*e),
+        }
+    }
+    if kept.last().is_some_and(|k| hausdorff_bound(k, last) == 0.0) {
+        kept.pop();
+    }
+    kept.push(*last);
+    kept
+}
+
+/// An upper bound on the Hausdorff distance between two ellipses: the largest difference of
+/// their support functions, at most the centres' distance plus the radii's changes plus
+/// `(a - b)` times the turn of the major axis (the support function's largest derivative in
+/// the angle).
+fn hausdorff_bound(p: &Ellipse, q: &Ellipse) -> f64 {
+    let turn = p.u.cross(q.u).atan2(p.u.dot(q.u));
+    // An ellipse turned by half a turn is the same ellipse.
+    let turn = turn.abs().min(std::f64::consts::PI - turn.abs());
+    (q.center - p.center).hypot()
+        + (q.a - p.a).abs()
+        + (q.b - p.b).abs()
+        + (p.a - p.b).max(q.a - q.b).max(0.0) * turn
+}
+
 /// Closed, positively oriented chains whose nonzero union is the exact sweep of one run: the
 /// hull of every consecutive pair (the single ellipse for a one-pose run).
 pub fn run_hull_chains(ellipses: &[Ellipse]) -> Vec<Vec<Seg>> {
@@ -194,6 +233,31 @@ mod tests {
 
     fn circle(x: f64, y: f64, r: f64) -> Ellipse {
         Ellipse { center: Point::new(x, y), u: Vec2::new(1.0, 0.0), a: r, b: r }
+    }
+
+    #[test]
+    fn thinning_drops_creeping_poses_and_keeps_the_ends() {
+        // A contact creeping 0.4 micrometres per pose, then moving on.
+        let mut run: Vec<Ellipse> = (0..6).map(|k| circle(0.0004 * k as f64, 0.0, 0.6)).collect();
+        run.extend((1..4).map(|k| circle(0.002 + 0.2 * k as f64, 0.0, 0.6)));
+        let thin = thin_ellipses(&run, 0.0025);
+        // Poses 1-5 lie within 2.5 micrometres of pose 0; pose 6 on is kept, the last always.
+        let xs: Vec<f64> = thin.iter().map(|e| (e.center.x * 1e6).round() / 1e6).collect();
+        assert_eq!(xs, vec![0.0, 0.202, 0.402, 0.602]);
+        // A turning flat contact: 0.01 rad of a 0.5 x 0.1 ellipse moves its boundary 4 micrometres.
+        let flat = |angle: f64| Ellipse {
+            center: Point::ZERO,
+            u: Vec2::new(angle.cos(), angle.sin()),
+            a: 0.5,
+            b: 0.1,
+        };
+        assert_eq!(thin_ellipses(&[flat(0.0), flat(0.01), flat(0.02)], 0.0025).len(), 3);
+        // Half a turn is the same ellipse.
+        assert_eq!(
+            thin_ellipses(&[flat(0.0), flat(std::f64::consts::PI), flat(0.5)], 0.0025).len(),
+            2
+        );
+        assert_eq!(thin_ellipses(&run, 0.0), run);
     }
 
     #[test]

@@ -39,6 +39,10 @@ pub struct Sweep {
     pub fell_back: bool,
 }
 
+/// Slack of [`hull::thin_ellipses`] as a fraction of the tolerance: the fit's own error plus
+/// this stays well inside the Hausdorff bound of twice the tolerance.
+pub const THINNING_SLACK: f64 = 0.25;
+
 /// The sweep of one bristle, curve-fitted within `tolerance_mm`; None when it never touched.
 ///
 /// A looser tolerance must never write more segments, but the stretches written exactly
@@ -63,6 +67,9 @@ pub fn sweep_bristle(contacts: &BristleContacts, tolerance_mm: f64) -> Option<Sw
             1 => 1,
             n => n as u64 - 1,
         };
+        // Poses that differ by less than a quarter of the tolerance (a contact creeping while it
+        // sticks) add only loops far below it, which the envelope cannot always trim.
+        let ellipses = hull::thin_ellipses(&ellipses, THINNING_SLACK * tol);
         // Split at the loosest tolerance tried: a split outline is exact at any tolerance.
         for chain in envelope::run_chains(&ellipses, tol) {
             fell_back |= chain.hull_fallback;
