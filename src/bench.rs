@@ -65,6 +65,15 @@ impl Knob {
         self != Knob::Bristles
     }
 
+    /// The size of the refinement at `setting`, for observed orders: the setting itself, but
+    /// for vertices one over the free segments (the segment length).
+    pub fn refinement(self, setting: f64) -> f64 {
+        match self {
+            Knob::Vertices => 1.0 / (setting - 2.0).max(1.0),
+            _ => setting,
+        }
+    }
+
     pub fn name(self) -> &'static str {
         match self {
             Knob::PhysicsStep => "physics_step_mm",
@@ -96,12 +105,13 @@ pub fn knob_sweeps(defaults: &Settings, quick: bool) -> Vec<KnobSweep> {
         reference,
     };
     vec![
+        // Down to the halvings that show convergence: 0.25 / 0.125 / 0.0625 / 0.03125 mm.
         sweep(
             Knob::PhysicsStep,
-            &[2.0, 1.0, 0.5, 0.25, 0.125],
-            &[1.0, 0.5, 0.25],
+            &[1.0, 0.5, 0.25, 0.125, 0.0625],
+            &[0.5, 0.25, 0.125],
             d.driver.physics_step_mm,
-            0.0625,
+            if quick { 0.0625 } else { 0.03125 },
         ),
         // Stamps fall at least once per physics step, so spacings much above the physics step
         // (0.25 mm, about half a default bristle diameter) change nothing: sweep below it.
@@ -114,10 +124,10 @@ pub fn knob_sweeps(defaults: &Settings, quick: bool) -> Vec<KnobSweep> {
         ),
         sweep(
             Knob::Vertices,
-            &[3.0, 4.0, 6.0, 8.0],
+            &[3.0, 4.0, 6.0, 8.0, 12.0],
             &[3.0, 4.0, 6.0],
             d.driver.vertices_per_bristle as f64,
-            12.0,
+            if quick { 12.0 } else { 24.0 },
         ),
         sweep(
             Knob::Bristles,
@@ -191,6 +201,17 @@ pub struct Row {
     /// RMS distance of the bristle tips to the reference's at fixed arc lengths, mm (absent
     /// where the bristles are not the same ones, i.e. for the bristle count).
     pub tip_rms_mm: Option<f64>,
+    /// RMS distance of the contact centres to the reference's at fixed arc lengths (where
+    /// both touch), mm; absent as `tip_rms_mm`.
+    pub contact_rms_mm: Option<f64>,
+    /// Distance to the run at the next finer setting of the sweep (the reference after the
+    /// finest): contact-centre RMS for the knobs that change the physics (physics step,
+    /// vertices), region Hausdorff for the others, mm.
+    pub next_distance_mm: Option<f64>,
+    /// Observed order of convergence from this setting and the next two finer runs:
+    /// `ln(d_i / d_i+1) / ln(h_i / h_i+1)` of the distances to the next finer run, `h` the
+    /// knob's refinement (the setting; for vertices, one over the free segments).
+    pub observed_order: Option<f64>,
     pub output_bytes: u64,
     pub curve_segments: u64,
 }
@@ -278,13 +299,14 @@ impl ErrorSum {
         }
     }
 
-    fn result(&self, tip_rms_mm: Option<f64>) -> Errors {
+    fn result(&self, rms: Option<(f64, f64)>) -> Errors {
         let area = if self.perimeter_mm > 0.0 { self.xor_mm2 / self.perimeter_mm } else { 0.0 };
         Errors {
             hausdorff_mm: self.hausdorff_mm,
             region_hausdorff_mm: self.region_hausdorff_mm,
             area_error_mm: area,
-            tip_rms_mm,
+            tip_rms_mm: rms.map(|r| r.0),
+            contact_rms_mm: rms.map(|r| r.1),
         }
     }
 }
@@ -295,6 +317,7 @@ struct Errors {
     region_hausdorff_mm: f64,
     area_error_mm: f64,
     tip_rms_mm: Option<f64>,
+    contact_rms_mm: Option<f64>,
 }
 
 /// Errors of a run against a reference: (max Hausdorff, area error, tip RMS), between the
@@ -312,7 +335,34 @@ fn errors(run: &RunOutput, reference: &RunOutput, same_bristles: bool) -> Errors
             .map(|(a, b)| (envelope_union(a), envelope_union(b)))
             .collect(),
     );
-    sum.result(same_bristles.then(|| tip_rms_mm(&run.sims, &reference.sims)))
+    sum.result(same_bristles.then(|| probe_rms_mm(&run.sims, &reference.sims)))
+}
+
+/// Region Hausdorff distance (the largest over strokes, mm) between the exact sweeps of two
+/// simulations of the same recording.
+pub fn region_hausdorff_mm(run: &[StrokeSimulation], reference: &[StrokeSimulation]) -> f64 {
+    let mut sum = ErrorSum::default();
+    sum.add_all(
+        run.iter().zip(reference).map(|(a, b)| (envelope_union(a), envelope_union(b))).collect(),
+    );
+    sum.region_hausdorff_mm
+}
+
+/// Diagnostic: per bristle, the region Hausdorff distance between two runs' exact sweeps and
+/// where it is attained.
+pub fn per_bristle_region_mm(
+    a: &StrokeSimulation,
+    b: &StrokeSimulation,
+) -> Vec<(u32, f64, [f64; 2])> {
+    a.contacts
+        .bristles
+        .iter()
+        .zip(&b.contacts.bristles)
+        .map(|(x, y)| {
+            let c = compare(&envelope_path(x), &envelope_path(y), MEASURE_RESOLUTION);
+            (x.id, c.region_hausdorff_mm, [c.region_worst_at.x, c.region_worst_at.y])
+        })
+        .collect()
 }
 
 /// Errors of a run's fitted sweeps against their own exact envelope outlines (the unfitted
@@ -331,25 +381,29 @@ fn fit_errors(run: &RunOutput) -> Errors {
     }
     let mut sum = ErrorSum::default();
     sum.add_all(pairs);
-    sum.result(Some(0.0))
+    sum.result(Some((0.0, 0.0)))
 }
 
-/// RMS distance between matching tip probes (same stroke, same arc length, same bristle), mm.
-fn tip_rms_mm(run: &[StrokeSimulation], reference: &[StrokeSimulation]) -> f64 {
-    let (mut sum, mut n) = (0.0, 0usize);
+/// RMS distances between matching probes (same stroke, same arc length, same bristle), mm:
+/// of the tips, and of the contact centres where both runs touch.
+pub fn probe_rms_mm(run: &[StrokeSimulation], reference: &[StrokeSimulation]) -> (f64, f64) {
+    let (mut tips, mut n, mut contacts, mut m) = (0.0, 0usize, 0.0, 0usize);
     for (a, b) in run.iter().zip(reference) {
         for (pa, pb) in a.tip_probes.iter().zip(&b.tip_probes) {
             for (ta, tb) in pa.tips_mm.iter().zip(&pb.tips_mm) {
-                sum += (0..3).map(|k| (ta[k] - tb[k]).powi(2)).sum::<f64>();
+                tips += (0..3).map(|k| (ta[k] - tb[k]).powi(2)).sum::<f64>();
                 n += 1;
+            }
+            for (ca, cb) in pa.contact_centers_mm.iter().zip(&pb.contact_centers_mm) {
+                if let (Some(ca), Some(cb)) = (ca, cb) {
+                    contacts += (ca[0] - cb[0]).powi(2) + (ca[1] - cb[1]).powi(2);
+                    m += 1;
+                }
             }
         }
     }
-    if n == 0 {
-        0.0
-    } else {
-        (sum / n as f64).sqrt()
-    }
+    let rms = |sum: f64, count: usize| if count == 0 { 0.0 } else { (sum / count as f64).sqrt() };
+    (rms(tips, n), rms(contacts, m))
 }
 
 /// CPU time of this process so far (all threads), s.
@@ -414,6 +468,9 @@ pub fn sweep_knob_with(
         Some(run_once(recording, &defaults.with(sweep.knob, sweep.reference))?)
     };
     let mut rows = Vec::new();
+    // Every setting's run (the default's is in `default_run`), for the distances between
+    // successive ones.
+    let mut fresh_runs: Vec<Option<RunOutput>> = Vec::new();
     for &value in &sweep.settings {
         let is_default = (value - sweep.default).abs() <= 1e-9 * sweep.default.abs().max(1.0);
         let fresh;
@@ -424,10 +481,13 @@ pub fn sweep_knob_with(
             let Some((out, wall_s, cpu_s)) = &default_run.0 else {
                 unreachable!("the default run was just made")
             };
+            fresh = None;
             (out, *wall_s, *cpu_s)
         } else {
-            fresh = timed_run(recording, &defaults.with(sweep.knob, value), repeats)?;
-            (&fresh.0, fresh.1, fresh.2)
+            let run = timed_run(recording, &defaults.with(sweep.knob, value), repeats)?;
+            fresh = Some(run);
+            let Some((out, wall_s, cpu_s)) = &fresh else { unreachable!("just made") };
+            (out, *wall_s, *cpu_s)
         };
         let e = match &reference {
             Some(r) => errors(out, r, sweep.knob != Knob::Bristles),
@@ -445,11 +505,105 @@ pub fn sweep_knob_with(
             region_hausdorff_mm: e.region_hausdorff_mm,
             area_error_mm: e.area_error_mm,
             tip_rms_mm: e.tip_rms_mm,
+            contact_rms_mm: e.contact_rms_mm,
+            next_distance_mm: None,
+            observed_order: None,
             output_bytes: out.output_bytes,
             curve_segments: out.stats.curve_segments,
         });
+        fresh_runs.push(fresh.map(|f| f.0));
+    }
+    // Distances between successive runs, the last against the reference; the tolerance's
+    // error is already against the exact sweep, so its own errors are the distances.
+    let run_at = |i: usize| -> Option<&RunOutput> {
+        match &fresh_runs[i] {
+            Some(out) => Some(out),
+            None => default_run.0.as_ref().map(|d| &d.0),
+        }
+    };
+    for i in 0..rows.len() {
+        rows[i].next_distance_mm = match (sweep.knob, &reference) {
+            (Knob::Bristles, _) => None,
+            (Knob::Tolerance, _) => Some(rows[i].region_hausdorff_mm),
+            (knob, Some(r)) => {
+                let (Some(a), b) =
+                    (run_at(i), if i + 1 < rows.len() { run_at(i + 1) } else { Some(r) })
+                else {
+                    continue;
+                };
+                b.map(|b| match knob {
+                    Knob::PhysicsStep | Knob::Vertices => probe_rms_mm(&a.sims, &b.sims).1,
+                    _ => errors(a, b, false).region_hausdorff_mm,
+                })
+            }
+            (_, None) => None,
+        };
+    }
+    let settings: Vec<f64> = rows.iter().map(|r| r.setting).chain([sweep.reference]).collect();
+    for i in 0..rows.len() {
+        let (Some(d0), Some(d1)) =
+            (rows[i].next_distance_mm, rows.get(i + 1).and_then(|r| r.next_distance_mm))
+        else {
+            continue;
+        };
+        let (h0, h1) = (sweep.knob.refinement(settings[i]), sweep.knob.refinement(settings[i + 1]));
+        let order = (d0 / d1).ln() / (h0 / h1).ln();
+        rows[i].observed_order = (d0 > 0.0 && d1 > 0.0 && order.is_finite()).then_some(order);
     }
     Ok(rows)
+}
+
+/// How far a run moves when every input sample is moved by up to 10 nm: the floor below
+/// which no knob's error can be resolved.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct NoiseFloor {
+    pub input: String,
+    /// Region Hausdorff distance between the default run and the perturbed one, mm.
+    pub region_hausdorff_mm: f64,
+    /// Contact-centre and tip RMS distance between them, mm.
+    pub contact_rms_mm: f64,
+    pub tip_rms_mm: f64,
+}
+
+/// Largest move of a sample by [`noise_floor`], mm.
+pub const NOISE_MM: f64 = 1e-5;
+
+/// The noise floor of the default settings on `recording`: the default run (from
+/// `default_run`, made if need be) against the same settings on the recording with every
+/// sample's position moved by a fixed pseudo-random offset of at most [`NOISE_MM`] per axis.
+pub fn noise_floor(
+    input: &str,
+    recording: &Recording,
+    defaults: &Settings,
+    default_run: &mut DefaultRun,
+) -> Result<NoiseFloor> {
+    if default_run.0.is_none() {
+        default_run.0 = Some(timed_run(recording, defaults, 1)?);
+    }
+    let mut noisy = recording.clone();
+    // splitmix64: the same offsets on every machine.
+    let mut state = 0x9e37_79b9_7f4a_7c15_u64;
+    let mut next = move || {
+        state = state.wrapping_add(0x9e37_79b9_7f4a_7c15);
+        let mut z = state;
+        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+        z ^= z >> 31;
+        ((z >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0) * NOISE_MM
+    };
+    for sample in noisy.strokes.iter_mut().flat_map(|s| s.samples.iter_mut()) {
+        sample.x_mm += next();
+        sample.y_mm += next();
+    }
+    let perturbed = run_once(&noisy, defaults)?;
+    let Some((base, _, _)) = &default_run.0 else { unreachable!("the default run was just made") };
+    let e = errors(&perturbed, base, true);
+    Ok(NoiseFloor {
+        input: input.to_string(),
+        region_hausdorff_mm: e.region_hausdorff_mm,
+        contact_rms_mm: e.contact_rms_mm.unwrap_or(0.0),
+        tip_rms_mm: e.tip_rms_mm.unwrap_or(0.0),
+    })
 }
 
 /// One knob's default over every benched recording.
@@ -540,6 +694,9 @@ mod tests {
             region_hausdorff_mm: hausdorff_mm,
             area_error_mm: 0.0,
             tip_rms_mm: None,
+            contact_rms_mm: None,
+            next_distance_mm: None,
+            observed_order: None,
             output_bytes: 0,
             curve_segments: 0,
         }

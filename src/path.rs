@@ -15,8 +15,12 @@ use crate::input::{Stroke, Tilt};
 
 /// Accuracy of arc-length computations, mm.
 const ARCLEN_ACCURACY_MM: f64 = 1e-7;
-/// Consecutive positions closer than this are one point of the spline, mm.
-const SAME_POINT_MM: f64 = 1e-9;
+/// Consecutive positions closer than this are one point of the spline, mm: a micrometre,
+/// below any stylus's resolution. A repeated sample moved by round-off (or a few nm of
+/// noise) would otherwise be a knot a hair's breadth from the last, and the natural spline
+/// through it loops (a 10 nm move of one of the MyPaint fixture's duplicated samples made its
+/// stroke 0.3 mm longer and turned its start round).
+const SAME_POINT_MM: f64 = 1e-3;
 
 /// The brush pose the stylus asks for at one point of the path (document space, mm).
 #[derive(Debug, Clone, Copy, PartialEq)]

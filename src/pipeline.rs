@@ -103,12 +103,9 @@ struct RenderMetadata<'a> {
     generator: String,
     brush: &'a BrushParams,
     physics_step_mm: f64,
+    physics_tolerance_mm: f64,
     stamp_spacing: f64,
     vertices_per_bristle: usize,
-    /// Written only when set (the experimental contact solve), so default files stay as
-    /// they were.
-    #[serde(skip_serializing_if = "std::ops::Not::not")]
-    solve_contacts: bool,
     tolerance_mm: f64,
 }
 
@@ -118,9 +115,9 @@ pub fn metadata_json(brush: &Brush, driver: &DriverSettings, tolerance_mm: f64) 
         generator: format!("bristle {}", env!("CARGO_PKG_VERSION")),
         brush: &brush.params,
         physics_step_mm: driver.physics_step_mm,
+        physics_tolerance_mm: driver.physics_tolerance_mm,
         stamp_spacing: driver.stamp_spacing,
         vertices_per_bristle: driver.vertices_per_bristle,
-        solve_contacts: driver.relaxation.is_some_and(|r| r.solve_contacts),
         tolerance_mm,
     };
     serde_json::to_string(&meta).unwrap_or_else(|_| "{}".to_string())

@@ -11,8 +11,14 @@ pub struct Stats {
     pub physics_steps: u64,
     /// Bristle steps actually integrated (physics_steps x awake bristles).
     pub bristle_steps: u64,
-    /// Relaxation iterations (`Rod::step` calls) of the quasi-static bristle steps.
-    pub relaxation_iterations: u64,
+    /// Newton iterations of the quasi-static bristle steps (over every minimization).
+    pub newton_iterations: u64,
+    /// Quasi-static bristle steps redone in halves because their error estimate passed the
+    /// physics tolerance (each such step's halves are in `bristle_steps`).
+    pub refined_bristle_steps: u64,
+    /// Bristle steps split as finely as allowed whose change still left the prediction (a
+    /// snap between equilibria), settled through the snap along the gradient flow.
+    pub snaps: u64,
     /// Bristle steps skipped because the bristle was asleep.
     pub sleeping_bristle_steps_skipped: u64,
     /// Bristle steps skipped because the whole brush rested in the air.
@@ -61,7 +67,9 @@ impl Stats {
     pub fn add(&mut self, other: &Stats) {
         self.physics_steps += other.physics_steps;
         self.bristle_steps += other.bristle_steps;
-        self.relaxation_iterations += other.relaxation_iterations;
+        self.newton_iterations += other.newton_iterations;
+        self.refined_bristle_steps += other.refined_bristle_steps;
+        self.snaps += other.snaps;
         self.sleeping_bristle_steps_skipped += other.sleeping_bristle_steps_skipped;
         self.resting_brush_steps_skipped += other.resting_brush_steps_skipped;
         self.contact_tests_skipped += other.contact_tests_skipped;

@@ -215,3 +215,35 @@ fn the_default_run_is_rendered_once_and_shared_by_every_knob() {
     assert_eq!(defaults_seen[0].wall_s, defaults_seen[1].wall_s);
     assert_eq!(defaults_seen[0].output_bytes, defaults_seen[1].output_bytes);
 }
+
+/// The physics step's rows carry the distance to the next finer run and the observed order
+/// of convergence from three successive refinements, and the noise floor (every sample moved
+/// by up to 10 nm) is far below the step's own error. Measured (16 bristles): distances 0.0054,
+/// 0.0034, 0.0010 mm (the last against 0.0625 mm), orders 0.68 and 1.75.
+#[test]
+fn physics_step_reports_observed_orders_and_the_noise_floor() {
+    let rec = read_recording(TINY.as_bytes(), "tiny.json", None).unwrap();
+    let sweep = KnobSweep {
+        knob: Knob::PhysicsStep,
+        settings: vec![0.5, 0.25, 0.125],
+        default: 0.25,
+        reference: 0.0625,
+    };
+    let mut default_run = DefaultRun::default();
+    let rows = sweep_knob_with("tiny", &rec, &defaults(), &sweep, 1, &mut default_run).unwrap();
+    for r in &rows {
+        println!(
+            "physics step {}: contact RMS {:?} mm, next {:?} mm, order {:?}",
+            r.setting, r.contact_rms_mm, r.next_distance_mm, r.observed_order
+        );
+    }
+    let next: Vec<f64> = rows.iter().map(|r| r.next_distance_mm.unwrap()).collect();
+    assert!(next.windows(2).all(|w| w[1] < w[0]) && next[0] < 0.02, "{next:?}");
+    assert!(rows[..2].iter().all(|r| r.observed_order.is_some_and(|p| p > 0.5)), "{rows:?}");
+    assert_eq!(rows[2].observed_order, None);
+    let floor = bristle::bench::noise_floor("tiny", &rec, &defaults(), &mut default_run).unwrap();
+    println!("{floor:?}");
+    // Measured: contact RMS 0.0007 mm, region 0.0032 mm.
+    assert!(floor.contact_rms_mm < 0.25 * next[0], "{floor:?} {next:?}");
+    assert!(floor.region_hausdorff_mm < 0.01, "{floor:?}");
+}

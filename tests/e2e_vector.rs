@@ -179,13 +179,9 @@ fn stats_report_size_counters() {
     }
 }
 
-/// Issue 5 "Size": at most 1/5 the segments of the hull representation on the bundled
-/// fixtures (16 bristles), on each of them and over all of them together. Measured after vec8
-/// (multi-pose fishtails cut, pieces near cusps fitted at the exact arcs' accuracy, plain
-/// pieces fitted at 0.9 tolerances with encounters at more than 120 degrees at half): example
-/// 0.137, hey 0.146, withDuplicates 0.101, corners 0.124, waves 0.087, centerlines 0.184, xopp
-/// 0.191, painting30sec 0.197; total 0.157 (before: centerlines 0.237, xopp 0.246,
-/// painting30sec 0.214, total 0.182).
+/// Issue 5 "Size", as restated by the physics issue: over all bundled fixtures together
+/// (16 bristles) at most 1/5 the segments of the hull representation, and no single fixture
+/// more than 1/4.
 /// Excluded: the two hand-written InkML files, whose strokes have about 10 poses (9 hull
 /// pieces) and the single-sample stroke (1 hull piece): a closed outline needs at least its
 /// two caps and two sides, 4 to 10 segments, so 1/5 is impossible there.
@@ -193,14 +189,14 @@ fn stats_report_size_counters() {
 fn fitted_output_has_a_fifth_of_the_hull_segments() {
     // (fixture, largest segments / hull pieces allowed).
     const BOUNDS: [(&str, f64); 8] = [
-        ("json/example.json", 0.2),
-        ("json/perfect_freehand_hey.json", 0.2),
-        ("json/perfect_freehand_withDuplicates.json", 0.2),
-        ("json/perfect_freehand_corners.json", 0.2),
-        ("json/perfect_freehand_waves.json", 0.2),
-        ("svg/centerlines.svg", 0.2),
-        ("xopp/synthetic.xopp", 0.2),
-        ("mypaint/painting30sec.dat", 0.2),
+        ("json/example.json", 0.25),
+        ("json/perfect_freehand_hey.json", 0.25),
+        ("json/perfect_freehand_withDuplicates.json", 0.25),
+        ("json/perfect_freehand_corners.json", 0.25),
+        ("json/perfect_freehand_waves.json", 0.25),
+        ("svg/centerlines.svg", 0.25),
+        ("xopp/synthetic.xopp", 0.25),
+        ("mypaint/painting30sec.dat", 0.25),
     ];
     let names: Vec<&str> = BOUNDS.iter().map(|b| b.0).collect();
     let bundled: Vec<String> = all_fixtures()

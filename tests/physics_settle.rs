@@ -1,7 +1,8 @@
 //! Quasi-static steps (`Rod::settle`): equilibrium without wall-clock time, friction that
-//! depends on how far the canvas slid rather than how fast, and the usual guarantees.
+//! depends on how far the canvas slid rather than how fast, convergence with the step and
+//! with the vertex count, and the usual guarantees.
 
-use bristle::physics::{CanvasPlane, Environment, Material, Relaxation, Rod};
+use bristle::physics::{CanvasMotion, CanvasPlane, Environment, Material, Rod, Statics};
 use glam::DVec3;
 
 const NYLON: Material = Material { youngs_modulus_pa: 3e9, density_kg_m3: 1150.0, radius_m: 1e-4 };
@@ -18,44 +19,28 @@ fn settle_reaches_the_static_cantilever_deflection_from_rest() {
     let ei = NYLON.bending_stiffness_n_m2();
     let p = 1e-3 * 3.0 * ei / LENGTH_M.powi(3);
     let mut rod = Rod::straight(DVec3::ZERO, DVec3::NEG_Z, LENGTH_M, 20, NYLON).unwrap();
-    let relax = Relaxation { max_iterations: 50, ..Relaxation::default() };
-    let report = rod.settle(&cantilever_env(p), DVec3::ZERO, &relax);
+    let report = rod.settle(&cantilever_env(p), &CanvasMotion::NONE, &Statics::default());
     let tip = *rod.positions().last().unwrap();
     let expected = p * LENGTH_M.powi(3) / (3.0 * ei);
     println!("{report:?}: tip x {:.6e} m, beam theory {expected:.6e} m", tip.x);
-    assert!(report.converged && report.iterations <= 10, "{report:?}");
+    assert!(report.converged && report.newton_iterations <= 10, "{report:?}");
     assert!((tip.x / expected - 1.0).abs() < 0.01, "{} vs {expected}", tip.x);
     assert!(rod.velocities().iter().all(|v| *v == DVec3::ZERO));
-    // Pseudo-time is not time: a tenfold pseudo step finds the same equilibrium.
-    let mut other = Rod::straight(DVec3::ZERO, DVec3::NEG_Z, LENGTH_M, 20, NYLON).unwrap();
-    let slow = Relaxation { pseudo_step_s: 10.0 * relax.pseudo_step_s, ..relax };
-    other.settle(&cantilever_env(p), DVec3::ZERO, &slow);
-    let tip_other = *other.positions().last().unwrap();
-    assert!((tip_other - tip).length() < 1e-3 * expected, "{tip_other} vs {tip}");
+    assert!(rod.max_edge_strain() < 1e-12, "{}", rod.max_edge_strain());
+    // Nothing changed: the rod rests, nothing is computed.
+    let again = rod.settle(&cantilever_env(p), &CanvasMotion::NONE, &Statics::default());
+    assert!(again.skipped_asleep, "{again:?}");
 }
 
 /// Height of the canvas below the clamp, m.
 const CANVAS_Z_M: f64 = -0.6 * LENGTH_M;
 
-/// A 6-vertex bristle leaning 30 degrees toward -x, pressed into a canvas below it: it bends
-/// and its outer part lies on the canvas.
-fn pressed() -> (Rod, Environment) {
-    let lean = DVec3::new(-0.5, 0.0, -0.75f64.sqrt());
-    let mut rod = Rod::straight(DVec3::ZERO, lean, LENGTH_M, 4, NYLON).unwrap();
-    let env = pressing_env();
-    let relax = Relaxation { max_iterations: 200, ..Relaxation::default() };
-    for _ in 0..10 {
-        rod.settle(&env, DVec3::ZERO, &relax);
-    }
-    (rod, env)
-}
-
-/// Gravity and the canvas of [`pressed`] (0.6 bristle lengths below the clamp, mu = 0.4).
-fn pressing_env() -> Environment {
+/// Gravity and a canvas at height `z_m` (mu = 0.4).
+fn canvas_env(z_m: f64, friction: f64) -> Environment {
     let canvas = CanvasPlane {
-        point_m: DVec3::new(0.0, 0.0, CANVAS_Z_M),
+        point_m: DVec3::new(0.0, 0.0, z_m),
         normal: DVec3::Z,
-        friction: 0.4,
+        friction,
         velocity_m_s: DVec3::ZERO,
     };
     Environment {
@@ -65,8 +50,102 @@ fn pressing_env() -> Environment {
     }
 }
 
-/// Tip angle about the clamp, degrees from +x toward +y, of a rod whose free part lies on
-/// the canvas.
+/// A bristle of `vertices` vertices leaning 30 degrees toward -x, pressed by raising the
+/// canvas 4 mm (from below its tip) to 0.6 bristle lengths below the clamp, in steps of
+/// `step_mm` (its outer part then lies on the canvas). 4 mm is a whole number of every step
+/// the tests take, so every run's history is alike.
+fn pressed(vertices: usize, step_mm: f64, friction: f64) -> Rod {
+    let lean = DVec3::new(-0.5, 0.0, -0.75f64.sqrt());
+    let mut rod = Rod::straight(DVec3::ZERO, lean, LENGTH_M, vertices - 2, NYLON).unwrap();
+    let mut z = CANVAS_Z_M - 4e-3;
+    while z < CANVAS_Z_M - 1e-12 {
+        let next = (z + step_mm * 1e-3).min(CANVAS_Z_M);
+        let up = CanvasMotion::slide(DVec3::new(0.0, 0.0, next - z));
+        let report = rod.settle(&canvas_env(next, friction), &up, &tight());
+        assert!(report.converged, "pressing: {report:?}");
+        z = next;
+    }
+    rod
+}
+
+/// Solver tolerances far below the discretisation error being measured: the step's error is
+/// a few micrometres (second order), the default solver tolerances (lag 1e-4 of the force
+/// scale, Newton 1e-9 m) about a micrometre.
+fn tight() -> Statics {
+    Statics { tolerance_m: 1e-12, lag_tolerance: 1e-10, ..Statics::default() }
+}
+
+/// The pressed bristle of [`pressed`] dragged 4 mm sideways (the canvas slides along +y
+/// under it) in steps of `step_mm`: the tip (mm) after each mm.
+fn sideways_drag(vertices: usize, step_mm: f64) -> Vec<DVec3> {
+    let mut rod = pressed(vertices, step_mm, 0.4);
+    let per_mm = (1.0 / step_mm).round() as usize;
+    let slide = CanvasMotion::slide(DVec3::new(0.0, step_mm * 1e-3, 0.0));
+    let mut tips = Vec::new();
+    for k in 1..=4 * per_mm {
+        let report = rod.settle(&canvas_env(CANVAS_Z_M, 0.4), &slide, &tight());
+        assert!(report.converged && report.vertices_in_contact >= 1, "step {k}: {report:?}");
+        for x in &rod.positions()[2..] {
+            assert!(x.z > CANVAS_Z_M, "{x}");
+        }
+        if k % per_mm == 0 {
+            tips.push(*rod.positions().last().unwrap() * 1e3);
+        }
+    }
+    tips
+}
+
+/// Observed orders of convergence `log2(|y_h - y_h/2| / |y_h/2 - y_h/4|)` of a sequence of
+/// results at successively halved refinements.
+fn observed_orders(results: &[DVec3]) -> Vec<f64> {
+    let gaps: Vec<f64> = results.windows(2).map(|w| (w[1] - w[0]).length()).collect();
+    gaps.windows(2).map(|g| (g[0] / g[1]).log2()).collect()
+}
+
+#[test]
+fn a_sideways_drag_converges_with_the_step_and_the_vertex_count() {
+    // The whole history, the press included, at steps of 0.25 .. 0.015625 mm: the tip after
+    // 1 mm and after 4 mm converges at least at first order.
+    let steps = [0.25, 0.125, 0.0625, 0.03125, 0.015625];
+    let runs: Vec<Vec<DVec3>> = steps.iter().map(|&s| sideways_drag(6, s)).collect();
+    for (step, tips) in steps.iter().zip(&runs) {
+        let ys: Vec<String> = tips.iter().map(|p| format!("{:.5}", p.y)).collect();
+        println!("6 vertices, step {step} mm: tip y {}", ys.join(" "));
+    }
+    for mm in [0, 3] {
+        let tips: Vec<DVec3> = runs.iter().map(|r| r[mm]).collect();
+        let orders = observed_orders(&tips);
+        println!("after {} mm: observed orders {orders:?}", mm + 1);
+        assert!(orders.iter().all(|&p| p >= 0.9), "after {} mm: {orders:?}", mm + 1);
+    }
+    // The canvas drags the tip along: it trails, well behind the canvas's 4 mm.
+    let tip = runs[4][3];
+    assert!(tip.y > 1.0 && tip.y < 4.0, "{tip}");
+    // The vertex count: 6, 12, 24, 48 vertices at 0.0625 mm steps.
+    let counts = [6, 12, 24, 48];
+    let by_count: Vec<Vec<DVec3>> = counts.iter().map(|&v| sideways_drag(v, 0.0625)).collect();
+    for mm in [0, 3] {
+        let tips: Vec<DVec3> = by_count.iter().map(|r| r[mm]).collect();
+        let orders = observed_orders(&tips);
+        println!("after {} mm, 6/12/24/48 vertices: tips {tips:?}, orders {orders:?}", mm + 1);
+        assert!(orders.iter().all(|&p| p >= 0.9), "after {} mm: {orders:?}", mm + 1);
+    }
+}
+
+#[test]
+fn without_friction_the_sliding_canvas_leaves_a_pressed_bristle_as_it_is() {
+    let mut rod = pressed(6, 0.25, 0.0);
+    let before = rod.positions().to_vec();
+    let slide = CanvasMotion::slide(DVec3::new(0.0, 2.5e-4, 0.0));
+    for _ in 0..16 {
+        rod.settle(&canvas_env(CANVAS_Z_M, 0.0), &slide, &Statics::default());
+    }
+    for (a, b) in rod.positions().iter().zip(&before) {
+        assert!((*a - *b).length() < 1e-9, "{a} vs {b}");
+    }
+}
+
+/// Tip angle about the clamp, degrees from +x toward +y.
 fn tip_angle_deg(rod: &Rod) -> f64 {
     let tip = *rod.positions().last().unwrap();
     tip.y.atan2(tip.x).to_degrees()
@@ -76,191 +155,90 @@ fn tip_angle_deg(rod: &Rod) -> f64 {
 fn a_bristle_dragged_sideways_swings_round_to_trail_and_stays() {
     // A thick bristle (r = 0.3 mm) hanging almost straight down (1 degree toward +x), pressed
     // 37.5 % of its length: its outer part lies on the canvas toward +x. The canvas then
-    // slides 25 mm along +y under it, in steps of 0.0625 mm or 0.25 mm. Friction swings the
-    // lying part round until it trails along +y, and there it stays: it does not keep
-    // rotating. That holds with `carry_contacts`; the default canvas-velocity coupling
-    // whirls it round and round (checked below, so a fix shows).
+    // slides 25 mm along +y under it. Friction swings the lying part round toward trailing
+    // along +y (90 degrees), steadily and never past it (no whirl round the clamp), the same
+    // at either step. Measured: 77.4 degrees after 25 mm.
     let thick = Material { radius_m: 3e-4, ..NYLON };
-    let run = |step_mm: f64, carry_contacts: bool, solve_contacts: bool| {
+    let run = |step_mm: f64| {
         let lean = 1f64.to_radians();
         let dir = DVec3::new(lean.sin(), 0.0, -lean.cos());
         let mut rod = Rod::straight(DVec3::ZERO, dir, LENGTH_M, 4, thick).unwrap();
-        let relax = Relaxation { carry_contacts, solve_contacts, ..Relaxation::default() };
-        let env = |z: f64| Environment {
-            gravity_m_s2: DVec3::new(0.0, 0.0, -9.81),
-            canvas: Some(CanvasPlane {
-                point_m: DVec3::new(0.0, 0.0, z),
-                normal: DVec3::Z,
-                friction: 0.4,
-                velocity_m_s: DVec3::ZERO,
-            }),
-            ..Default::default()
-        };
         let floor = -0.625 * LENGTH_M + 3e-4;
         let mut z = -LENGTH_M - 1e-3;
         while z < floor {
-            z = (z + 5e-5).min(floor);
-            rod.settle(&env(z), DVec3::ZERO, &relax);
+            let next = (z + 5e-5).min(floor);
+            let up = CanvasMotion::slide(DVec3::new(0.0, 0.0, next - z));
+            rod.settle(&canvas_env(next, 0.4), &up, &Statics::default());
+            z = next;
         }
         assert!(tip_angle_deg(&rod).abs() < 5.0, "{}", tip_angle_deg(&rod));
-        let steps = (25.0 / step_mm) as usize;
+        let slide = CanvasMotion::slide(DVec3::new(0.0, step_mm * 1e-3, 0.0));
         let mut angles = Vec::new();
-        for _ in 0..steps {
-            rod.settle(&env(z), DVec3::new(0.0, step_mm * 1e-3, 0.0), &relax);
+        for _ in 0..(25.0 / step_mm) as usize {
+            rod.settle(&canvas_env(z, 0.4), &slide, &Statics::default());
             for x in &rod.positions()[2..] {
-                assert!(x.z > floor - 1e-9, "{x}");
+                assert!(x.z > floor, "{x}");
             }
             angles.push(tip_angle_deg(&rod));
         }
         angles
     };
-    for step_mm in [0.0625, 0.25] {
-        let angles = run(step_mm, true, false);
-        let widest = angles.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
-        let last_half = &angles[angles.len() / 2..];
-        let (lo, hi) = last_half
-            .iter()
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &a| (lo.min(a), hi.max(a)));
-        println!("step {step_mm} mm: widest {widest:.1} deg, second half {lo:.1}..{hi:.1} deg");
-        // Measured: widest 100.6 and 102.6 degrees, second half within 89-103 degrees.
-        assert!(widest < 110.0 && lo > 80.0 && hi < 110.0, "{angles:?}");
-    }
-    let whirling = run(0.0625, false, false);
-    let past = whirling.iter().filter(|a| a.abs() > 120.0).count();
-    println!("canvas-velocity coupling: {past} of {} steps beyond 120 degrees", whirling.len());
-    assert!(past > 50, "{past}");
-    // `solve_contacts` (friction on the contact reaction, slipping along the direction of
-    // maximum dissipation) with the default coupling: no whirl, the lying part turns steadily
-    // toward trailing. Measured after 25 mm: 69.1 and 65.7 degrees (0.0625, 0.25 mm steps),
-    // never turning back.
-    for step_mm in [0.0625, 0.25] {
-        let angles = run(step_mm, false, true);
-        let widest = angles.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
-        let last = *angles.last().unwrap();
-        println!("solved contacts, step {step_mm} mm: widest {widest:.1}, last {last:.1} deg");
-        assert!(angles.iter().all(|a| (0.0..90.0).contains(a)), "{angles:?}");
-        assert!(last > 50.0 && widest - last < 0.5, "{angles:?}");
-        assert!(angles.windows(2).all(|w| w[1] > w[0] - 1e-9), "{angles:?}");
-    }
+    let last: Vec<f64> = [0.0625, 0.25]
+        .into_iter()
+        .map(|step_mm| {
+            let angles = run(step_mm);
+            let widest = angles.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
+            let second_half = &angles[angles.len() / 2..];
+            let (lo, hi) = second_half
+                .iter()
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &a| (lo.min(a), hi.max(a)));
+            println!("step {step_mm} mm: widest {widest:.2}, second half {lo:.2}..{hi:.2} degrees");
+            assert!(angles.windows(2).all(|w| w[1] > w[0] - 1e-6), "{angles:?}");
+            assert!(widest < 92.0 && lo > 45.0, "{angles:?}");
+            let last = *angles.last().unwrap();
+            assert!(last > 70.0, "{angles:?}");
+            last
+        })
+        .collect();
+    assert!((last[0] - last[1]).abs() < 1.0, "{last:?}");
 }
 
 #[test]
 fn settle_never_produces_nan_and_ignores_garbage() {
-    let (mut rod, env) = pressed();
-    let before = rod.positions().to_vec();
-    let bad = Relaxation { pseudo_step_s: f64::NAN, ..Relaxation::default() };
-    assert_eq!(rod.settle(&env, DVec3::X, &bad).iterations, 0);
-    assert_eq!(rod.positions(), &before[..]);
-    rod.settle(&env, DVec3::splat(f64::INFINITY), &Relaxation::default());
-    rod.settle(&env, DVec3::new(1.0, 0.0, 0.0), &Relaxation::default());
+    let mut rod = pressed(6, 0.25, 0.4);
+    let env = canvas_env(CANVAS_Z_M, 0.4);
+    let huge = CanvasMotion::slide(DVec3::new(1.0, 0.0, 0.0));
+    let nan = CanvasMotion::slide(DVec3::splat(f64::NAN));
+    let infinite = CanvasMotion::slide(DVec3::splat(f64::INFINITY));
+    for motion in [nan, infinite, huge, CanvasMotion::NONE] {
+        for friction in [0.0, 0.4, 100.0] {
+            rod.settle(&canvas_env(CANVAS_Z_M, friction), &motion, &Statics::default());
+            assert!(rod.positions().iter().all(|x| x.is_finite()));
+            assert!(rod.positions()[2..].iter().all(|x| x.z > CANVAS_Z_M), "{:?}", rod.positions());
+            assert!(rod.max_edge_strain() < 1e-9, "{}", rod.max_edge_strain());
+            assert!(rod.velocities().iter().all(|v| *v == DVec3::ZERO));
+        }
+    }
+    // A canvas above the clamp by more than the rod's length: no feasible place, the rod goes
+    // as close as it can (straight up), still finite and exact.
+    let deep = canvas_env(0.03, 0.4);
+    rod.settle(&deep, &CanvasMotion::NONE, &Statics::default());
     assert!(rod.positions().iter().all(|x| x.is_finite()));
-    assert!(rod.positions()[2..].iter().all(|x| x.z > CANVAS_Z_M - 1e-9));
-    assert!(rod.max_edge_strain() < 1e-6);
+    assert!(rod.max_edge_strain() < 1e-9);
+    // Settled again where it was pressed, part of it lies on the canvas.
+    let report = rod.settle(&env, &CanvasMotion::NONE, &Statics::default());
+    assert!(report.vertices_in_contact >= 1, "{report:?}");
 }
 
 #[test]
-fn solved_contacts_keep_the_guarantees() {
-    // `solve_contacts`: a pressed bristle dragged 1 m in one step, by an infinite slide, and
-    // with friction 0 and 100: never NaN, never through the canvas, edges exact, at rest.
-    for friction in [0.0, 0.4, 100.0] {
-        let (mut rod, mut env) = pressed();
-        if let Some(c) = &mut env.canvas {
-            c.friction = friction;
-        }
-        let relax = Relaxation { solve_contacts: true, ..Relaxation::default() };
-        for slide in [DVec3::new(1e-4, 0.0, 0.0), DVec3::splat(f64::INFINITY), DVec3::X] {
-            let report = rod.settle(&env, slide, &relax);
-            assert!(report.iterations >= 1, "{report:?}");
-            assert!(rod.positions().iter().all(|x| x.is_finite()));
-            assert!(rod.positions()[2..].iter().all(|x| x.z > CANVAS_Z_M - 1e-9));
-            assert!(rod.max_edge_strain() < 1e-6, "{}", rod.max_edge_strain());
-            assert!(rod.velocities().iter().all(|v| *v == DVec3::ZERO));
-        }
-        // Settled again without a slide, the pressed rod keeps part of itself on the canvas.
-        let report = rod.settle(&env, DVec3::ZERO, &relax);
-        assert!(report.vertices_in_contact >= 1, "mu {friction}: {report:?}");
-    }
-    // Deterministic: the same drag twice gives the same bits.
+fn the_same_drag_twice_gives_the_same_bits() {
     let drag = || {
-        let (mut rod, env) = pressed();
-        let relax = Relaxation { solve_contacts: true, ..Relaxation::default() };
+        let mut rod = pressed(6, 0.25, 0.4);
+        let slide = CanvasMotion::slide(DVec3::new(0.0, 2.5e-4, 0.0));
         for _ in 0..40 {
-            rod.settle(&env, DVec3::new(0.0, 2.5e-4, 0.0), &relax);
+            rod.settle(&canvas_env(CANVAS_Z_M, 0.4), &slide, &Statics::default());
         }
         rod.positions().to_vec()
     };
     assert_eq!(drag(), drag());
-}
-
-/// The pressed bristle of [`pressed`] with `vertices` vertices, dragged 4 mm sideways (the
-/// canvas slides along +y) in steps of `step_mm`: the tip (mm) after each mm.
-fn sideways_drag(vertices: usize, step_mm: f64, relax: &Relaxation) -> Vec<DVec3> {
-    let lean = DVec3::new(-0.5, 0.0, -0.75f64.sqrt());
-    let mut rod = Rod::straight(DVec3::ZERO, lean, LENGTH_M, vertices - 2, NYLON).unwrap();
-    let env = pressing_env();
-    let press = Relaxation { max_iterations: 200, ..Relaxation::default() };
-    for _ in 0..10 {
-        rod.settle(&env, DVec3::ZERO, &press);
-    }
-    let per_mm = (1.0 / step_mm).round() as usize;
-    let mut tips = Vec::new();
-    for k in 1..=4 * per_mm {
-        rod.settle(&env, DVec3::new(0.0, step_mm * 1e-3, 0.0), relax);
-        if k % per_mm == 0 {
-            tips.push(*rod.positions().last().unwrap() * 1e3);
-        }
-    }
-    tips
-}
-
-#[test]
-fn a_sideways_drag_converges_with_the_step_only_where_friction_is_consistent() {
-    // The physics-step knob's error (BENCHMARKS.md) needs a model whose result has a limit as
-    // the step shrinks. On the simplest drag, measured (tip y after 1, 2, 3, 4 mm; steps 0.25
-    // .. 0.015625 mm; `cargo test --release --test physics_settle drag -- --nocapture`):
-    // - `carry_contacts`: tip y within 0.04 mm at every step (1.001-1.003 / 1.982-1.995 /
-    //   2.874-2.898 / 3.669-3.705 mm), the whole tip within 0.08 mm.
-    // - `solve_contacts`: first order in the step, 0.659 / 0.733 / 0.771 / 0.790 / 0.800 mm after
-    //   1 mm; after 4 mm all within 0.004 mm (1.098-1.102).
-    // - The default: no limit. The finer the step, the less the canvas drags the tip: 0.991 /
-    //   0.988 / 0.967 / -0.137 / -0.340 mm after 1 mm. Traced: the kick of the vertex next to
-    //   the tip, both lying on the canvas, is mostly along their edge; Coulomb's budget is
-    //   spent on that, the projection then removes it, and the small sideways rest slips
-    //   freely, by an amount per iteration rather than per mm of travel. Spending the budget
-    //   after the projection fixes it (branch experiment/feasible-friction, docs/PHYSICS.md).
-    //   Checked, so that a fix shows.
-    // With 12 vertices (printed only) `solve_contacts` converges to 1.49 mm after 4 mm against
-    // 1.10 mm with 6: the vertex count changes the drag by 0.4 mm even where the step does not.
-    let steps = [0.25, 0.125, 0.0625, 0.03125, 0.015625];
-    let models = [
-        ("default", Relaxation::default()),
-        ("carry_contacts", Relaxation { carry_contacts: true, ..Relaxation::default() }),
-        ("solve_contacts", Relaxation { solve_contacts: true, ..Relaxation::default() }),
-    ];
-    let mut runs = Vec::new();
-    for vertices in [6, 12] {
-        for (name, relax) in &models {
-            let tips: Vec<Vec<DVec3>> =
-                steps.iter().map(|&s| sideways_drag(vertices, s, relax)).collect();
-            for (step, t) in steps.iter().zip(&tips) {
-                let ys: Vec<String> = t.iter().map(|p| format!("{:.3}", p.y)).collect();
-                println!("{vertices} vertices, {name}, step {step} mm: tip y {}", ys.join(" "));
-            }
-            runs.push(tips);
-        }
-    }
-    let (default, carry, solve) = (&runs[0], &runs[1], &runs[2]);
-    let finest = |tips: &[Vec<DVec3>], mm: usize| tips[steps.len() - 1][mm];
-    for tips in carry {
-        for (mm, tip) in tips.iter().enumerate() {
-            assert!((*tip - finest(carry, mm)).length() < 0.1, "carry: {carry:?}");
-        }
-    }
-    let gaps: Vec<f64> = solve[..4].iter().map(|t| (t[0] - finest(solve, 0)).length()).collect();
-    assert!(gaps.windows(2).all(|w| w[1] < 0.6 * w[0]), "solve after 1 mm: {gaps:?}");
-    for tips in solve {
-        assert!((tips[3] - finest(solve, 3)).length() < 0.01, "solve: {solve:?}");
-    }
-    assert!(default[0][0].y > 0.9 && finest(default, 0).y < 0.0, "default: {default:?}");
-    assert!((runs[5][4][3].y - solve[4][3].y).abs() > 0.3, "12 against 6 vertices");
 }

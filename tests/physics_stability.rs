@@ -159,3 +159,81 @@ proptest! {
         }
     }
 }
+
+#[derive(Debug, Clone)]
+struct StaticCase {
+    segments: usize,
+    stiffness_factor: f64,
+    direction: DVec3,
+    clamp_height: f64,
+    friction: f64,
+    gravity: DVec3,
+    /// Per step: canvas slide (m), a turn of the canvas about the z axis (rad), and a change
+    /// of the canvas height (m).
+    moves: Vec<(DVec3, f64, f64)>,
+}
+
+fn static_case() -> impl Strategy<Value = StaticCase> {
+    (
+        (2usize..=64, -3.0..3.0f64, unit(), -0.2..1.0f64),
+        (0.0..10.0f64, vec3(20.0)),
+        prop::collection::vec((vec3(5e-3), -0.5..0.5f64, -2e-3..2e-3f64), 1..24),
+    )
+        .prop_map(|(a, b, moves)| StaticCase {
+            segments: a.0,
+            stiffness_factor: 10f64.powf(a.1),
+            direction: (a.2 - DVec3::Z * 1.5).normalize(),
+            clamp_height: a.3,
+            friction: b.0,
+            gravity: b.1,
+            moves: moves
+                .into_iter()
+                .map(|(slide, turn, lift)| (DVec3::new(slide.x, slide.y, 0.0), turn, lift))
+                .collect(),
+        })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(24))]
+
+    /// Quasi-static steps (`Rod::settle`) over extreme bristles and canvas motions: slides of
+    /// up to 5 mm per step, turns, the canvas jumping up and down, friction up to 10: never a
+    /// NaN, edges exact to 1e-9, nothing below the canvas (where the clamp is above it), at
+    /// rest after every step.
+    #[test]
+    fn rod_settle_is_stable(c in static_case()) {
+        use bristle::physics::{CanvasMotion, Statics};
+        let material = Material {
+            youngs_modulus_pa: 3e9 * c.stiffness_factor,
+            density_kg_m3: 1150.0,
+            radius_m: 5e-5,
+        };
+        let clamp = DVec3::new(0.0, 0.0, c.clamp_height * LENGTH);
+        let mut rod = Rod::straight(clamp, c.direction, LENGTH, c.segments, material).unwrap();
+        let mut canvas = CanvasPlane {
+            point_m: DVec3::ZERO,
+            normal: DVec3::Z,
+            friction: c.friction,
+            velocity_m_s: DVec3::ZERO,
+        };
+        for (k, (slide, turn, lift)) in c.moves.iter().enumerate() {
+            canvas.point_m.z = (canvas.point_m.z + lift).min(clamp.z + 0.5 * LENGTH);
+            let env = Environment { gravity_m_s2: c.gravity, canvas: Some(canvas), ..Default::default() };
+            let motion = CanvasMotion {
+                rotation: glam::DMat3::from_rotation_z(*turn),
+                translation_m: *slide + DVec3::new(0.0, 0.0, *lift),
+            };
+            let report = rod.settle(&env, &motion, &Statics::default());
+            let what = format!("step {k}: {report:?}");
+            prop_assert!(rod.positions().iter().all(|v| v.is_finite()), "{}: non-finite", what);
+            prop_assert!(rod.max_edge_strain() < 1e-9, "{}: strain {}", what, rod.max_edge_strain());
+            prop_assert!(rod.velocities().iter().all(|v| *v == DVec3::ZERO), "{}", what);
+            if canvas.normal.dot(rod.positions()[1] - canvas.point_m) >= 0.0 {
+                for x in &rod.positions()[2..] {
+                    let d = canvas.normal.dot(*x - canvas.point_m);
+                    prop_assert!(d > 0.0, "{}: vertex {} below the canvas", what, d);
+                }
+            }
+        }
+    }
+}

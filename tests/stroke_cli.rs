@@ -143,33 +143,3 @@ fn every_fixture_and_corpus_file_yields_poses() {
     }
     assert!(files.len() >= 11);
 }
-
-#[test]
-fn solve_contacts_switch_changes_the_physics_and_is_recorded() {
-    // The experimental contact solve: the same recording and brush give other poses, fewer
-    // relaxation iterations per bristle step on this stroke (smooth sliding instead of
-    // creeping at the friction cone), and the SVG's metadata says it was on.
-    let input = fixture("json/example.json");
-    let brush = ["--bristles", "16", "--physics-step", "0.125"];
-    let (plain, plain_stats) = poses(&input, &brush);
-    let mut solved_args = brush.to_vec();
-    solved_args.push("--solve-contacts");
-    let (solved, solved_stats) = poses(&input, &solved_args);
-    assert_ne!(plain, solved);
-    let per_step = |s: &serde_json::Value| {
-        s["relaxation_iterations"].as_f64().unwrap() / s["bristle_steps"].as_f64().unwrap()
-    };
-    assert!(
-        per_step(&solved_stats) < per_step(&plain_stats),
-        "iterations per bristle step: solved {} plain {}",
-        per_step(&solved_stats),
-        per_step(&plain_stats)
-    );
-    let svg = tmp("solved.svg");
-    let mut args = vec!["render", input.as_str(), "-o", svg.to_str().unwrap()];
-    args.extend(solved_args.iter().copied());
-    let out = bristle(&args);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    let text = std::fs::read_to_string(&svg).unwrap();
-    assert!(text.contains("\"solve_contacts\":true"), "metadata records the switch");
-}

@@ -1,4 +1,4 @@
-//! Convergence of the quasi-static stroke driver (issue 7): bristle tips at fixed arc lengths
+//! Convergence of the quasi-static stroke driver: contact centres at fixed arc lengths
 //! converge as the physics step is refined, and do not depend on how fast the pen moved.
 
 use bristle::brush::{preset, Brush};
@@ -59,13 +59,68 @@ fn tip_error(a: &StrokeSimulation, b: &StrokeSimulation) -> (f64, f64) {
     ((sum / n as f64).sqrt(), worst)
 }
 
-/// The bundled example recording (two strokes with pressure, tilt and twist), one path per
-/// stroke.
-fn example() -> Vec<BrushPath> {
-    let file = concat!(env!("CARGO_MANIFEST_DIR"), "/fixtures/json/example.json");
-    let bytes = std::fs::read(file).unwrap();
-    let recording = bristle::input::read_recording(&bytes, file, None).unwrap();
+/// A bundled recording, one path per stroke.
+fn fixture_paths(name: &str) -> Vec<BrushPath> {
+    let file = format!("{}/fixtures/{name}", env!("CARGO_MANIFEST_DIR"));
+    let bytes = std::fs::read(&file).unwrap();
+    let recording = bristle::input::read_recording(&bytes, &file, None).unwrap();
     recording.strokes.iter().map(BrushPath::new).collect()
+}
+
+/// Every stroke of `paths` simulated with `settings`, contact centres probed every 0.5 mm.
+fn simulate_all(
+    paths: &[BrushPath],
+    brush: &Brush,
+    settings: &DriverSettings,
+) -> Vec<StrokeSimulation> {
+    let s = DriverSettings { tip_probe_spacing_mm: 0.5, ..settings.clone() };
+    paths.iter().map(|p| simulate_stroke(brush, p, &s, &mut Stats::default())).collect()
+}
+
+/// RMS distance between the contact centres of two runs where both touch, mm, and the
+/// number of probes where only one does.
+fn contact_rms(a: &[StrokeSimulation], b: &[StrokeSimulation]) -> (f64, usize) {
+    let (mut sum, mut n, mut mismatched) = (0.0, 0usize, 0usize);
+    for (x, y) in a.iter().zip(b) {
+        for (p, q) in x.tip_probes.iter().zip(&y.tip_probes) {
+            for (c, d) in p.contact_centers_mm.iter().zip(&q.contact_centers_mm) {
+                match (c, d) {
+                    (Some(c), Some(d)) => {
+                        sum += (c[0] - d[0]).powi(2) + (c[1] - d[1]).powi(2);
+                        n += 1;
+                    }
+                    (None, None) => {}
+                    _ => mismatched += 1,
+                }
+            }
+        }
+    }
+    assert!(n > 1000, "{n} contacts compared");
+    ((sum / n as f64).sqrt(), mismatched)
+}
+
+/// Contact-centre RMS between runs at successive halvings of the physics step, 0.25 mm down
+/// to 0.03125 mm.
+fn halvings(name: &str) -> Vec<f64> {
+    let (paths, brush) = (fixture_paths(name), brush());
+    let runs: Vec<Vec<StrokeSimulation>> = [0.25, 0.125, 0.0625, 0.03125]
+        .iter()
+        .map(|&s| simulate_all(&paths, &brush, &with_step(s)))
+        .collect();
+    let rms: Vec<f64> = runs.windows(2).map(|w| contact_rms(&w[0], &w[1]).0).collect();
+    println!("{name}: contact-centre RMS per halving {rms:?} mm");
+    rms
+}
+
+#[test]
+fn contacts_converge_as_the_physics_step_is_refined() {
+    // The issue's measure: the distance between runs at successive halvings falls by at least
+    // 1.6 per halving. Measured (24 bristles): 5.5e-5, 1.5e-5, 4.9e-6 mm. The other fixtures
+    // are measured by the bench (BENCHMARKS.md): there single bristles that snap or flip at a
+    // place that moves with the step set the RMS at the coarser steps.
+    let example = halvings("json/example.json");
+    assert!(example[0] < 0.001, "{example:?}");
+    assert!(example.windows(2).all(|w| w[1] < w[0] / 1.6), "{example:?}");
 }
 
 /// RMS and largest tip distance over all strokes of `paths` between two settings, mm.
@@ -87,23 +142,19 @@ fn example_error(paths: &[BrushPath], a: &DriverSettings, b: &DriverSettings) ->
 }
 
 #[test]
-fn tips_converge_as_the_physics_step_is_refined() {
-    let paths = example();
+fn quasi_static_tips_converge_where_the_dynamics_do_not() {
+    let paths = fixture_paths("json/example.json");
     let reference = with_step(0.0625);
-    let errors: Vec<(f64, f64)> =
-        [0.25, 0.125].iter().map(|&s| example_error(&paths, &with_step(s), &reference)).collect();
-    let dynamic = |s: f64| DriverSettings { relaxation: None, ..with_step(s) };
+    let error = example_error(&paths, &with_step(0.25), &reference);
+    let dynamic = |s: f64| DriverSettings { statics: None, ..with_step(s) };
     let dynamic_error = example_error(&paths, &dynamic(0.25), &dynamic(0.0625));
     println!(
-        "example.json, tip RMS and max against 0.0625 mm: quasi-static at 0.25, 0.125 mm \
-         {errors:?}; dynamic at 0.25 mm {dynamic_error:?}"
+        "example.json, tip RMS and max against 0.0625 mm at 0.25 mm: quasi-static {error:?}, \
+         dynamic {dynamic_error:?}"
     );
-    // Measured 2026-12-12 (24 bristles): RMS 0.054 and 0.019 mm at 0.25 and 0.125 mm, max
-    // 0.39 and 0.27 mm (a bristle's stick-slip event shifting by a step); the dynamics: RMS
-    // 0.29 mm, max 1.71 mm at 0.25 mm.
-    assert!(errors[0].0 < 0.065 && errors[1].0 < 0.6 * errors[0].0, "{errors:?}");
-    assert!(errors[0].1 < 0.55 && errors[1].1 < 0.4, "{errors:?}");
-    assert!(errors[0].0 < 0.3 * dynamic_error.0, "{errors:?} {dynamic_error:?}");
+    // Measured: quasi-static RMS 5.2e-5 mm (max 0.0016 mm); the dynamics 0.24 mm (max 1.6 mm).
+    assert!(error.0 < 0.001 && error.1 < 0.02, "{error:?}");
+    assert!(error.0 < 0.01 * dynamic_error.0, "{error:?} {dynamic_error:?}");
 }
 
 #[test]
@@ -115,91 +166,10 @@ fn tips_do_not_depend_on_the_pen_speed() {
     let (fast, _) = simulate(&curve(200.0), DriverSettings::default());
     assert_eq!(tip_error(&slow, &fast), (0.0, 0.0));
     assert!(slow.contacts.bristles.iter().any(|b| !b.runs.is_empty()));
-    let dynamic = DriverSettings { relaxation: None, ..Default::default() };
+    let dynamic = DriverSettings { statics: None, ..Default::default() };
     let (slow_dynamic, _) = simulate(&curve(100.0), dynamic.clone());
     let (fast_dynamic, _) = simulate(&curve(200.0), dynamic);
     let (rms, _) = tip_error(&slow_dynamic, &fast_dynamic);
     println!("dynamic bristles: tip RMS {rms:.3} mm between 100 and 200 mm/s");
     assert!(rms > 0.01, "{rms}");
-}
-
-/// Per-bristle largest tip distance between two runs of the same path, mm.
-fn per_bristle_max(a: &StrokeSimulation, b: &StrokeSimulation) -> Vec<f64> {
-    let count = a.tip_probes.first().map_or(0, |p| p.tips_mm.len());
-    (0..count)
-        .map(|i| {
-            a.tip_probes
-                .iter()
-                .zip(&b.tip_probes)
-                .map(|(pa, pb)| {
-                    (0..3).map(|k| (pa.tips_mm[i][k] - pb.tips_mm[i][k]).powi(2)).sum::<f64>()
-                })
-                .fold(0.0, f64::max)
-                .sqrt()
-        })
-        .collect()
-}
-
-/// Sum over bristles and probes of |second difference| of the tip path, mm.
-fn roughness(sim: &StrokeSimulation) -> f64 {
-    let count = sim.tip_probes.first().map_or(0, |p| p.tips_mm.len());
-    let mut total = 0.0;
-    for i in 0..count {
-        for w in sim.tip_probes.windows(3) {
-            let t = |j: usize| w[j].tips_mm[i];
-            total +=
-                (0..3).map(|k| (t(2)[k] - 2.0 * t(1)[k] + t(0)[k]).powi(2)).sum::<f64>().sqrt();
-        }
-    }
-    total
-}
-
-#[test]
-fn solved_contacts_slide_smoothly_and_converge_bristle_by_bristle() {
-    // `Relaxation::solve_contacts`: friction decided on the contact reaction instead of the
-    // kick's displacement. Tips then slide without the step-scale stick-slip sawtooth (probed
-    // every physics step), and bristle by bristle the tips at 0.25 mm steps match those at
-    // 0.0625 mm, except the few that flip (snap from leading to trailing) at a place that
-    // moves with the step.
-    let paths = example();
-    let brush = brush();
-    let settings = |step_mm: f64, solve_contacts: bool| {
-        let mut s = DriverSettings { tip_probe_spacing_mm: 0.0625, ..with_step(step_mm) };
-        if let Some(r) = &mut s.relaxation {
-            r.solve_contacts = solve_contacts;
-        }
-        s
-    };
-    let run = |path: &BrushPath, s: &DriverSettings| {
-        simulate_stroke(&brush, path, s, &mut Stats::default())
-    };
-    let (mut rough_old, mut rough_new) = (0.0, 0.0);
-    let (mut maxima, mut maxima_old) = (Vec::new(), Vec::new());
-    for path in &paths {
-        let fine_old = run(path, &settings(0.0625, false));
-        let fine = run(path, &settings(0.0625, true));
-        let coarse = run(path, &settings(0.25, true));
-        rough_old += roughness(&fine_old);
-        rough_new += roughness(&fine);
-        maxima.extend(per_bristle_max(&coarse, &fine));
-        maxima_old.extend(per_bristle_max(&run(path, &settings(0.25, false)), &fine_old));
-    }
-    maxima.sort_by(f64::total_cmp);
-    maxima_old.sort_by(f64::total_cmp);
-    let median = maxima[maxima.len() / 2];
-    let median_old = maxima_old[maxima_old.len() / 2];
-    let within = maxima.iter().filter(|&&m| m < 0.02).count();
-    println!(
-        "tip roughness at 0.0625 mm: {rough_old:.2} mm (kick friction), {rough_new:.2} mm \
-         (solved contacts); per-bristle max tip distance 0.25 vs 0.0625 mm: median {median:.4} \
-         mm (kick friction {median_old:.4} mm), {within} of {} below 0.02 mm, largest {:?}",
-        maxima.len(),
-        &maxima[maxima.len() - 3..]
-    );
-    // Measured 2026-12-13 (24 bristles, both strokes): roughness 25.0 mm (kick friction) and
-    // 14.6 mm (solved contacts); per-bristle max median 0.0031 mm (kick friction 0.0063 mm),
-    // 47 of 48 bristles below 0.02 mm, the last one flipping (6.2 mm).
-    assert!(rough_new < 0.65 * rough_old, "{rough_new} {rough_old}");
-    assert!(median < 0.005 && median < 0.6 * median_old, "{median} {median_old}");
-    assert!(within + 2 >= maxima.len(), "{maxima:?}");
 }

@@ -4,8 +4,8 @@
 use std::fmt::Write as _;
 
 use bristle::bench::{
-    knob_sweeps, pareto_front, summarize, sweep_knob_with, DefaultRun, Knob, KnobSummary, Row,
-    Settings, DEFAULT_ERROR_LIMIT_MM,
+    knob_sweeps, noise_floor, pareto_front, summarize, sweep_knob_with, DefaultRun, Knob,
+    KnobSummary, NoiseFloor, Row, Settings, DEFAULT_ERROR_LIMIT_MM, NOISE_MM,
 };
 use bristle::error::{BristleError, Result};
 use bristle::input::read_recording;
@@ -72,6 +72,8 @@ struct BenchReport<'a> {
     summary: &'a [KnobSummary],
     /// Whether every accuracy knob's default is under the limit on every input.
     defaults_under_limit: bool,
+    /// Per input, how far the default run moves when every sample moves by up to 10 nm.
+    noise_floor: &'a [NoiseFloor],
 }
 
 pub fn run(args: BenchArgs) -> Result<i32> {
@@ -105,6 +107,7 @@ pub fn run(args: BenchArgs) -> Result<i32> {
     }
 
     let mut rows = Vec::new();
+    let mut noise = Vec::new();
     for input in &inputs {
         let recording = read_recording(&read_input(input)?, input, None)?;
         let mut default_run = DefaultRun::default();
@@ -116,6 +119,9 @@ pub fn run(args: BenchArgs) -> Result<i32> {
             }
             rows.extend(knob_rows);
         }
+        let floor = noise_floor(input, &recording, &defaults, &mut default_run)?;
+        eprintln!("{}", noise_line(&floor));
+        noise.push(floor);
     }
 
     std::fs::create_dir_all(&args.out).map_err(|e| {
@@ -134,10 +140,14 @@ pub fn run(args: BenchArgs) -> Result<i32> {
         default_error_limit_mm: DEFAULT_ERROR_LIMIT_MM,
         summary: &summary,
         defaults_under_limit,
+        noise_floor: &noise,
     };
     write_json(&path("bench.json"), &report)?;
     write_atomic(&path("bench.svg"), plot_svg(&rows).as_bytes())?;
     print!("{}", table(&rows));
+    for floor in &noise {
+        println!("{}", noise_line(floor));
+    }
     print!("{}", summary_text(&summary, defaults_under_limit));
     println!("wrote {}, {} and {}", path("bench.csv"), path("bench.json"), path("bench.svg"));
     Ok(0)
@@ -186,9 +196,26 @@ fn summary_text(summary: &[KnobSummary], all_under: bool) -> String {
     out
 }
 
+/// The noise floor of one input, as printed.
+fn noise_line(f: &NoiseFloor) -> String {
+    format!(
+        "noise floor of {} (every sample moved by up to {} mm): region_h {:.5} mm, contact RMS \
+         {:.5} mm, tip RMS {:.5} mm",
+        short_name(&f.input),
+        NOISE_MM,
+        f.region_hausdorff_mm,
+        f.contact_rms_mm,
+        f.tip_rms_mm
+    )
+}
+
+fn optional(v: Option<f64>, digits: usize) -> String {
+    v.map(|v| format!("{v:.digits$}")).unwrap_or_else(|| "-".into())
+}
+
 fn table_line(r: &Row) -> String {
     format!(
-        "{:<28} {:<16} {:>8} {:>9.4} {:>9.4} {:>10.5} {:>10.5} {:>10.5} {:>10} {:>10} {:>5}",
+        "{:<28} {:<16} {:>8} {:>9.4} {:>9.4} {:>10.5} {:>10.5} {:>10.5} {:>10} {:>10} {:>10} {:>6} {:>10} {:>5}",
         short_name(&r.input),
         r.knob.name(),
         format!("{}{}", r.setting, if r.is_default { "*" } else { "" }),
@@ -197,7 +224,10 @@ fn table_line(r: &Row) -> String {
         r.hausdorff_mm,
         r.region_hausdorff_mm,
         r.area_error_mm,
-        r.tip_rms_mm.map(|v| format!("{v:.5}")).unwrap_or_else(|| "-".into()),
+        optional(r.tip_rms_mm, 5),
+        optional(r.contact_rms_mm, 5),
+        optional(r.next_distance_mm, 5),
+        optional(r.observed_order, 2),
         r.output_bytes,
         verdict(r)
     )
@@ -213,7 +243,7 @@ fn short_name(path: &str) -> String {
 /// The table printed to standard output (also pasted into BENCHMARKS.md).
 fn table(rows: &[Row]) -> String {
     let mut out = format!(
-        "{:<28} {:<16} {:>8} {:>9} {:>9} {:>10} {:>10} {:>10} {:>10} {:>10} {:>5}\n",
+        "{:<28} {:<16} {:>8} {:>9} {:>9} {:>10} {:>10} {:>10} {:>10} {:>10} {:>10} {:>6} {:>10} {:>5}\n",
         "input",
         "knob",
         "setting",
@@ -223,6 +253,9 @@ fn table(rows: &[Row]) -> String {
         "region_h",
         "area_err",
         "tip_rms",
+        "contact_rms",
+        "next",
+        "order",
         "bytes",
         "check"
     );
@@ -234,8 +267,11 @@ fn table(rows: &[Row]) -> String {
         "(* = default; errors in mm against the knob's finest setting, on the exact unfitted \
          sweeps, except tolerance_mm: fitted against exact; boundary_h / region_h: Hausdorff \
          distance between the painted regions' boundaries / between the regions as point \
-         sets; check: region_h of the default against the limit; look: bristles is not an \
-         accuracy knob)\n",
+         sets; contact_rms: of the contact centres; next: distance to the run at the next finer \
+         setting (contact RMS for physics_step_mm and vertices, region_h for the others, the \
+         fit's own error for tolerance_mm); order: observed order of convergence from this and \
+         the next two finer runs; check: region_h of the default against the limit; look: \
+         bristles is not an accuracy knob)\n",
     );
     out
 }
@@ -243,13 +279,13 @@ fn table(rows: &[Row]) -> String {
 fn csv(rows: &[Row]) -> String {
     let mut out = String::from(
         "input,knob,accuracy_knob,setting,is_default,wall_s,cpu_s,hausdorff_mm,region_hausdorff_mm,\
-         area_error_mm,\
-         tip_rms_mm,output_bytes,curve_segments\n",
+         area_error_mm,tip_rms_mm,contact_rms_mm,next_distance_mm,observed_order,output_bytes,\
+         curve_segments\n",
     );
     for r in rows {
         let _ = writeln!(
             out,
-            "{},{},{},{},{},{:.6},{:.6},{:.6},{:.6},{:.6},{},{},{}",
+            "{},{},{},{},{},{:.6},{:.6},{:.6},{:.6},{:.6},{},{},{},{},{},{}",
             r.input,
             r.knob.name(),
             r.accuracy_knob,
@@ -261,6 +297,9 @@ fn csv(rows: &[Row]) -> String {
             r.region_hausdorff_mm,
             r.area_error_mm,
             r.tip_rms_mm.map(|v| format!("{v:.6}")).unwrap_or_default(),
+            r.contact_rms_mm.map(|v| format!("{v:.6}")).unwrap_or_default(),
+            r.next_distance_mm.map(|v| format!("{v:.6}")).unwrap_or_default(),
+            r.observed_order.map(|v| format!("{v:.3}")).unwrap_or_default(),
             r.output_bytes,
             r.curve_segments
         );

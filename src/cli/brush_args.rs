@@ -112,20 +112,20 @@ pub fn load_brush(name_or_file: &str) -> Result<BrushParams> {
 /// The stroke driver's knobs.
 #[derive(clap::Args, Debug, Clone)]
 pub struct DriverArgs {
-    /// Arc length between physics steps, mm.
+    /// Arc length between physics steps, mm: the largest step (steps are split where their
+    /// error asks).
     #[arg(long, value_name = "MM", default_value_t = 0.25)]
     pub physics_step: f64,
+    /// Error a physics step of 0.25 mm may have before it is split, mm (scaled with the
+    /// physics step).
+    #[arg(long, value_name = "MM", default_value_t = 0.03)]
+    pub physics_tolerance: f64,
     /// Stamp spacing as a fraction of the bristle diameter.
     #[arg(long, value_name = "FRACTION", default_value_t = 0.5)]
     pub stamp_spacing: f64,
     /// Vertices per bristle (two root vertices included), 3..64.
     #[arg(long, value_name = "N", default_value_t = 6)]
     pub vertices: usize,
-    /// Experimental: solve bristle-canvas contacts inside each relaxation iteration, with
-    /// Coulomb friction on forces (smooth sliding, no step-scale stick-slip; pressed
-    /// footprints grow less with pressure). See docs/PHYSICS.md.
-    #[arg(long)]
-    pub solve_contacts: bool,
 }
 
 impl DriverArgs {
@@ -144,14 +144,11 @@ impl DriverArgs {
             )));
         }
         let defaults = bristle::stroke::DriverSettings::default();
-        let relaxation = defaults
-            .relaxation
-            .map(|r| bristle::physics::Relaxation { solve_contacts: self.solve_contacts, ..r });
         Ok(bristle::stroke::DriverSettings {
             physics_step_mm: positive(self.physics_step, "physics-step")?,
+            physics_tolerance_mm: positive(self.physics_tolerance, "physics-tolerance")?,
             stamp_spacing: positive(self.stamp_spacing, "stamp-spacing")?,
             vertices_per_bristle: self.vertices,
-            relaxation,
             ..defaults
         })
     }

@@ -11,14 +11,19 @@
 //! and velocity filtering), [`scenario`] (the `bristle rod` command's model).
 
 mod bending;
+pub mod contact;
+mod dense;
+pub mod newton;
 mod project;
 pub mod rod;
 pub mod scenario;
 mod solver;
+pub mod statics;
 
 use glam::DVec3;
 
-pub use rod::Rod;
+pub use rod::{Rod, RodSnapshot};
+pub use statics::{CanvasMotion, SettleReport, Statics};
 
 /// Material and cross-section of a bristle, SI units.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -89,62 +94,4 @@ pub struct StepReport {
     pub skipped_asleep: bool,
     /// Free vertices that touched the canvas during the step.
     pub vertices_in_contact: u32,
-}
-
-/// How a quasi-static step ([`Rod::settle`]) relaxes the rod to equilibrium.
-///
-/// Each iteration is one [`Rod::step`] of pseudo-time `pseudo_step_s` from rest: the implicit
-/// kick is then a Levenberg-Marquardt step toward equilibrium (regularised by the mass term
-/// `M / (tau^2 / 2)`), contacts and Coulomb friction act on its displacement, the projection
-/// keeps the edges and the canvas exact, and the velocity is discarded. Nothing depends on
-/// wall-clock time.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Relaxation {
-    /// Pseudo-time of one iteration, s (not the recording's time).
-    pub pseudo_step_s: f64,
-    /// Iterations per quasi-static step, at most (at least one is done).
-    pub max_iterations: u32,
-    /// The step stops once an iteration moved no vertex further than this, m.
-    pub tolerance_m: f64,
-    /// How the canvas drags the bristle. `false` (default): the first iteration sees the
-    /// canvas move at `slide / pseudo_step_s` and Coulomb friction acts on that relative
-    /// velocity. `true`: the vertices touching the canvas are first moved with it by the
-    /// slide, and the relaxation lets those whose kick leaves the friction cone slip back.
-    /// `true` is independent of the pseudo step and stops a pressed, nearly upright bristle
-    /// dragged sideways from whirling round the clamp, but its tips converge less well
-    /// with the physics step on the bundled recordings (docs/PHYSICS.md).
-    pub carry_contacts: bool,
-    /// Solve the contacts inside the kick (`false` by default): a vertex the kick would take
-    /// through the canvas is held on it by a reaction found in the linearised system (through
-    /// the edges, like every load), and Coulomb's law is decided on that reaction (stick while
-    /// `|T| <= mu N`, else slip with friction `mu N`). With `false`, the collision phase
-    /// removes the kick's normal component and reduces its tangential one by `mu` times it,
-    /// which makes a slipping contact creep and stick-slip at the step scale
-    /// (docs/PHYSICS.md, "Quasi-static step").
-    pub solve_contacts: bool,
-}
-
-impl Default for Relaxation {
-    fn default() -> Self {
-        Self {
-            pseudo_step_s: 0.01,
-            max_iterations: 12,
-            tolerance_m: 1e-7,
-            carry_contacts: false,
-            solve_contacts: false,
-        }
-    }
-}
-
-/// What one quasi-static step did.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub struct SettleReport {
-    /// Relaxation iterations done (0 when the rod was asleep).
-    pub iterations: u32,
-    /// The last iteration moved no vertex further than the tolerance (or the rod slept).
-    pub converged: bool,
-    /// Free vertices on the canvas after the step.
-    pub vertices_in_contact: u32,
-    /// The rod was asleep and nothing was computed.
-    pub skipped_asleep: bool,
 }

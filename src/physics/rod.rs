@@ -7,9 +7,13 @@
 use glam::{DMat3, DVec3};
 
 use super::bending::{curvature, curvature_of_edges};
+use super::contact::ContactLaw;
 use super::project::{follow_the_leader, Chain, Plane, Projector};
 use super::solver::BlockPentadiagonal;
-use super::{Environment, Material, Relaxation, SettleReport, StepReport};
+use super::statics::{
+    settle_rod, CanvasMotion, Loads, RodShape, SettleReport, Statics, StaticsState,
+};
+use super::{Environment, Material, StepReport};
 use crate::error::{BristleError, Result};
 
 /// A rod out of contact sleeps when every free vertex is slower than this, m/s ...
@@ -17,12 +21,6 @@ pub const SLEEP_SPEED_M_S: f64 = 1e-6;
 /// ... and the residual acceleration (force / mass, minus what the inextensibility constraints
 /// carry) of every free vertex is below this, m/s^2.
 pub const SLEEP_ACCELERATION_M_S2: f64 = 1e-4;
-/// Relative mobility, in the position projection of a quasi-static iteration, of a vertex
-/// that touched the canvas in the collision phase (see `Rod::settle`).
-const HELD_CONTACT_MOBILITY: f64 = 1e-3;
-/// Rounds of mode changes (stick, slip, release) in the contact solve of a quasi-static kick.
-const CONTACT_ROUNDS: usize = 8;
-
 /// Jacobian blocks and residual of one bending term at the positions last evaluated.
 #[derive(Debug, Clone, Copy, Default)]
 struct BendTerm {
@@ -61,6 +59,21 @@ impl BendTerm {
         let t = |m: &DMat3| DVec3::new(m.x_axis.dot(w), m.y_axis.dot(w), m.z_axis.dot(w));
         (t(&self.d_e0), t(&self.d_e1))
     }
+}
+
+/// What a quasi-static step changes, so the step can be undone ([`Rod::save`],
+/// [`Rod::restore`]): the stroke driver redoes a step in halves where its error estimate asks.
+#[derive(Debug, Clone, Default)]
+pub struct RodSnapshot {
+    x: Vec<DVec3>,
+    normal_force_n: Vec<f64>,
+    history: Vec<DVec3>,
+    history_dirs: Vec<DVec3>,
+    history_step_m: f64,
+    heights_m: Vec<f64>,
+    contact: Vec<bool>,
+    asleep: bool,
+    last_env: Option<Environment>,
 }
 
 /// A torsion-free discrete elastic rod with two kinematic root particles.
@@ -105,12 +118,6 @@ pub struct Rod {
     v_start: Vec<DVec3>,
     /// Factor on every implicit kick (below 1 only while a closed step is redone).
     kick_scale: f64,
-    /// Inside `settle`: the position projection holds the vertices that touched the canvas in
-    /// the collision phase nearly in place (their friction was applied there), instead of
-    /// letting them slide freely in the plane.
-    holding_contacts: bool,
-    /// Inverse masses for that projection (contacts scaled by `HELD_CONTACT_MOBILITY`).
-    held_inv_mass: Vec<f64>,
     x_drift: Vec<DVec3>,
     scratch: Vec<DVec3>,
     accel: Vec<DVec3>,
@@ -122,201 +129,10 @@ pub struct Rod {
     free_flight: Vec<f64>,
     accel_loads: (DVec3, DVec3),
     contact: Vec<bool>,
-    /// Inside `settle` with `Relaxation::solve_contacts`: the first kick of each iteration
-    /// solves the contacts with the canvas (see `solve_contacts`) instead of leaving them to
-    /// the collision phase; `solving_contacts` is set during that kick only.
-    contact_solve: bool,
-    solving_contacts: bool,
-    contacts: ContactSolve,
-}
-
-/// How a free vertex meets the canvas in the contact solve of a quasi-static kick.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-enum ContactMode {
-    Free,
-    /// On the canvas without friction (normal component prescribed): the first solve, which
-    /// finds the normal force that decides between contact and release.
-    Touch,
-    /// Held where the canvas takes it (all three components prescribed).
-    Stick,
-    /// On the canvas (normal component prescribed), pushed by a friction force
-    /// `mu N` along `ContactSolve::friction_dir`.
-    Slip,
-    /// Pulled off the canvas in this kick: left to the collision phase.
-    Released,
-}
-
-/// Scratch of the contact solve (sized once, no allocation per step).
-#[derive(Debug, Clone)]
-struct ContactSolve {
-    mode: Vec<ContactMode>,
-    /// Unit direction of the friction force on a slipping vertex.
-    friction_dir: Vec<DVec3>,
-    /// Reaction (normal + friction) on each vertex, in the units of the kick's right-hand side.
-    reaction: Vec<DVec3>,
-    /// Which vertices have their response columns in `response`.
-    has_response: Vec<bool>,
-    /// `A^-1 e_k` at free block `i - 2` for axis k: free blocks of vertex i, axis k at
-    /// `((i - 2) * 3 + k) * free`.
-    response: Vec<DVec3>,
-    /// The unconstrained kick and the constrained one, per free block.
-    unconstrained: Vec<DVec3>,
-    column: Vec<DVec3>,
-    /// Dense constraint system (row-major) and its right-hand side.
-    dense: Vec<f64>,
-    dense_rhs: Vec<f64>,
-    /// Its normal equations.
-    normal_matrix: Vec<f64>,
-    normal_rhs: Vec<f64>,
-    active: Vec<usize>,
-}
-
-impl ContactSolve {
-    fn new(n: usize) -> Self {
-        let free = n - 2;
-        let rows = 3 * free;
-        ContactSolve {
-            mode: vec![ContactMode::Free; n],
-            friction_dir: vec![DVec3::ZERO; n],
-            reaction: vec![DVec3::ZERO; n],
-            has_response: vec![false; n],
-            response: vec![DVec3::ZERO; rows * free],
-            unconstrained: vec![DVec3::ZERO; free],
-            column: vec![DVec3::ZERO; free],
-            dense: vec![0.0; rows * rows],
-            dense_rhs: vec![0.0; rows],
-            normal_matrix: vec![0.0; rows * rows],
-            normal_rhs: vec![0.0; rows],
-            active: Vec::with_capacity(free),
-        }
-    }
-}
-
-/// Direction of the friction force on a vertex that slips: `lambda_t = mu N u` with the slip
-/// it lets happen, `S (T - lambda_t)` (`S`: the vertex's own tangential response, `T`: the
-/// reaction that would hold it), opposite to `u` (maximum dissipation). That is `lambda_t =
-/// (S + k I)^-1 S T` for the `k > 0` giving `|lambda_t| = mu N` (bisection). A rod is far
-/// stiffer along itself than across, so this differs from `T`'s own direction (the radial
-/// return). Falls back to `T`'s direction when `S` is not usable.
-fn slip_direction(response: &DMat3, n: DVec3, holding: DVec3, limit: f64) -> DVec3 {
-    let fallback = holding.normalize_or_zero();
-    if limit.is_nan() || limit <= 0.0 || holding.length() <= limit {
-        return fallback;
-    }
-    let (t1, t2) = n.any_orthonormal_pair();
-    let (a, b, c, d) = (
-        t1.dot(*response * t1),
-        t1.dot(*response * t2),
-        t2.dot(*response * t1),
-        t2.dot(*response * t2),
-    );
-    let (p, q) = (t1.dot(holding), t2.dot(holding));
-    let (sp, sq) = (a * p + b * q, c * p + d * q);
-    let solve = |k: f64| {
-        let det = (a + k) * (d + k) - b * c;
-        if det == 0.0 || det.is_nan() {
-            return None;
-        }
-        Some((((d + k) * sp - b * sq) / det, ((a + k) * sq - c * sp) / det))
-    };
-    let scale = a.abs() + d.abs();
-    if !(scale > 0.0 && scale.is_finite()) {
-        return fallback;
-    }
-    let size = |k: f64| solve(k).map(|(x, y)| x.hypot(y));
-    let (mut lo, mut hi) = (0.0, scale);
-    for _ in 0..60 {
-        match size(hi) {
-            Some(s) if s > limit => hi *= 4.0,
-            Some(_) => break,
-            None => return fallback,
-        }
-    }
-    for _ in 0..60 {
-        let mid = 0.5 * (lo + hi);
-        match size(mid) {
-            Some(s) if s > limit => lo = mid,
-            Some(_) => hi = mid,
-            None => return fallback,
-        }
-    }
-    match solve(hi) {
-        Some((x, y)) if x.is_finite() && y.is_finite() => {
-            let dir = (t1 * x + t2 * y).normalize_or_zero();
-            if dir == DVec3::ZERO {
-                fallback
-            } else {
-                dir
-            }
-        }
-        _ => fallback,
-    }
-}
-
-/// Solves the contact system `S lambda = g` (`cs.dense`, `cs.dense_rhs`, m unknowns) in the
-/// least-squares sense with a tiny Tikhonov term, `(S^T S + eps I) lambda = S^T g`: two
-/// neighbouring held vertices prescribe their edge's stretching, which no reaction can change
-/// (the edges carry it), and such a component is then left out instead of blowing up.
-/// `cs.dense_rhs` becomes lambda. False if not finite.
-fn solve_least_squares(cs: &mut ContactSolve, m: usize) -> bool {
-    let (s, g) = (&cs.dense[..m * m], &cs.dense_rhs[..m]);
-    let normal = &mut cs.normal_matrix[..m * m];
-    let rhs = &mut cs.normal_rhs[..m];
-    for r in 0..m {
-        for c in 0..m {
-            normal[r * m + c] = (0..m).map(|k| s[k * m + r] * s[k * m + c]).sum();
-        }
-        rhs[r] = (0..m).map(|k| s[k * m + r] * g[k]).sum();
-    }
-    let largest = (0..m).map(|r| normal[r * m + r]).fold(0.0, f64::max);
-    for r in 0..m {
-        normal[r * m + r] += 1e-12 * largest;
-    }
-    if !solve_dense(normal, rhs, m) {
-        return false;
-    }
-    cs.dense_rhs[..m].copy_from_slice(&cs.normal_rhs[..m]);
-    true
-}
-
-/// Solves the dense `m x m` system `a x = b` (row-major) in place by Gaussian elimination with
-/// partial pivoting; `b` becomes x. False if (numerically) singular.
-fn solve_dense(a: &mut [f64], b: &mut [f64], m: usize) -> bool {
-    let scale = a[..m * m].iter().fold(0.0f64, |s, v| s.max(v.abs()));
-    if !(scale > 0.0 && scale.is_finite()) {
-        return false;
-    }
-    for col in 0..m {
-        let pivot = (col..m).max_by(|&p, &q| a[p * m + col].abs().total_cmp(&a[q * m + col].abs()));
-        let Some(p) = pivot else { return false };
-        if a[p * m + col].abs() <= 1e-14 * scale {
-            return false;
-        }
-        if p != col {
-            for k in 0..m {
-                a.swap(p * m + k, col * m + k);
-            }
-            b.swap(p, col);
-        }
-        let d = a[col * m + col];
-        for r in col + 1..m {
-            let f = a[r * m + col] / d;
-            if f != 0.0 {
-                for k in col..m {
-                    a[r * m + k] -= f * a[col * m + k];
-                }
-                b[r] -= f * b[col];
-            }
-        }
-    }
-    for col in (0..m).rev() {
-        let mut x = b[col];
-        for k in col + 1..m {
-            x -= a[col * m + k] * b[k];
-        }
-        b[col] = x / a[col * m + col];
-    }
-    b[..m].iter().all(|v| v.is_finite())
+    /// The quasi-static step's scratch and lagged normal forces.
+    statics: StaticsState,
+    /// `EI / L^2` plus weight, N (the scale of the rod's forces).
+    force_scale_n: f64,
 }
 
 fn finite3(v: DVec3) -> bool {
@@ -418,6 +234,8 @@ impl Rod {
         let free = n - 2;
         let ea = material.youngs_modulus_pa * material.area_m2();
         let axial_stiffness = rest_len.iter().map(|l| ea / l).collect();
+        let weight_n: f64 = mass.iter().sum::<f64>() * 9.81;
+        let force_scale_n = ei / (free_length_m * free_length_m) + weight_n;
         Ok(Rod {
             material,
             root_target: [x[0], x[1]],
@@ -446,8 +264,6 @@ impl Rod {
             x_start: x.clone(),
             v_start: vec![DVec3::ZERO; n],
             kick_scale: 1.0,
-            holding_contacts: false,
-            held_inv_mass: vec![0.0; n],
             x_drift: x.clone(),
             scratch: vec![DVec3::ZERO; n],
             accel: vec![DVec3::ZERO; n],
@@ -456,11 +272,42 @@ impl Rod {
             free_flight: vec![0.0; n],
             accel_loads: (DVec3::ZERO, DVec3::ZERO),
             contact: vec![false; n],
-            contact_solve: false,
-            solving_contacts: false,
-            contacts: ContactSolve::new(n),
+            statics: StaticsState::new(n),
+            force_scale_n,
             x,
         })
+    }
+
+    /// Keeps the state a quasi-static step changes in `snapshot` (its buffers are reused).
+    pub fn save(&self, snapshot: &mut RodSnapshot) {
+        snapshot.x.clone_from(&self.x);
+        snapshot.normal_force_n.clone_from(&self.statics.normal_force_n);
+        snapshot.history.clone_from(&self.statics.history);
+        snapshot.history_dirs.clone_from(&self.statics.history_dirs);
+        snapshot.heights_m.clone_from(&self.statics.heights_m);
+        snapshot.history_step_m = self.statics.history_step_m;
+        snapshot.contact.clone_from(&self.contact);
+        snapshot.asleep = self.asleep;
+        snapshot.last_env = self.last_env;
+    }
+
+    /// Puts back a state kept by [`Rod::save`] (of this rod), at rest.
+    pub fn restore(&mut self, snapshot: &RodSnapshot) {
+        if snapshot.x.len() != self.x.len() {
+            return;
+        }
+        self.x.copy_from_slice(&snapshot.x);
+        self.statics.normal_force_n.copy_from_slice(&snapshot.normal_force_n);
+        self.statics.history.copy_from_slice(&snapshot.history);
+        self.statics.history_dirs.copy_from_slice(&snapshot.history_dirs);
+        self.statics.heights_m.copy_from_slice(&snapshot.heights_m);
+        self.statics.history_step_m = snapshot.history_step_m;
+        self.contact.copy_from_slice(&snapshot.contact);
+        self.asleep = snapshot.asleep;
+        self.last_env = snapshot.last_env;
+        self.v.fill(DVec3::ZERO);
+        self.factored_for = None;
+        self.accel_valid = false;
     }
 
     /// Vertex positions, m: [0], [1] root particles ([1] = clamp point), last = tip.
@@ -522,8 +369,10 @@ impl Rod {
         self.projection_fallbacks
     }
 
+    /// Wakes a sleeping rod; its next quasi-static step has no history to go on (first order).
     pub fn wake(&mut self) {
         self.asleep = false;
+        self.statics.history_step_m = 0.0;
     }
 
     /// Kinetic energy of the free vertices, J.
@@ -752,9 +601,6 @@ impl Rod {
             *r = (f - hv[a] * h) * hh;
         }
         self.system.solve(&mut self.rhs);
-        if self.solving_contacts {
-            self.solve_contacts(n, env, h);
-        }
         // Trust region: one kick may not move a vertex by more than the shortest edge over the
         // step. Only unresolvable steps hit it (kinks the linearisation cannot follow, where the
         // Newton-like kick would otherwise overshoot and feed on itself).
@@ -766,179 +612,6 @@ impl Rod {
             let dv = *dv * scale;
             if dv.is_finite() {
                 *v += dv;
-            }
-        }
-    }
-
-    /// Contacts of a quasi-static kick, solved inside the linearised system (`rhs` holds the
-    /// unconstrained kick `dv = A^-1 b` on entry, the constrained one on return). A free vertex
-    /// whose kick would take it through the canvas is first held where the canvas takes it
-    /// (normal: onto the plane at the end of the step; tangential: the canvas velocity), by a
-    /// reaction `lambda` found from the small dense system `G A^-1 G^T lambda = g - G dv`
-    /// (columns `A^-1 e_k` from the factorisation). Coulomb's law is then checked on the
-    /// reaction: a vertex pulled off the canvas is released, one whose tangential reaction
-    /// exceeds `mu N` slips (normal prescribed, friction force `mu N` opposing its slip), and
-    /// a slipping vertex whose slip would run along the friction force sticks again. A few
-    /// rounds settle the modes. Deciding friction on forces, not on the kick's normal and
-    /// tangential displacements of an unconstrained vertex, is what makes a slipping contact
-    /// land on the friction cone in one Newton-like iteration (docs/PHYSICS.md).
-    fn solve_contacts(&mut self, n: usize, env: &Environment, h: f64) {
-        use ContactMode::{Free, Released, Slip, Stick, Touch};
-        let cs = &mut self.contacts;
-        cs.mode[..n].fill(Free);
-        let Some(canvas) = env.canvas else {
-            return;
-        };
-        let free = n - 2;
-        let nrm = canvas.normal;
-        let mu = canvas.friction;
-        let cv = canvas.velocity_m_s;
-        let cv_t = cv - nrm * nrm.dot(cv);
-        let plane = Plane { point: canvas.point_m, normal: nrm };
-        cs.has_response[..n].fill(false);
-        cs.reaction[..n].fill(DVec3::ZERO);
-        cs.unconstrained[..free].copy_from_slice(&self.rhs[..free]);
-        for pass in 0..CONTACT_ROUNDS {
-            let mut changed = false;
-            if pass > 0 {
-                for i in 2..n {
-                    let lam = cs.reaction[i];
-                    let normal_force = lam.dot(nrm);
-                    let tangential = lam - nrm * normal_force;
-                    // Modes only advance (Touch -> Stick -> Slip -> Released): no cycles.
-                    match cs.mode[i] {
-                        Touch | Slip if normal_force <= 0.0 => {
-                            cs.mode[i] = Released;
-                            changed = true;
-                        }
-                        Touch => {
-                            cs.mode[i] = Stick;
-                            changed = true;
-                        }
-                        Stick if normal_force <= 0.0 || tangential.length() > mu * normal_force => {
-                            cs.mode[i] = Slip;
-                            let own = |k: usize| cs.response[((i - 2) * 3 + k) * free + (i - 2)];
-                            let own = DMat3::from_cols(own(0), own(1), own(2));
-                            cs.friction_dir[i] =
-                                slip_direction(&own, nrm, tangential, mu * normal_force);
-                            changed = true;
-                        }
-                        Free | Stick | Slip | Released => {}
-                    }
-                }
-            }
-            for i in 2..n {
-                if cs.mode[i] == Free {
-                    let vn = nrm.dot(self.v[i] + self.rhs[i - 2] - cv);
-                    if vn < 0.0 && plane.distance(self.x[i]) + h * vn < 0.0 {
-                        cs.mode[i] = Touch;
-                        changed = true;
-                    }
-                }
-            }
-            if !changed {
-                break;
-            }
-            cs.active.clear();
-            let mut m = 0;
-            for i in 2..n {
-                match cs.mode[i] {
-                    Stick => m += 3,
-                    Slip | Touch => m += 1,
-                    Free | Released => continue,
-                }
-                cs.active.push(i);
-                if !cs.has_response[i] {
-                    for k in 0..3 {
-                        // Like every other load, the reaction first goes through the edges:
-                        // what they carry as tension does not enter the kick (otherwise the
-                        // axial springs would take it, and the projection would have to undo
-                        // their compression by moving the chain sideways).
-                        let a = &mut self.accel_scratch[..n];
-                        a.fill(DVec3::ZERO);
-                        a[i][k] = self.inv_mass[i];
-                        let chain = Chain { rest_len: &self.rest_len, inv_mass: &self.inv_mass };
-                        if !self.projector.project_accelerations(&chain, &self.x[..n], a) {
-                            a.fill(DVec3::ZERO);
-                            a[i][k] = self.inv_mass[i];
-                        }
-                        for ((c, a), m) in cs.column.iter_mut().zip(&a[2..]).zip(&self.mass[2..n]) {
-                            *c = *a * *m;
-                        }
-                        self.system.solve(&mut cs.column[..free]);
-                        let off = ((i - 2) * 3 + k) * free;
-                        cs.response[off..off + free].copy_from_slice(&cs.column[..free]);
-                    }
-                    cs.has_response[i] = true;
-                }
-            }
-            self.rhs[..free].copy_from_slice(&cs.unconstrained[..free]);
-            if m == 0 {
-                continue;
-            }
-            let friction = |mode: ContactMode| if mode == Slip { mu } else { 0.0 };
-            // Response at vertex c to a unit force at vertex d along axis k.
-            let response = |cs: &ContactSolve, c: usize, d: usize, k: usize| {
-                cs.response[((d - 2) * 3 + k) * free + (c - 2)]
-            };
-            cs.dense[..m * m].fill(0.0);
-            let mut row = 0;
-            for &c in &cs.active {
-                let mut col = 0;
-                for &d in &cs.active {
-                    let columns: [DVec3; 3] = std::array::from_fn(|k| response(cs, c, d, k));
-                    let mut put = |col: usize, v: DVec3| match cs.mode[c] {
-                        Stick => {
-                            for a in 0..3 {
-                                cs.dense[(row + a) * m + col] = v[a];
-                            }
-                        }
-                        _ => cs.dense[row * m + col] = nrm.dot(v),
-                    };
-                    if cs.mode[d] == Stick {
-                        for (k, v) in columns.iter().enumerate() {
-                            put(col + k, *v);
-                        }
-                        col += 3;
-                    } else {
-                        let q = nrm + cs.friction_dir[d] * friction(cs.mode[d]);
-                        put(col, columns[0] * q.x + columns[1] * q.y + columns[2] * q.z);
-                        col += 1;
-                    }
-                }
-                let on_plane = nrm * (-plane.distance(self.x[c]) / h);
-                let now = self.v[c] + cs.unconstrained[c - 2];
-                if cs.mode[c] == Stick {
-                    let gap = cv_t + on_plane - now;
-                    for a in 0..3 {
-                        cs.dense_rhs[row + a] = gap[a];
-                    }
-                    row += 3;
-                } else {
-                    cs.dense_rhs[row] = nrm.dot(on_plane - now);
-                    row += 1;
-                }
-            }
-            if !solve_least_squares(cs, m) {
-                cs.mode[..n].fill(Free);
-                return;
-            }
-            let mut at = 0;
-            for &d in &cs.active {
-                let lam = if cs.mode[d] == Stick {
-                    at += 3;
-                    DVec3::new(cs.dense_rhs[at - 3], cs.dense_rhs[at - 2], cs.dense_rhs[at - 1])
-                } else {
-                    at += 1;
-                    (nrm + cs.friction_dir[d] * friction(cs.mode[d])) * cs.dense_rhs[at - 1]
-                };
-                cs.reaction[d] = lam;
-                for k in 0..3 {
-                    let off = ((d - 2) * 3 + k) * free;
-                    for (r, w) in self.rhs[..free].iter_mut().zip(&cs.response[off..off + free]) {
-                        *r += *w * lam[k];
-                    }
-                }
             }
         }
     }
@@ -1032,107 +705,121 @@ impl Rod {
         StepReport { skipped_asleep: false, vertices_in_contact: in_contact }
     }
 
-    /// Quasi-static step: moves the rod to (near) equilibrium with the roots at their targets
-    /// (`set_roots`) and the canvas of `env` after it slid by `canvas_slide_m` (rod frame, m;
-    /// the canvas surface's displacement over the step, used for friction instead of
-    /// `env.canvas.velocity_m_s`). The rod starts and ends at rest: the result depends on the
-    /// geometric path of the roots and the canvas and on the friction history, not on how fast
-    /// they moved. See [`Relaxation`].
+    /// Quasi-static step (SPEC.md 6): moves the rod to its equilibrium with the roots at
+    /// their targets (`set_roots`), under the loads of `env` (gravity, tip force) and the canvas
+    /// of `env` (where it is at the end of the step), the canvas having moved by `motion` in
+    /// the rod's frame during the step. One incremental minimization of bending, gravity and
+    /// tip-force energy, a barrier that keeps the free vertices above the canvas, and
+    /// friction as a dissipation potential on each contact's slip relative to the canvas
+    /// point under it (`physics::contact`). The rod starts and ends at rest: the result
+    /// depends on the path of the roots and the canvas, not on how fast they moved.
+    /// Damping and plasticity of `env` play no part.
     pub fn settle(
         &mut self,
         env: &Environment,
-        canvas_slide_m: DVec3,
-        relaxation: &Relaxation,
+        motion: &CanvasMotion,
+        settings: &Statics,
     ) -> SettleReport {
-        let tau = relaxation.pseudo_step_s;
-        if !(tau.is_finite() && tau > 0.0) {
-            return SettleReport::default();
-        }
-        let slide = if finite3(canvas_slide_m) { canvas_slide_m } else { DVec3::ZERO };
-        let mut still = sanitize(env);
-        if let Some(c) = &mut still.canvas {
-            c.velocity_m_s = DVec3::ZERO;
-        }
-        // Either the contacts are carried kinematically before relaxing, or the first
-        // iteration sees the canvas move at slide / tau (friction on that pseudo-velocity).
-        let mut moving = still;
-        if let Some(c) = &mut moving.canvas {
-            if !relaxation.carry_contacts {
-                c.velocity_m_s = slide / tau;
+        self.settle_with(env, motion, settings, false)
+    }
+
+    /// [`Rod::settle`] through a snap: where the step's start has no equilibrium nearby (the
+    /// stroke driver finds a step whose change stays far from the smooth prediction however
+    /// finely it is split), the rod first follows the gradient flow of the step's objective
+    /// in small implicit steps until it has fallen into a basin, and then settles there. The
+    /// basin reached is then a continuous function of the state before the snap (a single
+    /// Newton minimization from there lands wherever its first long steps carry it).
+    pub fn settle_through_snap(
+        &mut self,
+        env: &Environment,
+        motion: &CanvasMotion,
+        settings: &Statics,
+    ) -> SettleReport {
+        self.settle_with(env, motion, settings, true)
+    }
+
+    fn settle_with(
+        &mut self,
+        env: &Environment,
+        motion: &CanvasMotion,
+        settings: &Statics,
+        flow: bool,
+    ) -> SettleReport {
+        let env = sanitize(env);
+        let motion = if motion.is_finite() { *motion } else { CanvasMotion::NONE };
+        let law = env.canvas.map(|c| ContactLaw {
+            point_m: c.point_m,
+            normal: c.normal,
+            friction: c.friction,
+            gap_m: 0.0,
+            stiffness_n_m: 0.0,
+            smoothing_m: 0.0,
+        });
+        let roots_moved = self.root_target != [self.x[0], self.x[1]];
+        if self.asleep && !roots_moved {
+            // At equilibrium out of contact: unchanged loads, and a canvas still beyond every
+            // vertex's reach, leave it there.
+            let same_loads = self.last_env.is_some_and(|e| {
+                e.gravity_m_s2 == env.gravity_m_s2 && e.tip_force_n == env.tip_force_n
+            });
+            let clear = law.is_none_or(|l| {
+                let reach = settings.barrier_gap * self.material.radius_m;
+                self.x[2..].iter().all(|p| l.height_m(*p) > reach)
+            });
+            if same_loads && clear {
+                self.statics.history_step_m = 0.0;
+                return SettleReport {
+                    skipped_asleep: true,
+                    converged: true,
+                    ..Default::default()
+                };
             }
         }
-        let tolerance = relaxation.tolerance_m.max(0.0);
-        let mut report = SettleReport::default();
-        self.holding_contacts = true;
-        self.contact_solve = relaxation.solve_contacts;
-        if relaxation.carry_contacts {
-            self.carry_contacts(&still, slide);
+        self.last_env = Some(env);
+        self.x_start.copy_from_slice(&self.x);
+        self.x[0] = self.root_target[0];
+        self.x[1] = self.root_target[1];
+        // The chain moves with its clamp.
+        let shift = self.x[1] - self.x_start[1];
+        for p in &mut self.x[2..] {
+            *p += shift;
         }
-        for iteration in 0..relaxation.max_iterations.max(1) {
-            for v in &mut self.v[2..] {
-                *v = DVec3::ZERO;
-            }
-            let step = self.step(if iteration == 0 { &moving } else { &still }, tau);
-            if step.skipped_asleep {
-                report.skipped_asleep = iteration == 0;
-                report.converged = true;
-                break;
-            }
-            report.iterations += 1;
-            report.vertices_in_contact = step.vertices_in_contact;
-            let moved = self.x[2..]
-                .iter()
-                .zip(&self.x_start[2..])
-                .map(|(a, b)| (*a - *b).length_squared())
-                .fold(0.0, f64::max)
-                .sqrt();
-            if moved <= tolerance || self.asleep {
-                report.converged = true;
-                break;
-            }
-        }
-        self.holding_contacts = false;
-        self.contact_solve = false;
+        let shape = RodShape {
+            rest_len: &self.rest_len,
+            mass: &self.mass,
+            stiffness: &self.stiffness,
+            kb_rest: &self.kb_rest,
+            radius_m: self.material.radius_m,
+            force_scale_n: self.force_scale_n + env.tip_force_n.length(),
+        };
+        let loads =
+            Loads { gravity_m_s2: env.gravity_m_s2, tip_force_n: env.tip_force_n, canvas: law };
+        let (solve, in_contact) = settle_rod(
+            &shape,
+            &loads,
+            &self.x_start,
+            &motion,
+            settings,
+            flow,
+            &mut self.x,
+            &mut self.statics,
+        );
         for v in &mut self.v {
             *v = DVec3::ZERO;
         }
-        report
-    }
-
-    /// The start of a quasi-static step: the vertices that touched the canvas in the last step
-    /// move with it by `slide` (its in-plane part; static friction holds them), then the
-    /// projection restores the edge lengths, moving the other vertices rather than them. The
-    /// relaxation that follows decides, by Coulomb friction on its kicks, which of them slip
-    /// back. Moving them kinematically (rather than by a canvas velocity slide / pseudo step)
-    /// keeps the drag independent of the pseudo step.
-    fn carry_contacts(&mut self, env: &Environment, slide: DVec3) {
-        let Some(c) = env.canvas else {
-            return;
-        };
-        let slide = slide - c.normal * c.normal.dot(slide);
-        let n = self.x.len();
-        if slide == DVec3::ZERO || !self.contact[2..].iter().any(|&t| t) {
-            return;
+        for (i, c) in self.contact.iter_mut().enumerate() {
+            *c = i >= 2 && self.statics.normal_force_n[i] > 0.0;
         }
-        for i in 2..n {
-            if self.contact[i] {
-                self.x[i] += slide;
-            }
-            let held = if self.contact[i] { HELD_CONTACT_MOBILITY } else { 1.0 };
-            self.held_inv_mass[i] = self.inv_mass[i] * held;
-        }
-        self.held_inv_mass[0] = 0.0;
-        self.held_inv_mass[1] = 0.0;
         self.factored_for = None;
         self.accel_valid = false;
-        self.asleep = false;
-        let plane = Some(Plane { point: c.point_m, normal: c.normal });
-        self.x_drift.copy_from_slice(&self.x);
-        let chain = Chain { rest_len: &self.rest_len, inv_mass: &self.held_inv_mass };
-        if !self.projector.project_positions(&chain, &mut self.x, &mut self.contact, plane) {
-            self.x.copy_from_slice(&self.x_drift);
-            self.projection_fallbacks += 1;
-            follow_the_leader(&chain, &mut self.x, &mut self.contact, plane);
+        self.guard_finite();
+        self.asleep = solve.converged && in_contact == 0;
+        SettleReport {
+            newton_iterations: solve.newton_iterations,
+            lag_iterations: solve.lag_iterations,
+            converged: solve.converged,
+            vertices_in_contact: in_contact,
+            skipped_asleep: false,
         }
     }
 
@@ -1149,14 +836,8 @@ impl Rod {
     fn advance_n(&mut self, n: usize, env: &Environment, h: f64) {
         let env = *env;
         let hh = 0.5 * h;
-        // a) implicit half step (inside `settle`, with the contacts solved in it).
-        self.solving_contacts = self.contact_solve;
+        // a) implicit half step.
         self.implicit_half_step(&env, hh, h);
-        self.solving_contacts = false;
-        let solved = |mode: ContactMode| {
-            matches!(mode, ContactMode::Touch | ContactMode::Stick | ContactMode::Slip)
-        };
-        let mut any_solved = false;
 
         // b-d) collision impulses with continuous detection.
         let plane = env.canvas.map(|c| Plane { point: c.point_m, normal: c.normal });
@@ -1165,13 +846,6 @@ impl Rod {
             let v = self.v[i];
             self.contact[i] = false;
             self.free_flight[i] = 0.0;
-            if self.contact_solve && solved(self.contacts.mode[i]) {
-                // The kick already lands it on the canvas with its friction.
-                self.contact[i] = true;
-                any_contact = true;
-                any_solved = true;
-                continue;
-            }
             if let (Some(c), Some(p)) = (env.canvas, plane) {
                 let d = p.distance(self.x[i]);
                 let vn = c.normal.dot(v - c.velocity_m_s);
@@ -1189,7 +863,7 @@ impl Rod {
         // The impulses act on the chain, not on single vertices: pass them on through the
         // edges (velocity projection, contacts sliding in the plane), so that the position
         // update below barely stretches an edge and the projection has little left to do.
-        if any_contact && !any_solved {
+        if any_contact {
             let normal = env.canvas.map_or(DVec3::ZERO, |c| c.normal);
             let chain = Chain { rest_len: &self.rest_len, inv_mass: &self.inv_mass };
             self.projector.project_velocities(&chain, &self.x, &mut self.v, &self.contact, normal);
@@ -1209,16 +883,7 @@ impl Rod {
 
         // f) projection for inextensibility and non-penetration.
         self.x_drift[..n].copy_from_slice(&self.x[..n]);
-        let inv_mass = if self.holding_contacts && any_contact {
-            for i in 0..n {
-                let held = if self.contact[i] { HELD_CONTACT_MOBILITY } else { 1.0 };
-                self.held_inv_mass[i] = self.inv_mass[i] * held;
-            }
-            &self.held_inv_mass
-        } else {
-            &self.inv_mass
-        };
-        let chain = Chain { rest_len: &self.rest_len, inv_mass };
+        let chain = Chain { rest_len: &self.rest_len, inv_mass: &self.inv_mass };
         if !self.projector.project_positions(&chain, &mut self.x, &mut self.contact, plane) {
             self.x.copy_from_slice(&self.x_drift);
             self.projection_fallbacks += 1;

@@ -379,7 +379,7 @@ pub fn in_between(p: &EllipsePx, q: &EllipsePx, out: &mut Vec<EllipsePx>) {
 
 /// Regroups a stroke's per-bristle contact runs into stamps, in stamp order, converting to
 /// canvas pixels, with the in-between shapes of [`in_between`] for consecutive poses of a run
-/// (stamp indices one apart). Poses that are not finite or have no area are dropped.
+/// (stamp indices one apart or equal). Poses that are not finite or have no area are dropped.
 pub fn stamps_from_contacts(
     contacts: &StrokeContacts,
     origin_mm: [f64; 2],
@@ -396,8 +396,10 @@ pub fn stamps_from_contacts(
                     continue;
                 };
                 let mut extra = Vec::new();
+                // Consecutive poses of a run (labels one apart, or equal for a pose between
+                // stamps and the stamp's own): the vector sweep's hull joins them.
                 if let Some((stamp, p)) = prev {
-                    if stamp.checked_add(1) == Some(pose.stamp) {
+                    if pose.stamp == stamp || stamp.checked_add(1) == Some(pose.stamp) {
                         in_between(&p, &e, &mut extra);
                     }
                 }

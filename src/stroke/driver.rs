@@ -35,7 +35,7 @@ use super::{
 };
 use crate::brush::{BristleSpec, Brush, FerrulePose};
 use crate::path::{BrushPath, PathPose};
-use crate::physics::{CanvasPlane, Environment, Material, Relaxation, Rod};
+use crate::physics::{CanvasMotion, CanvasPlane, Environment, Material, Rod, RodSnapshot, Statics};
 use crate::stats::Stats;
 
 const MM: f64 = 1e-3;
@@ -43,11 +43,9 @@ const MM: f64 = 1e-3;
 /// at rest, mm (1 nm: far below anything visible; the physics' own sleep test may take
 /// longer to trigger for a bristle bent by gravity).
 const REST_MM: f64 = 1e-6;
-/// Longest ferrule move per pre-roll step with quasi-static bristles, mm: the state a stroke
-/// starts from (bristles pressed onto the canvas, each buckling to one side, held by
-/// friction) is then the same whatever `physics_step_mm` is, and as fine as the finest
-/// setting the bench compares with.
-const PRE_ROLL_STEP_MM: f64 = 0.05;
+
+/// A stroke lands along its direction this far into it, mm.
+const LANDING_DIRECTION_MM: f64 = 0.5;
 
 /// Bisection steps placing a bristle's touch-down or lift-off between two stamps: the
 /// instant is found to 2^-10 of the stamp interval (well under a micrometre at the default
@@ -63,6 +61,26 @@ const REFINE_FRACTION: f64 = 0.1;
 const CROSSING_FRACTION: f64 = 0.05;
 /// At most this many bisections between two stamps (up to 2^depth - 1 extra poses).
 const REFINE_DEPTH: usize = 5;
+/// At most this many halvings of a physics step where its error estimate asks (1/64 of the
+/// step: 0.004 mm at the default 0.25 mm).
+const MAX_REFINEMENT: u32 = 6;
+/// A step split as finely as allowed whose bristle moved more than this many times the
+/// step's length, and more than `SNAP_RADII` of its radius, snapped between equilibria.
+const SNAP_FACTOR: f64 = 100.0;
+const SNAP_RADII: f64 = 0.1;
+/// The step length the physics tolerance is stated for, mm (the default physics step).
+const TOLERANCE_STEP_MM: f64 = 0.25;
+
+/// The error a quasi-static step (or part of one) may have before it is split, mm:
+/// `physics_tolerance_mm` at a physics step of [`TOLERANCE_STEP_MM`], in proportion to the
+/// physics step. Events where the motion kinks (a contact starting or stopping to slide) have
+/// an error proportional to the part they fall in and are split until it is within this; a
+/// jump (a snap) is split as far as allowed. Between events the steps are second order and
+/// the estimate (the second difference) stays far below. Proportional to the physics step, so
+/// that refining the physics step refines the events too: the knob converges on its own.
+fn error_allowed_mm(settings: &DriverSettings) -> f64 {
+    settings.physics_tolerance_mm * settings.physics_step_mm / TOLERANCE_STEP_MM
+}
 
 /// One stamp (or tip probe) inside a physics interval.
 #[derive(Clone, Copy)]
@@ -129,13 +147,27 @@ impl StrokeGeometry<'_> {
     }
 }
 
+/// Where a physics step's ends lie on the stroke, so that a bristle can split the step.
+#[derive(Clone, Copy)]
+enum Span {
+    /// Along the brush path, between two of its poses.
+    Path(PathPose, PathPose),
+    /// A straight move of the ferrule (the pre-roll lowering the brush).
+    Straight,
+}
+
 /// Environment of one physics step, shared by all bristles.
+#[derive(Clone, Copy)]
 struct StepInput {
     h_s: f64,
-    /// Quasi-static stepping: how, and the canvas surface's displacement over the step under
-    /// the ferrule (brush frame, m) for friction.
-    relaxation: Option<Relaxation>,
-    canvas_slide_m: DVec3,
+    span: Span,
+    /// How far the step moves and turns the ferrule (the larger, turning measured at the
+    /// brush's reach), mm: the scale of the bristles' motion over the step.
+    length_mm: f64,
+    /// Quasi-static stepping: how, and the canvas's motion in the brush frame over the step
+    /// (friction acts on each contact's slip relative to the canvas point under it).
+    statics: Option<Statics>,
+    canvas_motion: CanvasMotion,
     from: FerrulePose,
     to: FerrulePose,
     env_with_canvas: Environment,
@@ -147,8 +179,23 @@ struct BristleState {
     spec: BristleSpec,
     rod: Rod,
     radius_mm: f64,
+    /// The shape (brush frame, mm) when the current physics interval began, and when it
+    /// ended.
     previous_mm: Vec<DVec3>,
     current_mm: Vec<DVec3>,
+    /// Where the interval was split (see [`BristleState::step`]): the fractions of the way
+    /// at which the shapes in `knot_mm` (one shape of `current_mm.len()` after another) were
+    /// reached; the last is 1 and its shape is `current_mm`. Shapes between are interpolated
+    /// linearly between neighbouring knots.
+    knot_alpha: Vec<f64>,
+    knot_mm: Vec<DVec3>,
+    /// The bristle's change of shape over its last physics step (brush frame, mm), and that
+    /// step's `length_mm`: the prediction each step's error is measured against.
+    last_change_mm: Vec<DVec3>,
+    last_length_mm: f64,
+    snapshot: RodSnapshot,
+    /// Scratch: the shape at the start of the part being stepped (brush frame, mm).
+    part_start_mm: Vec<DVec3>,
     /// Gravity (brush frame) of the last integrated step.
     gravity_brush: DVec3,
     /// Out of reach and (practically) motionless in its last step: not stepped again until
@@ -160,6 +207,7 @@ struct BristleState {
     /// the interval it was in); `None` outside contact.
     last_pose: Option<(Sample, Ellipse)>,
     probe_tips: Vec<[f64; 3]>,
+    probe_contacts: Vec<Option<[f64; 2]>>,
     last_stamp_mm: Option<Vec<DVec3>>,
     /// The last stamp recorded (its `alpha` relative to the interval it was in).
     last_stamp: Option<Sample>,
@@ -177,10 +225,26 @@ struct BristleState {
     counters: Counters,
 }
 
+/// What every part of a bristle's step shares.
+struct PartContext<'a> {
+    statics: &'a Statics,
+    geometry: &'a StrokeGeometry<'a>,
+    settings: &'a DriverSettings,
+}
+
+/// Whether a (split) step was computed, and whether some part of it rested.
+#[derive(Clone, Copy)]
+struct PartOutcome {
+    stepped: bool,
+    skipped: bool,
+}
+
 #[derive(Default, Clone, Copy)]
 struct Counters {
     bristle_steps: u64,
-    relaxation_iterations: u64,
+    refined_steps: u64,
+    snaps: u64,
+    newton_iterations: u64,
     sleeping_skipped: u64,
     contact_tests_skipped: u64,
     half_way_tests: u64,
@@ -208,8 +272,14 @@ pub fn simulate_stroke(
     // 0 at the start, then every physics interval with its stamps and probes.
     let mut plan: Vec<Planned> = Vec::new();
     let mut previous: Option<FerrulePose> = None;
-    for (pose, h_s) in pre_roll(brush, &poses[0], &settings) {
-        let input = step_input(&previous.unwrap_or(pose), &pose, h_s, &settings);
+    // A moving stroke lands along its first direction; a dab comes straight down.
+    let landing = (path.length_mm() > 1e-6).then(|| {
+        let t = path.pose_at_length(path.length_mm().min(LANDING_DIRECTION_MM)).tangent;
+        DVec3::new(t[0], t[1], 0.0)
+    });
+    for (pose, h_s) in pre_roll(brush, &poses[0], landing, &settings) {
+        let input =
+            step_input(brush, &previous.unwrap_or(pose), &pose, h_s, Span::Straight, &settings);
         previous = Some(pose);
         plan.push(Planned {
             input: Some(input),
@@ -255,7 +325,14 @@ pub fn simulate_stroke(
             .collect();
         last_stamp = *stamps.last().unwrap_or(&last_stamp);
         plan.push(Planned {
-            input: Some(step_input(&poses[k - 1], &poses[k], h_s, &settings)),
+            input: Some(step_input(
+                brush,
+                &poses[k - 1],
+                &poses[k],
+                h_s,
+                Span::Path(*a, *b),
+                &settings,
+            )),
             stamps,
             mids,
             probes: interval_probes(brush, path, a, b, probe_ds, &mut probe_s),
@@ -267,10 +344,10 @@ pub fn simulate_stroke(
     let run = |b: &mut BristleState| {
         for (index, planned) in plan.iter().enumerate() {
             if let Some(input) = &planned.input {
-                b.step(input, index);
+                b.step(input, index, &geometry, &settings);
             }
             b.record(planned, record_motion, &geometry);
-            b.previous_mm.clone_from(&b.current_mm);
+            b.start_interval();
         }
     };
     if bristles.len() >= settings.parallel_min_bristles {
@@ -300,8 +377,10 @@ pub fn simulate_stroke(
     stats.physics_steps += physics_plans - resting_steps;
     stats.resting_brush_steps_skipped += resting_steps * n as u64;
     stats.stamps += u64::from(stamp_count);
-    let mut tip_probes: Vec<TipProbe> =
-        probe_s.iter().map(|&s_mm| TipProbe { s_mm, tips_mm: Vec::new() }).collect();
+    let mut tip_probes: Vec<TipProbe> = probe_s
+        .iter()
+        .map(|&s_mm| TipProbe { s_mm, tips_mm: Vec::new(), contact_centers_mm: Vec::new() })
+        .collect();
     let mut out = Vec::with_capacity(bristles.len());
     let mut own_motion_mm = Vec::new();
     let mut sleeping_skipped = 0u64;
@@ -310,14 +389,19 @@ pub fn simulate_stroke(
             own_motion_mm.push(b.own_motion_mm);
         }
         stats.bristle_steps += b.counters.bristle_steps;
-        stats.relaxation_iterations += b.counters.relaxation_iterations;
+        stats.newton_iterations += b.counters.newton_iterations;
+        stats.refined_bristle_steps += b.counters.refined_steps;
+        stats.snaps += b.counters.snaps;
         sleeping_skipped += b.counters.sleeping_skipped;
         stats.contact_tests_skipped += b.counters.contact_tests_skipped;
         stats.half_way_contact_tests += b.counters.half_way_tests;
         stats.half_way_contact_tests_skipped += b.counters.half_way_tests_skipped;
         stats.contacts += b.counters.contacts;
-        for (probe, tip) in tip_probes.iter_mut().zip(&b.probe_tips) {
+        for ((probe, tip), contact) in
+            tip_probes.iter_mut().zip(&b.probe_tips).zip(&b.probe_contacts)
+        {
             probe.tips_mm.push(*tip);
+            probe.contact_centers_mm.push(*contact);
         }
         out.push(BristleContacts { id: b.spec.id, diameter_mm: b.spec.diameter_mm, runs: b.runs });
     }
@@ -354,6 +438,7 @@ fn sanitized(s: &DriverSettings) -> DriverSettings {
     let d = DriverSettings::default();
     DriverSettings {
         physics_step_mm: pick(s.physics_step_mm, d.physics_step_mm, 1e-3, 100.0),
+        physics_tolerance_mm: pick(s.physics_tolerance_mm, d.physics_tolerance_mm, 1e-6, 1e3),
         stamp_spacing: pick(s.stamp_spacing, d.stamp_spacing, 1e-3, 100.0),
         vertices_per_bristle: s.vertices_per_bristle.clamp(3, 64),
         tip_probe_spacing_mm: pick(s.tip_probe_spacing_mm, 0.0, 0.0, 1e6),
@@ -370,14 +455,17 @@ fn sanitized(s: &DriverSettings) -> DriverSettings {
         damping_per_s: pick(s.damping_per_s, d.damping_per_s, 0.0, 1e4),
         gravity_m_s2: pick(s.gravity_m_s2, d.gravity_m_s2, 0.0, 1e3),
         parallel_min_bristles: s.parallel_min_bristles.max(1),
-        relaxation: s.relaxation.map(|r| {
-            let dr = Relaxation::default();
-            Relaxation {
-                pseudo_step_s: pick(r.pseudo_step_s, dr.pseudo_step_s, 1e-6, 1e3),
-                max_iterations: r.max_iterations.clamp(1, 1000),
-                tolerance_m: pick(r.tolerance_m, dr.tolerance_m, 0.0, 1.0),
-                carry_contacts: r.carry_contacts,
-                solve_contacts: r.solve_contacts,
+        statics: s.statics.map(|q| {
+            let d = Statics::default();
+            Statics {
+                friction_smoothing: pick(q.friction_smoothing, d.friction_smoothing, 1e-6, 1.0),
+                second_order: q.second_order,
+                predict: q.predict,
+                barrier_gap: pick(q.barrier_gap, d.barrier_gap, 1e-9, 0.1),
+                tolerance_m: pick(q.tolerance_m, d.tolerance_m, 1e-15, 1e-3),
+                max_newton_iterations: q.max_newton_iterations.clamp(1, 1000),
+                max_lag_iterations: q.max_lag_iterations.clamp(1, 100),
+                lag_tolerance: pick(q.lag_tolerance, d.lag_tolerance, 1e-15, 1.0),
             }
         }),
     }
@@ -514,10 +602,14 @@ fn interval_probes(
     out
 }
 
-/// Ferrule poses (with h) lowering the brush onto the first pose, one physics step apart.
+/// Ferrule poses (with h) bringing the brush down onto the first pose, one physics step
+/// apart: along `landing` (the stroke's first direction, document space) at 45 degrees as a
+/// hand lands a moving brush, so the bristles touch down already dragged the way the stroke
+/// goes; straight down for a dab (`None`), where they splay all round.
 fn pre_roll(
     brush: &Brush,
     first: &FerrulePose,
+    landing: Option<DVec3>,
     settings: &DriverSettings,
 ) -> Vec<(FerrulePose, f64)> {
     // How far the first pose is pressed below just touching, along the axis.
@@ -532,30 +624,44 @@ fn pre_roll(
     }
     let up = first.orientation * DVec3::NEG_Z;
     let axis_up = if up.z > 1e-3 { up / up.z } else { DVec3::Z };
-    let step_mm = if settings.relaxation.is_some() {
-        settings.physics_step_mm.min(PRE_ROLL_STEP_MM)
-    } else {
-        settings.physics_step_mm
-    };
-    let n = (depth / step_mm).ceil() as usize;
-    // Lowered at 50 mm/s, then three steps to settle at the first pose.
+    // Per unit of height: the way back up the approach.
+    let back = axis_up - landing.unwrap_or(DVec3::ZERO);
+    let step_mm = settings.physics_step_mm;
+    let n = (depth * back.length() / step_mm).ceil() as usize;
+    // Brought down at 50 mm/s, then three steps to settle at the first pose.
     let h = (step_mm / 50.0).clamp(settings.min_step_s, settings.max_step_s);
     let mut out: Vec<(FerrulePose, f64)> = (0..n)
         .map(|i| {
             let lift = depth * (1.0 - i as f64 / n as f64);
-            (FerrulePose { position_mm: first.position_mm + axis_up * lift, ..*first }, h)
+            (FerrulePose { position_mm: first.position_mm + back * lift, ..*first }, h)
         })
         .collect();
     out.extend((0..3).map(|_| (*first, h)));
     out
 }
 
-fn step_input(from: &FerrulePose, to: &FerrulePose, h_s: f64, s: &DriverSettings) -> StepInput {
+fn step_input(
+    brush: &Brush,
+    from: &FerrulePose,
+    to: &FerrulePose,
+    h_s: f64,
+    span: Span,
+    s: &DriverSettings,
+) -> StepInput {
     let gravity_brush = to.direction_to_brush(DVec3::new(0.0, 0.0, -s.gravity_m_s2));
     // The canvas is fixed in document space and the brush moves. The rod's plane is where the
     // canvas is at the end of the step (the solver puts every vertex that ends below it back
     // onto it); its velocity, for friction, is that of the canvas point under the ferrule in
     // the brush frame, along the plane (normal motion is already in the plane's position).
+    // The canvas is fixed in document space and the brush moves. The rod's plane is where the
+    // canvas is at the end of the step; its motion in the brush frame over the step carries
+    // each contact's canvas point (`to` after `from`); its velocity, for the dynamics'
+    // friction, is that of the canvas point under the ferrule, along the plane.
+    let rotation = glam::DMat3::from_quat(to.orientation.inverse() * from.orientation);
+    let canvas_motion = CanvasMotion {
+        rotation,
+        translation_m: to.direction_to_brush(from.position_mm - to.position_mm) * MM,
+    };
     let foot = DVec3::new(to.position_mm.x, to.position_mm.y, 0.0);
     let foot_end = to.point_to_brush(foot);
     let normal = to.direction_to_brush(DVec3::Z);
@@ -572,15 +678,60 @@ fn step_input(from: &FerrulePose, to: &FerrulePose, h_s: f64, s: &DriverSettings
         damping_per_s: s.damping_per_s,
         ..Environment::default()
     };
+    let lever_mm = brush.reach_radius_mm().max(1e-3);
+    let length_mm = (to.position_mm - from.position_mm)
+        .length()
+        .max(from.orientation.angle_between(to.orientation) * lever_mm);
     StepInput {
         h_s,
-        relaxation: s.relaxation,
-        canvas_slide_m: slide,
+        span,
+        length_mm,
+        statics: s.statics,
+        canvas_motion,
         from: *from,
         to: *to,
         env_with_canvas: Environment { canvas: Some(canvas), ..base },
         env_in_air: base,
         gravity_brush,
+    }
+}
+
+impl StepInput {
+    /// The part of this step from fraction `a` to `b` of the way (along the path where it
+    /// follows the path, by arc length where the pen moves and by time where it stands).
+    fn part(&self, a: f64, b: f64, geometry: &StrokeGeometry, settings: &DriverSettings) -> Self {
+        let at = |u: f64| -> (FerrulePose, Option<PathPose>) {
+            if u <= 0.0 {
+                return (self.from, None);
+            }
+            if u >= 1.0 {
+                return (self.to, None);
+            }
+            match self.span {
+                Span::Path(p, q) => {
+                    let pose = if q.s_mm > p.s_mm {
+                        let mut pose = geometry.path.pose_at_length(p.s_mm + u * (q.s_mm - p.s_mm));
+                        pose.t_s = pose.t_s.clamp(p.t_s.min(q.t_s), q.t_s.max(p.t_s));
+                        pose
+                    } else {
+                        geometry.path.pose_at_time(p.t_s + u * (q.t_s - p.t_s))
+                    };
+                    (geometry.brush.ferrule_pose(&pose), Some(pose))
+                }
+                Span::Straight => {
+                    let position_mm = self.from.position_mm.lerp(self.to.position_mm, u);
+                    let orientation = self.from.orientation.slerp(self.to.orientation, u);
+                    (FerrulePose { position_mm, orientation }, None)
+                }
+            }
+        };
+        let ((from, path_a), (to, path_b)) = (at(a), at(b));
+        let span = match self.span {
+            Span::Path(p, q) => Span::Path(path_a.unwrap_or(p), path_b.unwrap_or(q)),
+            Span::Straight => Span::Straight,
+        };
+        let h_s = self.h_s * (b - a);
+        step_input(geometry.brush, &from, &to, h_s, span, settings)
     }
 }
 
@@ -607,6 +758,12 @@ impl BristleState {
             rod,
             radius_mm: spec.diameter_mm / 2.0,
             previous_mm: current_mm.clone(),
+            knot_alpha: vec![1.0],
+            knot_mm: current_mm.clone(),
+            last_change_mm: vec![DVec3::ZERO; current_mm.len()],
+            last_length_mm: 0.0,
+            snapshot: RodSnapshot::default(),
+            part_start_mm: current_mm.clone(),
             current_mm,
             gravity_brush: DVec3::new(0.0, 0.0, 0.0),
             at_rest: false,
@@ -614,6 +771,7 @@ impl BristleState {
             in_run: false,
             last_pose: None,
             probe_tips: Vec::new(),
+            probe_contacts: Vec::new(),
             last_stamp_mm: None,
             last_stamp: None,
             last_clearance_mm: None,
@@ -661,8 +819,29 @@ impl BristleState {
         }
     }
 
+    /// A new physics interval begins where the last ended.
+    fn start_interval(&mut self) {
+        self.previous_mm.clone_from(&self.current_mm);
+        self.knot_alpha.clear();
+        self.knot_alpha.push(1.0);
+        self.knot_mm.clone_from(&self.current_mm);
+    }
+
     /// Steps the rod unless it rests (plan entry `index`, for the resting-brush count).
-    fn step(&mut self, input: &StepInput, index: usize) {
+    /// Quasi-static steps are error-controlled: each step's change of shape is compared with
+    /// the change the last step's would predict (scaled by the step lengths: a smooth motion
+    /// continues), and where they differ by more than `physics_tolerance_mm` (a touch-down,
+    /// a lift-off, a contact starting or stopping to slide, a snap between equilibria), the
+    /// step is redone in two halves, each checked again, down to 1/2^[`MAX_REFINEMENT`] of it.
+    /// The error of a first-order step is about its second difference, so this keeps every
+    /// step's error near the tolerance without a uniformly fine step.
+    fn step(
+        &mut self,
+        input: &StepInput,
+        index: usize,
+        geometry: &StrokeGeometry,
+        settings: &DriverSettings,
+    ) {
         let reach = self.can_reach_during(input);
         if self.resting() {
             if reach || self.gravity_turned(input.gravity_brush) {
@@ -670,23 +849,126 @@ impl BristleState {
                 self.at_rest = false;
             } else {
                 self.note_skip(index);
+                self.last_change_mm.fill(DVec3::ZERO);
+                self.last_length_mm = 0.0;
                 return;
             }
         }
-        let env = if reach { input.env_with_canvas } else { input.env_in_air };
-        let skipped = match &input.relaxation {
-            Some(relaxation) => {
-                let report = self.rod.settle(&env, input.canvas_slide_m, relaxation);
-                self.counters.relaxation_iterations += u64::from(report.iterations);
-                report.skipped_asleep
+        let Some(statics) = input.statics else {
+            let env = if reach { input.env_with_canvas } else { input.env_in_air };
+            if self.rod.step(&env, input.h_s).skipped_asleep {
+                self.note_skip(index);
+                return;
             }
-            None => self.rod.step(&env, input.h_s).skipped_asleep,
-        };
-        if skipped {
-            self.note_skip(index);
+            self.counters.bristle_steps += 1;
+            self.finish_step(input, reach);
             return;
+        };
+        self.knot_alpha.clear();
+        self.knot_mm.clear();
+        let context = PartContext { statics: &statics, geometry, settings };
+        let outcome = self.settle_part(input, 0.0, 1.0, 0, &context);
+        if !outcome.stepped && outcome.skipped {
+            self.note_skip(index);
+        }
+        self.finish_step(input, reach);
+    }
+
+    /// The part `a..b` of a quasi-static step (`input` is that part when `depth` is 0),
+    /// split where its error estimate asks (see [`BristleState::step`]).
+    fn settle_part(
+        &mut self,
+        input: &StepInput,
+        a: f64,
+        b: f64,
+        depth: u32,
+        context: &PartContext,
+    ) -> PartOutcome {
+        let part =
+            if depth == 0 { *input } else { input.part(a, b, context.geometry, context.settings) };
+        let reach = self.can_reach_during(&part);
+        let env = if reach { part.env_with_canvas } else { part.env_in_air };
+        self.rod.save(&mut self.snapshot);
+        let report = self.rod.settle(&env, &part.canvas_motion, context.statics);
+        self.counters.newton_iterations += u64::from(report.newton_iterations);
+        if report.skipped_asleep {
+            self.push_knot(b);
+            return PartOutcome { stepped: false, skipped: true };
         }
         self.counters.bristle_steps += 1;
+        self.load_part_start(depth, a);
+        // The change against the prediction, on the free vertices (brush frame).
+        let scale =
+            if self.last_length_mm > 0.0 { part.length_mm / self.last_length_mm } else { 0.0 };
+        let error = self.largest_change_mm(scale);
+        // A step that moves nothing has nothing to split.
+        if part.length_mm > 0.0 && error > error_allowed_mm(context.settings) {
+            if depth < MAX_REFINEMENT {
+                self.rod.restore(&self.snapshot);
+                self.counters.refined_steps += 1;
+                let mid = 0.5 * (a + b);
+                let first = self.settle_part(input, a, mid, depth + 1, context);
+                let second = self.settle_part(input, mid, b, depth + 1, context);
+                return PartOutcome {
+                    stepped: first.stepped || second.stepped,
+                    skipped: first.skipped || second.skipped,
+                };
+            }
+            // Split as finely as allowed and still far from the prediction: a kink in the
+            // motion (a contact starting or stopping to slide, its error now a 64th of the
+            // step's), kept; or, where the bristle moved far more than the brush, a snap
+            // between equilibria, settled again through the snap.
+            let moved = self.largest_change_mm(0.0);
+            if moved > (SNAP_FACTOR * part.length_mm).max(SNAP_RADII * self.radius_mm) {
+                self.rod.restore(&self.snapshot);
+                self.counters.snaps += 1;
+                let report =
+                    self.rod.settle_through_snap(&env, &part.canvas_motion, context.statics);
+                self.counters.newton_iterations += u64::from(report.newton_iterations);
+            }
+        }
+        for ((change, new), old) in
+            self.last_change_mm.iter_mut().zip(self.rod.positions()).zip(&self.part_start_mm)
+        {
+            *change = *new / MM - *old;
+        }
+        self.last_length_mm = part.length_mm;
+        self.push_knot(b);
+        PartOutcome { stepped: true, skipped: false }
+    }
+
+    /// The shape (brush frame, mm) at fraction `a` of the current interval into
+    /// `part_start_mm`: the interval's start at depth 0, else the knot at `a`.
+    fn load_part_start(&mut self, depth: u32, a: f64) {
+        let n = self.previous_mm.len();
+        let knot = if depth == 0 { None } else { self.knot_alpha.iter().rposition(|&k| k <= a) };
+        match knot {
+            Some(k) => self.part_start_mm.clone_from_slice(&self.knot_mm[k * n..(k + 1) * n]),
+            None => self.part_start_mm.clone_from_slice(&self.current_mm),
+        }
+    }
+
+    /// The largest distance, over the free vertices, between the rod's shape and the part's
+    /// start moved on by `scale` times the last step's change, mm.
+    fn largest_change_mm(&self, scale: f64) -> f64 {
+        self.rod
+            .positions()
+            .iter()
+            .zip(&self.part_start_mm)
+            .zip(&self.last_change_mm)
+            .skip(2)
+            .map(|((new, old), last)| (*new / MM - *old - *last * scale).length())
+            .fold(0.0, f64::max)
+    }
+
+    /// Records the rod's shape as the knot at fraction `b` of the interval.
+    fn push_knot(&mut self, b: f64) {
+        self.knot_alpha.push(b);
+        self.knot_mm.extend(self.rod.positions().iter().map(|p| *p / MM));
+    }
+
+    /// After a step: the interval's end shape, and the driver's rest test.
+    fn finish_step(&mut self, input: &StepInput, reach: bool) {
         self.gravity_brush = input.gravity_brush;
         let mut moved: f64 = 0.0;
         for (old, new) in self.current_mm.iter_mut().zip(self.rod.positions()) {
@@ -694,12 +976,36 @@ impl BristleState {
             moved = moved.max((new - *old).length());
             *old = new;
         }
+        if input.statics.is_none() || self.knot_alpha.is_empty() {
+            self.knot_alpha.clear();
+            self.knot_alpha.push(1.0);
+            self.knot_mm.clone_from(&self.current_mm);
+        }
         self.at_rest = !reach && moved < REST_MM;
     }
 
+    /// The shape (brush frame, mm) at fraction `alpha` of the current interval.
+    fn shape_at_alpha(&self, alpha: f64, out: &mut Vec<DVec3>) {
+        let n = self.previous_mm.len();
+        let k = self
+            .knot_alpha
+            .iter()
+            .position(|&knot| knot >= alpha)
+            .unwrap_or(self.knot_alpha.len() - 1);
+        let (a0, start) = if k == 0 {
+            (0.0, &self.previous_mm[..])
+        } else {
+            (self.knot_alpha[k - 1], &self.knot_mm[(k - 1) * n..k * n])
+        };
+        let (a1, end) = (self.knot_alpha[k], &self.knot_mm[k * n..(k + 1) * n]);
+        let u = if a1 > a0 { ((alpha - a0) / (a1 - a0)).clamp(0.0, 1.0) } else { 1.0 };
+        out.clear();
+        out.extend(start.iter().zip(end).map(|(p, q)| p.lerp(*q, u)));
+    }
+
     fn note_motion(&mut self, alpha: f64) {
-        let now: Vec<DVec3> =
-            self.previous_mm.iter().zip(&self.current_mm).map(|(p, q)| p.lerp(*q, alpha)).collect();
+        let mut now = Vec::new();
+        self.shape_at_alpha(alpha, &mut now);
         let moved = match &self.last_stamp_mm {
             Some(last) => {
                 last.iter().zip(&now).map(|(a, b)| (*a - *b).length()).fold(0.0, f64::max)
@@ -710,15 +1016,12 @@ impl BristleState {
         self.last_stamp_mm = Some(now);
     }
 
-    /// Shape in document space at weight `alpha` between the previous and current state.
+    /// Shape in document space at `sample` (its weight `alpha` in the current interval).
     fn shape_at(&self, sample: &Sample, out: &mut Vec<DVec3>) {
-        out.clear();
-        out.extend(
-            self.previous_mm
-                .iter()
-                .zip(&self.current_mm)
-                .map(|(p, q)| sample.pose.to_document(p.lerp(*q, sample.alpha))),
-        );
+        self.shape_at_alpha(sample.alpha, out);
+        for p in out.iter_mut() {
+            *p = sample.pose.to_document(*p);
+        }
     }
 
     /// The contact ellipse at `sample`, if the bristle touches there (`shape` is scratch).
@@ -865,6 +1168,8 @@ impl BristleState {
             self.shape_at(probe, &mut shape);
             let tip = shape.last().copied().unwrap_or_default();
             self.probe_tips.push(tip.to_array());
+            let contact = self.contact_at(probe, &mut shape).map(|e| e.center_mm);
+            self.probe_contacts.push(contact);
         }
         self.shape_mm = shape;
     }
@@ -910,6 +1215,36 @@ impl BristleState {
         match contact {
             Some(e) => {
                 if let Some((pa, pe)) = self.last_pose {
+                    // Where the physics step was split, the shape is linear only between its
+                    // knots: a pose at each knot the poses step over, so each hull stands for
+                    // motion that is linear again.
+                    let (mut pa, mut pe) = (pa, pe);
+                    let mut mid = mid;
+                    for k in 0..self.knot_alpha.len().saturating_sub(1) {
+                        let knot = self.knot_alpha[k];
+                        if knot <= pa.alpha || knot >= sample.alpha {
+                            continue;
+                        }
+                        let u = (knot - pa.alpha) / (sample.alpha - pa.alpha);
+                        let m = geometry.between(&pa, sample, u);
+                        if let Some(em) = self.contact_at(&m, shape) {
+                            let depth = REFINE_DEPTH;
+                            self.refine(
+                                &pa,
+                                &pe,
+                                &m,
+                                &em,
+                                None,
+                                sample.index,
+                                depth,
+                                geometry,
+                                shape,
+                            );
+                            self.push_pose(&m, &em, sample.index);
+                            (pa, pe) = self.last_pose.unwrap_or((m, em));
+                            mid = None;
+                        }
+                    }
                     let depth = REFINE_DEPTH;
                     self.refine(&pa, &pe, sample, &e, mid, sample.index, depth, geometry, shape);
                 }
@@ -952,7 +1287,8 @@ impl BristleState {
     /// heights at the two stamps less the ferrule's drop below the mean of its heights and
     /// the change of the up direction times the vertex's distance from the ferrule.
     fn may_touch_half_way(&self, half_way: &HalfWay, clearance_mm: [f64; 2]) -> bool {
-        self.half_way_clearance_bound_mm(half_way, clearance_mm) <= 0.0
+        // The bound needs the shape linear between the stamps: not so in a split interval.
+        self.knot_alpha.len() > 1 || self.half_way_clearance_bound_mm(half_way, clearance_mm) <= 0.0
     }
 
     /// The lower bound of the clearance half way of [`BristleState::may_touch_half_way`], mm.

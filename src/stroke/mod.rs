@@ -8,7 +8,7 @@ mod driver;
 
 use serde::{Deserialize, Serialize};
 
-use crate::physics::Relaxation;
+use crate::physics::Statics;
 
 pub use driver::simulate_stroke;
 
@@ -53,8 +53,13 @@ pub struct StrokeContacts {
 /// Knobs of the driver (speed against accuracy; see `docs/BRUSHES.md`).
 #[derive(Debug, Clone, PartialEq)]
 pub struct DriverSettings {
-    /// Arc length between physics steps, mm (the paper: one step per 3 px at 300 dpi).
+    /// Arc length between physics steps, mm (the paper: one step per 3 px at 300 dpi): the
+    /// largest step; quasi-static steps are split where `physics_tolerance_mm` asks.
     pub physics_step_mm: f64,
+    /// Largest difference, mm, between a bristle's change of shape over a quasi-static step
+    /// and the change its previous step predicts, before the step is split in halves (the
+    /// local error of the step: see the stroke driver).
+    pub physics_tolerance_mm: f64,
     /// Arc length between stamps as a fraction of the bristle diameter.
     pub stamp_spacing: f64,
     /// Vertices per bristle, the two root vertices included (at least 3).
@@ -76,17 +81,19 @@ pub struct DriverSettings {
     pub gravity_m_s2: f64,
     /// Brushes with at least this many bristles are stepped in parallel.
     pub parallel_min_bristles: usize,
-    /// Quasi-static bristles (the default): every physics step relaxes each bristle to
-    /// equilibrium (`Rod::settle`), so the result depends on the brush's path, not on the
-    /// pen's speed or the step count. `None` integrates the dynamics with h = the recording's
-    /// time between steps (bristles then swing and flick).
-    pub relaxation: Option<Relaxation>,
+    /// Quasi-static bristles (the default): every physics step takes each bristle to the
+    /// equilibrium its path leads to (`Rod::settle`, one incremental minimization with
+    /// friction), so the result depends on the brush's path, not on the pen's speed or the
+    /// step count. `None` integrates the dynamics with h = the recording's time between
+    /// steps (bristles then swing and flick).
+    pub statics: Option<Statics>,
 }
 
 impl Default for DriverSettings {
     fn default() -> Self {
         Self {
             physics_step_mm: 0.25,
+            physics_tolerance_mm: 0.03,
             stamp_spacing: 0.5,
             vertices_per_bristle: 6,
             tip_probe_spacing_mm: 0.0,
@@ -94,11 +101,11 @@ impl Default for DriverSettings {
             max_physics_interval_s: 1.0 / 120.0,
             min_step_s: 1e-4,
             max_step_s: 1.0 / 60.0,
-            friction: 0.4,
+            friction: 0.2,
             damping_per_s: 8.0,
             gravity_m_s2: 9.81,
             parallel_min_bristles: 32,
-            relaxation: Some(Relaxation::default()),
+            statics: Some(Statics::default()),
         }
     }
 }
@@ -108,6 +115,9 @@ impl Default for DriverSettings {
 pub struct TipProbe {
     pub s_mm: f64,
     pub tips_mm: Vec<[f64; 3]>,
+    /// Every bristle's contact ellipse centre (document space, mm) at `s_mm`, where it
+    /// touches.
+    pub contact_centers_mm: Vec<Option<[f64; 2]>>,
 }
 
 /// What the driver produces for one stroke.

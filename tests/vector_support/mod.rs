@@ -174,7 +174,8 @@ fn check_exact_at(
     let failed = c.hausdorff_mm > 2.0 * tol || c.area_error_mm() > tol || c.min_winding < 0;
     if let (true, Ok(dir)) = (failed, std::env::var("VECTOR_DUMP_DIR")) {
         let json = serde_json::to_string(contacts).unwrap_or_default();
-        let _ = std::fs::write(format!("{dir}/failed-{}.json", name.replace(' ', "_")), json);
+        let _ =
+            std::fs::write(format!("{dir}/failed-{}.json", name.replace([' ', '/'], "_")), json);
     }
     assert!(c.hausdorff_mm <= 2.0 * tol, "{name}: hausdorff {}", c.hausdorff_mm);
     assert!(c.area_error_mm() <= tol, "{name}: area error {}", c.area_error_mm());
