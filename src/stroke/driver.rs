@@ -9,8 +9,12 @@
 //! At a stamp, each bristle's shape is linearly interpolated between the two physics states
 //! around it (brush frame) and placed with the ferrule pose of the smooth path at the stamp.
 //!
-//! Each stroke starts from a brush at rest, lowered onto the first pose (pre-roll). Physics
-//! steps are split so the ferrule moves and turns at most `physics_step_mm` per step.
+//! Each stroke starts from a brush at rest, lowered onto the first pose (pre-roll: at 45
+//! degrees along the stroke's first direction, straight down for a dab), without stamps.
+//! Physics steps are split so the ferrule moves and turns at most `physics_step_mm` per step;
+//! each bristle's step is then checked against the change its previous step predicts and
+//! redone in halves where it is over the tolerance (error control; a snap is settled through
+//! by gradient flow). Every part's end is a knot with its own pose.
 //!
 //! Skips: a sleeping (or motionless, out-of-reach) bristle is not stepped until the canvas
 //! comes within its reach or gravity turns in the brush frame; a step every bristle skips is a

@@ -655,11 +655,7 @@ type LoopPolygon = (Vec<Point>, Vec<(Point, Point)>);
 /// arc as segments (forward arcs as chords and tangent wedges: one wedge per arc, or with
 /// `fine` as many as keep each within a quarter of [`CONTAIN_EPS_MM`] of its arc). None where
 /// the wedges would not do (an arc turning a quarter turn, or needing too many).
-fn loop_polygon(
-    pieces: &[Seg],
-    backward: usize,
-    fine: bool,
-) -> Option<LoopPolygon> {
+fn loop_polygon(pieces: &[Seg], backward: usize, fine: bool) -> Option<LoopPolygon> {
     let mut corners = Vec::new();
     let mut edges = Vec::new();
     for (k, seg) in pieces.iter().enumerate() {
