@@ -11,7 +11,7 @@ use bristle::error::{BristleError, Result};
 use bristle::input::read_recording;
 use serde::Serialize;
 
-use super::brush_args::{BrushArgs, DriverArgs};
+use super::brush_args::{checked, ranges, BrushArgs, DriverArgs};
 use super::io::{read_input, write_atomic, write_json};
 
 /// Recordings benched when none are given: every bundled fixture.
@@ -51,7 +51,7 @@ pub struct BenchArgs {
     /// bristles, tolerance_mm.
     #[arg(long, value_name = "KNOBS", value_delimiter = ',')]
     pub knobs: Vec<String>,
-    /// Curve-fit tolerance of the default settings, mm.
+    /// Curve-fit tolerance of the default settings, mm, 0.001..=10.
     #[arg(long, value_name = "MM", default_value_t = bristle::pipeline::DEFAULT_TOLERANCE_MM)]
     pub tolerance: f64,
     #[command(flatten)]
@@ -80,7 +80,7 @@ pub fn run(args: BenchArgs) -> Result<i32> {
     let defaults = Settings {
         brush: args.brush.params()?,
         driver: args.driver.settings()?,
-        tolerance_mm: args.tolerance,
+        tolerance_mm: checked(args.tolerance, "tolerance", ranges::TOLERANCE_MM, "mm")?,
     };
     let mut inputs: Vec<String> = if args.inputs.is_empty() {
         DEFAULT_INPUTS.iter().map(|s| s.to_string()).collect()

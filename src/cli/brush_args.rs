@@ -113,14 +113,14 @@ pub fn load_brush(name_or_file: &str) -> Result<BrushParams> {
 #[derive(clap::Args, Debug, Clone)]
 pub struct DriverArgs {
     /// Arc length between physics steps, mm: the largest step (steps are split where their
-    /// error asks).
+    /// error asks). 0.001..=10.
     #[arg(long, value_name = "MM", default_value_t = 0.25)]
     pub physics_step: f64,
     /// Error a physics step of 0.25 mm may have before it is split, mm (scaled with the
-    /// physics step).
+    /// physics step). 0.0001..=10.
     #[arg(long, value_name = "MM", default_value_t = 0.03)]
     pub physics_tolerance: f64,
-    /// Stamp spacing as a fraction of the bristle diameter.
+    /// Stamp spacing as a fraction of the bristle diameter, 0.01..=4.
     #[arg(long, value_name = "FRACTION", default_value_t = 0.5)]
     pub stamp_spacing: f64,
     /// Vertices per bristle (two root vertices included), 3..64.
@@ -128,15 +128,36 @@ pub struct DriverArgs {
     pub vertices: usize,
 }
 
+/// Ranges of the numeric knobs (inclusive): each means something physically, and outside it a
+/// render either runs away (a 1 nm physics step, a 1e-9 mm fit tolerance) or is meaningless.
+pub mod ranges {
+    /// Physics step, mm: from a micrometre (far below any stylus's precision) to 10 mm (most
+    /// of a bristle's length).
+    pub const PHYSICS_STEP_MM: (f64, f64) = (0.001, 10.0);
+    /// Error a 0.25 mm physics step may have before it is split, mm.
+    pub const PHYSICS_TOLERANCE_MM: (f64, f64) = (0.0001, 10.0);
+    /// Stamp spacing, fraction of the bristle diameter.
+    pub const STAMP_SPACING: (f64, f64) = (0.01, 4.0);
+    /// Curve-fit tolerance, mm: a micrometre up to 10 mm.
+    pub const TOLERANCE_MM: (f64, f64) = (0.001, 10.0);
+}
+
+/// `value` if it is a number within `range`, else a usage error naming the option, the value
+/// and the range.
+pub fn checked(value: f64, option: &str, range: (f64, f64), unit: &str) -> Result<f64> {
+    if value.is_finite() && (range.0..=range.1).contains(&value) {
+        Ok(value)
+    } else {
+        let unit = if unit.is_empty() { String::new() } else { format!(" {unit}") };
+        Err(BristleError::usage(format!(
+            "--{option} must be in {} ..= {}{unit}, got {value}",
+            range.0, range.1
+        )))
+    }
+}
+
 impl DriverArgs {
     pub fn settings(&self) -> Result<bristle::stroke::DriverSettings> {
-        let positive = |v: f64, name: &str| {
-            if v.is_finite() && v > 0.0 {
-                Ok(v)
-            } else {
-                Err(BristleError::usage(format!("--{name} must be a positive number, got {v}")))
-            }
-        };
         if !(3..=64).contains(&self.vertices) {
             return Err(BristleError::usage(format!(
                 "--vertices must be 3..64, got {}",
@@ -145,9 +166,24 @@ impl DriverArgs {
         }
         let defaults = bristle::stroke::DriverSettings::default();
         Ok(bristle::stroke::DriverSettings {
-            physics_step_mm: positive(self.physics_step, "physics-step")?,
-            physics_tolerance_mm: positive(self.physics_tolerance, "physics-tolerance")?,
-            stamp_spacing: positive(self.stamp_spacing, "stamp-spacing")?,
+            physics_step_mm: checked(
+                self.physics_step,
+                "physics-step",
+                ranges::PHYSICS_STEP_MM,
+                "mm",
+            )?,
+            physics_tolerance_mm: checked(
+                self.physics_tolerance,
+                "physics-tolerance",
+                ranges::PHYSICS_TOLERANCE_MM,
+                "mm",
+            )?,
+            stamp_spacing: checked(
+                self.stamp_spacing,
+                "stamp-spacing",
+                ranges::STAMP_SPACING,
+                "of the bristle diameter",
+            )?,
             vertices_per_bristle: self.vertices,
             ..defaults
         })

@@ -21,7 +21,7 @@ use bristle::stats::Stats;
 use bristle::stroke::{DriverSettings, PosesFile, StrokeContacts};
 use bristle::vector::{write_pdf, write_svg};
 
-use super::brush_args::{BrushArgs, DriverArgs};
+use super::brush_args::{checked, ranges, BrushArgs, DriverArgs};
 use super::io::{read_input, write_atomic, write_json};
 
 #[derive(clap::Args)]
@@ -55,7 +55,7 @@ pub struct RenderArgs {
     /// Input format instead of sniffing: json, inkml, mypaint, xopp, svg.
     #[arg(long, value_name = "FORMAT")]
     pub input_format: Option<String>,
-    /// Curve-fit tolerance of the vector sweeps, mm.
+    /// Curve-fit tolerance of the vector sweeps, mm, 0.001..=10.
     #[arg(long, value_name = "MM", default_value_t = pipeline::DEFAULT_TOLERANCE_MM)]
     pub tolerance: f64,
     /// Blank border around the drawing, mm.
@@ -305,12 +305,7 @@ fn run_single(args: &RenderArgs, job: &Job, inputs: &[String]) -> Result<i32> {
 }
 
 fn job_from_args(args: &RenderArgs) -> Result<Job> {
-    if !(args.tolerance.is_finite() && args.tolerance > 0.0) {
-        return Err(BristleError::usage(format!(
-            "--tolerance must be a positive number of mm, got {}",
-            args.tolerance
-        )));
-    }
+    checked(args.tolerance, "tolerance", ranges::TOLERANCE_MM, "mm")?;
     if !(args.margin.is_finite() && args.margin >= 0.0) {
         return Err(BristleError::usage(format!(
             "--margin must be a non-negative number of mm, got {}",
