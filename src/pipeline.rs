@@ -21,6 +21,48 @@ pub const DEFAULT_TOLERANCE_MM: f64 = 0.01;
 /// Default blank border around a drawing, mm.
 pub const DEFAULT_MARGIN_MM: f64 = 2.0;
 
+/// Work a render of a recording will do, estimated before any of it (so that a setting or an
+/// input that would run for hours can be refused at once).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+pub struct WorkEstimate {
+    /// Physics steps of the whole brush along every stroke's length (and its landing) at
+    /// `physics_step_mm`, times the bristles.
+    pub bristle_steps: u64,
+    /// Stamps along every stroke at the stamp spacing, times the bristles: the contact poses
+    /// held in memory at once for a stroke are at most these.
+    pub poses: u64,
+}
+
+/// [`WorkEstimate`] of `recording` rendered with `brush` and `driver`: from the strokes'
+/// polyline lengths (the smoothed path is no longer), before the error control refines steps
+/// or sleeping bristles and resting brushes are skipped.
+pub fn estimate_work(
+    recording: &Recording,
+    brush: &Brush,
+    driver: &DriverSettings,
+) -> WorkEstimate {
+    let bristles = brush.bristles.len() as f64;
+    let step_mm = driver.physics_step_mm.max(1e-9);
+    let diameter_mm = brush.bristles.iter().map(|b| b.diameter_mm).fold(f64::INFINITY, f64::min);
+    let stamp_mm = (driver.stamp_spacing * diameter_mm).max(1e-9);
+    // The landing lowers the brush by about its longest bristle.
+    let landing_mm = brush.bristles.iter().map(|b| b.rest_length_mm).fold(0.0, f64::max);
+    let (mut steps, mut stamps) = (0.0f64, 0.0f64);
+    for stroke in &recording.strokes {
+        let length_mm: f64 = stroke
+            .samples
+            .windows(2)
+            .map(|w| (w[1].x_mm - w[0].x_mm).hypot(w[1].y_mm - w[0].y_mm))
+            .filter(|d| d.is_finite())
+            .sum();
+        steps += ((length_mm + landing_mm) / step_mm).ceil() + 1.0;
+        stamps += (length_mm / stamp_mm).ceil() + 1.0;
+    }
+    // Saturating: an estimate past u64 is refused like any other large one.
+    let count = |v: f64| if v.is_finite() && v < u64::MAX as f64 { v as u64 } else { u64::MAX };
+    WorkEstimate { bristle_steps: count(steps * bristles), poses: count(stamps * bristles) }
+}
+
 /// Simulates every stroke of a recording with one brush. Strokes are independent (each starts
 /// from a brush at rest above the canvas), so a hover between strokes costs nothing.
 pub fn simulate_recording(

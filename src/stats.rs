@@ -7,6 +7,11 @@ use serde::Serialize;
 
 #[derive(Debug, Clone, Default, PartialEq, Serialize)]
 pub struct Stats {
+    /// Work estimated before simulating ([`crate::pipeline::estimate_work`]): bristle steps
+    /// at the largest physics step, without the error control's refinements or the skips.
+    pub estimated_bristle_steps: u64,
+    /// Contact poses estimated before simulating: stamps times bristles.
+    pub estimated_poses: u64,
     /// Brush-level physics steps taken by the stroke driver.
     pub physics_steps: u64,
     /// Bristle steps actually integrated (physics_steps x awake bristles).

@@ -75,3 +75,65 @@ fn each_knob_outside_its_range_is_refused_at_once() {
         assert!(!out.exists(), "--{option} {value} left {}", out.display());
     }
 }
+
+/// A stroke a kilometre long: 256 million bristle steps at the defaults.
+fn kilometre_stroke() -> PathBuf {
+    let path = out_file("kilometre.json");
+    let json = r#"{"version": 1, "units": "mm", "strokes": [{"samples": [
+        {"x": 0, "y": 0, "pressure": 0.5}, {"x": 1000000, "y": 0, "pressure": 0.5}]}]}"#;
+    std::fs::write(&path, json).unwrap();
+    path
+}
+
+#[test]
+fn a_render_estimated_past_the_limits_is_refused_at_once() {
+    let input = kilometre_stroke();
+    let out = out_file("kilometre.svg");
+    let _ = std::fs::remove_file(&out);
+    let (o, took) = bristle(&["render", input.to_str().unwrap(), "-o", out.to_str().unwrap()]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert_eq!(err.trim().lines().count(), 1, "{err}");
+    assert!(err.contains("kilometre.json") && err.contains("256003648 bristle steps"), "{err}");
+    assert!(err.contains("--physics-step") && err.contains("--no-limits"), "{err}");
+    assert!(took < Duration::from_secs(1), "took {took:?}");
+    assert!(!out.exists());
+    // Fewer bristles bring it under the step limit (64 million), but at a fine stamp spacing
+    // the poses (over 4 million stamps a bristle) still pass theirs.
+    let (o, _) = bristle(&[
+        "render",
+        input.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+        "--bristles",
+        "16",
+        "--stamp-spacing",
+        "0.05",
+    ]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("contact poses") && err.contains("--stamp-spacing"), "{err}");
+}
+
+#[test]
+fn the_work_estimate_is_in_the_stats_and_near_the_work_done() {
+    let input = Path::new(env!("CARGO_MANIFEST_DIR")).join("fixtures/json/example.json");
+    let stats = out_file("example-stats.json");
+    let svg = out_file("example.svg");
+    let args = [
+        "render",
+        input.to_str().unwrap(),
+        "-o",
+        svg.to_str().unwrap(),
+        "--stats",
+        stats.to_str().unwrap(),
+    ];
+    let (o, _) = bristle(&args);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let s: serde_json::Value = serde_json::from_slice(&std::fs::read(&stats).unwrap()).unwrap();
+    let n = |k: &str| s[k].as_u64().unwrap_or_else(|| panic!("{k} in {s}")) as f64;
+    // Measured: 39,040 estimated against 39,988 bristle steps, 25,984 against 21,890 poses.
+    let (steps, poses) =
+        (n("estimated_bristle_steps") / n("bristle_steps"), n("estimated_poses") / n("contacts"));
+    assert!((0.5..2.0).contains(&steps) && (0.5..2.0).contains(&poses), "{steps} {poses}");
+}

@@ -61,6 +61,10 @@ pub struct RenderArgs {
     /// Blank border around the drawing, mm.
     #[arg(long, value_name = "MM", default_value_t = pipeline::DEFAULT_MARGIN_MM)]
     pub margin: f64,
+    /// Render even when the work estimate passes the limits (100 million bristle steps, 50
+    /// million contact poses).
+    #[arg(long)]
+    pub no_limits: bool,
     #[command(flatten)]
     pub brush: BrushArgs,
     #[command(flatten)]
@@ -142,6 +146,7 @@ struct Job {
     driver: DriverSettings,
     tolerance_mm: f64,
     margin_mm: f64,
+    no_limits: bool,
     input_format: Option<InputFormat>,
     raster: RasterArgs,
     color_model: ColorModel,
@@ -334,6 +339,7 @@ fn job_from_args(args: &RenderArgs) -> Result<Job> {
         driver: args.driver.settings()?,
         tolerance_mm: args.tolerance,
         margin_mm: args.margin,
+        no_limits: args.no_limits,
         input_format,
         raster: r.clone(),
         color_model: ColorModel::parse(&r.color_model)?,
@@ -410,6 +416,40 @@ fn progress_bar(len: usize) -> Option<indicatif::ProgressBar> {
 }
 
 /// Renders one input to its targets; returns its counters and stroke count.
+/// Bristle steps a render may be estimated at without `--no-limits`: about 13 minutes of
+/// physics on one core (an hour of handwriting with the default brush is about 28 million).
+const MAX_BRISTLE_STEPS: u64 = 100_000_000;
+/// Contact poses a render may be estimated at without `--no-limits`: about 3 GB of poses.
+const MAX_POSES: u64 = 50_000_000;
+
+/// An error naming the estimate, the limit and the options that bring it down, if the
+/// estimate passes a limit.
+fn refuse_runaway(estimate: &pipeline::WorkEstimate) -> Result<()> {
+    let refuse = |what: &str, n: u64, limit: u64, options: &str| {
+        Err(BristleError::input(format!(
+            "this render is estimated at {n} {what} (limit {limit}); {options}, or pass \
+             --no-limits"
+        )))
+    };
+    if estimate.bristle_steps > MAX_BRISTLE_STEPS {
+        return refuse(
+            "bristle steps",
+            estimate.bristle_steps,
+            MAX_BRISTLE_STEPS,
+            "raise --physics-step or lower --bristles",
+        );
+    }
+    if estimate.poses > MAX_POSES {
+        return refuse(
+            "contact poses",
+            estimate.poses,
+            MAX_POSES,
+            "raise --stamp-spacing or lower --bristles",
+        );
+    }
+    Ok(())
+}
+
 fn render_one(input: &str, targets: &Targets, job: &Job) -> Result<(Stats, usize)> {
     let mut stats = Stats::default();
     let start = Instant::now();
@@ -419,6 +459,12 @@ fn render_one(input: &str, targets: &Targets, job: &Job) -> Result<(Stats, usize
         return Err(BristleError::input("the recording holds no strokes").in_file(input));
     }
     stats.time_s.read += start.elapsed().as_secs_f64();
+    let estimate = pipeline::estimate_work(&recording, &job.brush, &job.driver);
+    stats.estimated_bristle_steps = estimate.bristle_steps;
+    stats.estimated_poses = estimate.poses;
+    if !job.no_limits {
+        refuse_runaway(&estimate).map_err(|e| e.in_file(input))?;
+    }
 
     let sims = pipeline::simulate_recording(&recording, &job.brush, &job.driver, &mut stats);
     let contacts: Vec<&StrokeContacts> = sims.iter().map(|s| &s.contacts).collect();
