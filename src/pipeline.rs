@@ -63,6 +63,36 @@ pub fn estimate_work(
     WorkEstimate { bristle_steps: count(steps * bristles), poses: count(stamps * bristles) }
 }
 
+/// Pixels of the raster canvas of `recording` at `dpi`, estimated before simulating: the
+/// samples' bounds grown by the brush's reach (its longest bristle plus its size) and the
+/// margin on every side. At least the canvas [`view_box_mm`] gives after simulating, which
+/// holds only where bristles touched.
+pub fn estimate_canvas_px(recording: &Recording, brush: &Brush, margin_mm: f64, dpi: f64) -> u64 {
+    let mut lo = [f64::INFINITY; 2];
+    let mut hi = [f64::NEG_INFINITY; 2];
+    for s in recording.strokes.iter().flat_map(|s| &s.samples) {
+        for (k, v) in [s.x_mm, s.y_mm].into_iter().enumerate() {
+            if v.is_finite() {
+                lo[k] = lo[k].min(v);
+                hi[k] = hi[k].max(v);
+            }
+        }
+    }
+    if !(lo[0] <= hi[0] && lo[1] <= hi[1]) {
+        return 0;
+    }
+    let reach_mm =
+        brush.bristles.iter().map(|b| b.rest_length_mm).fold(0.0, f64::max) + brush.params.size_mm;
+    let grow = 2.0 * (reach_mm + margin_mm.max(0.0));
+    let px = |mm: f64| ((mm + grow) * dpi / 25.4).ceil().max(1.0);
+    let pixels = px(hi[0] - lo[0]) * px(hi[1] - lo[1]);
+    if pixels.is_finite() && pixels < u64::MAX as f64 {
+        pixels as u64
+    } else {
+        u64::MAX
+    }
+}
+
 /// Simulates every stroke of a recording with one brush. Strokes are independent (each starts
 /// from a brush at rest above the canvas), so a hover between strokes costs nothing.
 pub fn simulate_recording(

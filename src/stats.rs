@@ -12,6 +12,8 @@ pub struct Stats {
     pub estimated_bristle_steps: u64,
     /// Contact poses estimated before simulating: stamps times bristles.
     pub estimated_poses: u64,
+    /// Raster canvas pixels estimated before simulating (0 without a raster output).
+    pub estimated_canvas_pixels: u64,
     /// Brush-level physics steps taken by the stroke driver.
     pub physics_steps: u64,
     /// Bristle steps actually integrated (physics_steps x awake bristles).

@@ -33,8 +33,9 @@ fn render(option: &str, value: &str) -> (std::process::Output, Duration, PathBuf
 }
 
 /// (option, lowest, highest, a value below, a value above).
-const RANGES: [(&str, &str, &str, &str, &str); 4] = [
+const RANGES: [(&str, &str, &str, &str, &str); 5] = [
     ("tolerance", "0.001", "10", "0.0009", "10.5"),
+    ("margin", "0", "1000", "-1", "1001"),
     ("physics-step", "0.001", "10", "1e-9", "11"),
     ("physics-tolerance", "0.0001", "10", "0.00009", "20"),
     ("stamp-spacing", "0.01", "4", "1e-9", "4.5"),
@@ -136,4 +137,39 @@ fn the_work_estimate_is_in_the_stats_and_near_the_work_done() {
     let (steps, poses) =
         (n("estimated_bristle_steps") / n("bristle_steps"), n("estimated_poses") / n("contacts"));
     assert!((0.5..2.0).contains(&steps) && (0.5..2.0).contains(&poses), "{steps} {poses}");
+}
+
+#[test]
+fn a_raster_canvas_estimated_past_the_limit_is_refused_at_once() {
+    let input = Path::new(env!("CARGO_MANIFEST_DIR")).join("fixtures/json/example.json");
+    let png = out_file("huge.png");
+    let _ = std::fs::remove_file(&png);
+    let args = [
+        "render",
+        input.to_str().unwrap(),
+        "-o",
+        png.to_str().unwrap(),
+        "--dpi",
+        "4800",
+        "--margin",
+        "1000",
+    ];
+    let (o, took) = bristle(&args);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert_eq!(err.trim().lines().count(), 1, "{err}");
+    assert!(err.contains("canvas pixels") && err.contains("--dpi"), "{err}");
+    assert!(took < Duration::from_secs(1), "took {took:?}");
+    assert!(!png.exists());
+    // The same margin for SVG output needs no canvas and renders.
+    let svg = out_file("huge-margin.svg");
+    let (o, _) = bristle(&[
+        "render",
+        input.to_str().unwrap(),
+        "-o",
+        svg.to_str().unwrap(),
+        "--margin",
+        "1000",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
 }

@@ -140,6 +140,8 @@ pub mod ranges {
     pub const STAMP_SPACING: (f64, f64) = (0.01, 4.0);
     /// Curve-fit tolerance, mm: a micrometre up to 10 mm.
     pub const TOLERANCE_MM: (f64, f64) = (0.001, 10.0);
+    /// Blank border around a drawing, mm: up to a metre.
+    pub const MARGIN_MM: (f64, f64) = (0.0, 1000.0);
 }
 
 /// `value` if it is a number within `range`, else a usage error naming the option, the value

@@ -58,11 +58,11 @@ pub struct RenderArgs {
     /// Curve-fit tolerance of the vector sweeps, mm, 0.001..=10.
     #[arg(long, value_name = "MM", default_value_t = pipeline::DEFAULT_TOLERANCE_MM)]
     pub tolerance: f64,
-    /// Blank border around the drawing, mm.
+    /// Blank border around the drawing, mm, 0..=1000.
     #[arg(long, value_name = "MM", default_value_t = pipeline::DEFAULT_MARGIN_MM)]
     pub margin: f64,
     /// Render even when the work estimate passes the limits (100 million bristle steps, 50
-    /// million contact poses).
+    /// million contact poses, 300 million canvas pixels).
     #[arg(long)]
     pub no_limits: bool,
     #[command(flatten)]
@@ -311,12 +311,7 @@ fn run_single(args: &RenderArgs, job: &Job, inputs: &[String]) -> Result<i32> {
 
 fn job_from_args(args: &RenderArgs) -> Result<Job> {
     checked(args.tolerance, "tolerance", ranges::TOLERANCE_MM, "mm")?;
-    if !(args.margin.is_finite() && args.margin >= 0.0) {
-        return Err(BristleError::usage(format!(
-            "--margin must be a non-negative number of mm, got {}",
-            args.margin
-        )));
-    }
+    checked(args.margin, "margin", ranges::MARGIN_MM, "mm")?;
     let r = &args.raster;
     if !(r.dpi.is_finite() && r.dpi > 0.0 && r.dpi <= 4800.0) {
         return Err(BristleError::usage(format!("--dpi must be in (0, 4800], got {}", r.dpi)));
@@ -421,10 +416,13 @@ fn progress_bar(len: usize) -> Option<indicatif::ProgressBar> {
 const MAX_BRISTLE_STEPS: u64 = 100_000_000;
 /// Contact poses a render may be estimated at without `--no-limits`: about 3 GB of poses.
 const MAX_POSES: u64 = 50_000_000;
+/// Raster canvas pixels without `--no-limits`: A4 at 1200 dpi is 140 million; 300 million
+/// take 1.2 GB as 8-bit RGBA, 6 GB as 32-bit CMYK with alpha.
+const MAX_CANVAS_PIXELS: u64 = 300_000_000;
 
 /// An error naming the estimate, the limit and the options that bring it down, if the
 /// estimate passes a limit.
-fn refuse_runaway(estimate: &pipeline::WorkEstimate) -> Result<()> {
+fn refuse_runaway(estimate: &pipeline::WorkEstimate, canvas_pixels: u64) -> Result<()> {
     let refuse = |what: &str, n: u64, limit: u64, options: &str| {
         Err(BristleError::input(format!(
             "this render is estimated at {n} {what} (limit {limit}); {options}, or pass \
@@ -447,6 +445,14 @@ fn refuse_runaway(estimate: &pipeline::WorkEstimate) -> Result<()> {
             "raise --stamp-spacing or lower --bristles",
         );
     }
+    if canvas_pixels > MAX_CANVAS_PIXELS {
+        return refuse(
+            "canvas pixels",
+            canvas_pixels,
+            MAX_CANVAS_PIXELS,
+            "lower --dpi or --margin",
+        );
+    }
     Ok(())
 }
 
@@ -462,8 +468,14 @@ fn render_one(input: &str, targets: &Targets, job: &Job) -> Result<(Stats, usize
     let estimate = pipeline::estimate_work(&recording, &job.brush, &job.driver);
     stats.estimated_bristle_steps = estimate.bristle_steps;
     stats.estimated_poses = estimate.poses;
+    let wants_raster =
+        targets.preview.is_some() || targets.output.as_ref().is_some_and(|(_, f)| f.is_raster());
+    if wants_raster {
+        stats.estimated_canvas_pixels =
+            pipeline::estimate_canvas_px(&recording, &job.brush, job.margin_mm, job.raster.dpi);
+    }
     if !job.no_limits {
-        refuse_runaway(&estimate).map_err(|e| e.in_file(input))?;
+        refuse_runaway(&estimate, stats.estimated_canvas_pixels).map_err(|e| e.in_file(input))?;
     }
 
     let sims = pipeline::simulate_recording(&recording, &job.brush, &job.driver, &mut stats);
