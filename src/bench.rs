@@ -338,33 +338,6 @@ fn errors(run: &RunOutput, reference: &RunOutput, same_bristles: bool) -> Errors
     sum.result(same_bristles.then(|| probe_rms_mm(&run.sims, &reference.sims)))
 }
 
-/// Region Hausdorff distance (the largest over strokes, mm) between the exact sweeps of two
-/// simulations of the same recording.
-pub fn region_hausdorff_mm(run: &[StrokeSimulation], reference: &[StrokeSimulation]) -> f64 {
-    let mut sum = ErrorSum::default();
-    sum.add_all(
-        run.iter().zip(reference).map(|(a, b)| (envelope_union(a), envelope_union(b))).collect(),
-    );
-    sum.region_hausdorff_mm
-}
-
-/// Diagnostic: per bristle, the region Hausdorff distance between two runs' exact sweeps and
-/// where it is attained.
-pub fn per_bristle_region_mm(
-    a: &StrokeSimulation,
-    b: &StrokeSimulation,
-) -> Vec<(u32, f64, [f64; 2])> {
-    a.contacts
-        .bristles
-        .iter()
-        .zip(&b.contacts.bristles)
-        .map(|(x, y)| {
-            let c = compare(&envelope_path(x), &envelope_path(y), MEASURE_RESOLUTION);
-            (x.id, c.region_hausdorff_mm, [c.region_worst_at.x, c.region_worst_at.y])
-        })
-        .collect()
-}
-
 /// Errors of a run's fitted sweeps against their own exact envelope outlines (the unfitted
 /// sweeps every other knob is measured on, checked against the hull unions by the exactness
 /// tests; comparing with the outlines instead of the per-pose hulls is about twice as fast),

@@ -150,9 +150,8 @@ pub fn checked(value: f64, option: &str, range: (f64, f64), unit: &str) -> Resul
     if value.is_finite() && (range.0..=range.1).contains(&value) {
         Ok(value)
     } else {
-        let unit = if unit.is_empty() { String::new() } else { format!(" {unit}") };
         Err(BristleError::usage(format!(
-            "--{option} must be in {} ..= {}{unit}, got {value}",
+            "--{option} must be in {} ..= {} {unit}, got {value}",
             range.0, range.1
         )))
     }
