@@ -78,12 +78,16 @@ fn tight() -> Statics {
 /// The pressed bristle of [`pressed`] dragged 4 mm sideways (the canvas slides along +y
 /// under it) in steps of `step_mm`: the tip (mm) after each mm.
 fn sideways_drag(vertices: usize, step_mm: f64) -> Vec<DVec3> {
+    sideways_drag_with(vertices, step_mm, &tight())
+}
+
+fn sideways_drag_with(vertices: usize, step_mm: f64, statics: &Statics) -> Vec<DVec3> {
     let mut rod = pressed(vertices, step_mm, 0.4);
     let per_mm = (1.0 / step_mm).round() as usize;
     let slide = CanvasMotion::slide(DVec3::new(0.0, step_mm * 1e-3, 0.0));
     let mut tips = Vec::new();
     for k in 1..=4 * per_mm {
-        let report = rod.settle(&canvas_env(CANVAS_Z_M, 0.4), &slide, &tight());
+        let report = rod.settle(&canvas_env(CANVAS_Z_M, 0.4), &slide, statics);
         assert!(report.converged && report.vertices_in_contact >= 1, "step {k}: {report:?}");
         for x in &rod.positions()[2..] {
             assert!(x.z > CANVAS_Z_M, "{x}");
@@ -129,6 +133,29 @@ fn a_sideways_drag_converges_with_the_step_and_the_vertex_count() {
         let orders = observed_orders(&tips);
         println!("after {} mm, 6/12/24/48 vertices: tips {tips:?}, orders {orders:?}", mm + 1);
         assert!(orders.iter().all(|&p| p >= 0.9), "after {} mm: {orders:?}", mm + 1);
+    }
+}
+
+#[test]
+fn the_first_order_anchor_converges_at_first_order_and_prediction_only_saves_iterations() {
+    // Backward-Euler friction anchors (no BDF2): still convergent, at about first order, and
+    // less accurate than the default's at the same step.
+    let first_order = Statics { second_order: false, ..tight() };
+    let steps = [0.25, 0.125, 0.0625, 0.03125];
+    let runs: Vec<DVec3> =
+        steps.iter().map(|&s| sideways_drag_with(6, s, &first_order)[3]).collect();
+    let orders = observed_orders(&runs);
+    println!("first-order anchors, tip after 4 mm: {runs:?}, orders {orders:?}");
+    assert!(orders.iter().all(|&p| p >= 0.8), "{orders:?}");
+    let reference = sideways_drag(6, 0.015625)[3];
+    let default_error = (sideways_drag(6, 0.0625)[3] - reference).length();
+    let first_order_error = (runs[2] - reference).length();
+    println!("at 0.0625 mm: error {default_error:.2e} mm (BDF2), {first_order_error:.2e} mm (BE)");
+    assert!(first_order_error > 2.0 * default_error, "{first_order_error} vs {default_error}");
+    // The predicted start changes where Newton begins, not the equilibrium it finds.
+    let unpredicted = Statics { predict: false, ..tight() };
+    for (a, b) in sideways_drag_with(6, 0.125, &unpredicted).iter().zip(sideways_drag(6, 0.125)) {
+        assert!((*a - b).length() < 1e-6, "{a} vs {b}");
     }
 }
 
