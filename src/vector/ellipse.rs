@@ -165,10 +165,21 @@ impl Seg {
     pub fn length(&self) -> f64 {
         match *self {
             Seg::Line(p0, p1) => (p1 - p0).hypot(),
-            Seg::Arc { .. } => {
+            Seg::Arc { e, phi0, dphi } => {
+                // Midpoint rule over N pieces of the speed |d point / d phi| =
+                // sqrt(a^2 sin^2 + b^2 cos^2) (the axes are orthonormal), the angles stepped
+                // by rotation: two sin_cos calls instead of N.
                 const N: usize = 8;
-                (0..N).map(|i| self.deriv((i as f64 + 0.5) / N as f64).hypot()).sum::<f64>()
-                    / N as f64
+                let h = dphi / N as f64;
+                let (mut s, mut c) = (phi0 + 0.5 * h).sin_cos();
+                let (sh, ch) = h.sin_cos();
+                let (a2, b2) = (e.a * e.a, e.b * e.b);
+                let mut sum = 0.0;
+                for _ in 0..N {
+                    sum += (a2 * s * s + b2 * c * c).sqrt();
+                    (s, c) = (s * ch + c * sh, c * ch - s * sh);
+                }
+                sum * h.abs()
             }
         }
     }
