@@ -75,3 +75,15 @@ impl fmt::Display for BristleError {
 impl std::error::Error for BristleError {}
 
 pub type Result<T> = std::result::Result<T, BristleError>;
+
+/// The one wording of every range error: "must be in LO ..= HI UNIT, got VALUE" (the caller
+/// puts the option or field in front).
+pub fn out_of_range<T: fmt::Display>(value: T, range: (T, T), unit: &str) -> String {
+    let unit = if unit.is_empty() { String::new() } else { format!(" {unit}") };
+    format!("must be in {} ..= {}{unit}, got {value}", range.0, range.1)
+}
+
+/// Whether `value` is a number within the inclusive `range` (NaN and infinities never are).
+pub fn within(value: f64, range: (f64, f64)) -> bool {
+    value.is_finite() && (range.0..=range.1).contains(&value)
+}

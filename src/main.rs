@@ -32,8 +32,38 @@ enum Command {
     Bench(Box<cli::bench::BenchArgs>),
 }
 
+/// Parses the command line; a mistake in it is one line `bristle: ...` and exit 2, like every
+/// other error (clap's own report spans several lines: its tip joins the line, its usage
+/// reminder is dropped). Help and version print as clap writes them.
+fn parse_cli() -> Cli {
+    use clap::error::ErrorKind;
+    match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => match e.kind() {
+            ErrorKind::DisplayHelp
+            | ErrorKind::DisplayVersion
+            | ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand => e.exit(),
+            _ => {
+                let text = e.render().to_string();
+                let mut line = String::new();
+                let parts = text.lines().map(str::trim).filter(|l| {
+                    !l.is_empty() && !l.starts_with("Usage:") && !l.starts_with("For more")
+                });
+                for part in parts {
+                    if !line.is_empty() {
+                        line.push_str(if line.ends_with(':') { " " } else { "; " });
+                    }
+                    line.push_str(part.strip_prefix("error: ").unwrap_or(part));
+                }
+                eprintln!("bristle: {line} (see --help)");
+                std::process::exit(2);
+            }
+        },
+    }
+}
+
 fn main() {
-    let cli = Cli::parse();
+    let cli = parse_cli();
     let result = match cli.command {
         Command::Inspect(args) => cli::inspect::run(args),
         Command::Rod(args) => cli::rod::run(args),

@@ -65,7 +65,7 @@ fn bad_brushes_are_one_line_errors_with_exit_code_2() {
     std::fs::write(&bad_value, r#"{"bristles": 0}"#).unwrap();
     let cases: [(&str, &str); 3] = [
         (bad_json.to_str().unwrap(), "line 3"),
-        (bad_value.to_str().unwrap(), "bristles: must be 1..4096"),
+        (bad_value.to_str().unwrap(), "zero.json: bristles: must be in 1 ..= 4096, got 0"),
         ("round-pointy", "unknown brush"),
     ];
     for (brush, expected) in cases {

@@ -1,6 +1,7 @@
-//! The numeric knobs' ranges: at each end a render runs, just outside it `bristle render`
-//! refuses at once (exit 2, one line naming the option, the value and the range) instead of
-//! running away (a 1e-9 mm fit tolerance once filled 23 GB).
+//! The numeric options' ranges: at each end and just inside it a render runs, just outside it
+//! `bristle render` refuses at once (exit 2, one line naming the option, the value and the
+//! range) instead of running away (a 1e-9 mm fit tolerance once filled 23 GB). Brush files
+//! get the same ranges, the error naming the file and the field.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -18,53 +19,86 @@ fn out_file(name: &str) -> PathBuf {
     dir.join(name)
 }
 
-/// A one-sample dab with two bristles: the cheapest real render.
+/// A one-sample dab with two bristles (unless the option is `bristles`): the cheapest real
+/// render, to SVG, or to PNG for the raster options.
 fn render(option: &str, value: &str) -> (std::process::Output, Duration, PathBuf) {
     let input =
         Path::new(env!("CARGO_MANIFEST_DIR")).join("fixtures/json/perfect_freehand_onePoint.json");
-    let out = out_file(&format!("{option}-{value}.svg"));
+    let raster = ["dpi", "load", "wetness", "mixing"].contains(&option);
+    let name = format!("{option}-{}", value.replace('/', "of"));
+    let out = out_file(&format!("{name}.{}", if raster { "png" } else { "svg" }));
     let _ = std::fs::remove_file(&out);
     // `--option=value`, so that a negative value reaches the check instead of clap's parser.
     let flag = format!("--{option}={value}");
-    let args =
-        ["render", input.to_str().unwrap(), "-o", out.to_str().unwrap(), "--bristles", "2", &flag];
+    let mut args = vec!["render", input.to_str().unwrap(), "-o", out.to_str().unwrap(), &flag];
+    if option != "bristles" {
+        args.extend(["--bristles", "2"]);
+    }
+    if option == "dpi" {
+        // A small brush and no margin keep the 4800 dpi canvas small.
+        args.extend(["--margin", "0", "--size", "1", "--length", "1"]);
+    }
     let (o, t) = bristle(&args);
     (o, t, out)
 }
 
-/// (option, lowest, highest, a value below, a value above).
-const RANGES: [(&str, &str, &str, &str, &str); 5] = [
-    ("tolerance", "0.001", "10", "0.0009", "10.5"),
-    ("margin", "0", "1000", "-1", "1001"),
-    ("physics-step", "0.001", "10", "1e-9", "11"),
-    ("physics-tolerance", "0.0001", "10", "0.00009", "20"),
-    ("stamp-spacing", "0.01", "4", "1e-9", "4.5"),
+/// Every numeric option of `render`: (option, lowest, highest, just inside each end, just
+/// outside each end).
+type Range = (&'static str, [&'static str; 2], [&'static str; 2], [&'static str; 2]);
+const RANGES: [Range; 18] = [
+    ("tolerance", ["0.001", "10"], ["0.0011", "9.9"], ["0.0009", "10.5"]),
+    ("margin", ["0", "1000"], ["0.1", "999"], ["-1", "1001"]),
+    ("physics-step", ["0.001", "10"], ["0.0011", "9.9"], ["1e-9", "11"]),
+    ("physics-tolerance", ["0.0001", "10"], ["0.00011", "9.9"], ["0.00009", "20"]),
+    ("stamp-spacing", ["0.01", "4"], ["0.011", "3.9"], ["1e-9", "4.5"]),
+    ("vertices", ["3", "64"], ["4", "63"], ["2", "65"]),
+    ("dpi", ["10", "4800"], ["11", "4799"], ["9.9", "4801"]),
+    ("load", ["0", "1"], ["0.01", "0.99"], ["-0.01", "1.01"]),
+    ("wetness", ["0", "1"], ["0.01", "0.99"], ["-0.01", "1.01"]),
+    ("mixing", ["0", "1"], ["0.01", "0.99"], ["-0.01", "1.01"]),
+    ("size", ["0.1", "300"], ["0.11", "299"], ["0.09", "301"]),
+    ("length", ["0.5", "300"], ["0.51", "299"], ["0.49", "301"]),
+    ("bristles", ["1", "4096"], ["2", "4095"], ["0", "4097"]),
+    ("stiffness", ["0", "1"], ["0.01", "0.99"], ["-0.01", "1.01"]),
+    ("thickness", ["0", "1"], ["0.01", "0.99"], ["-0.01", "1.01"]),
+    ("opacity", ["0", "1"], ["0.01", "0.99"], ["-0.01", "1.01"]),
+    // Any 64-bit seed is a seed; outside u64 the parser refuses it (no range to name).
+    ("seed", ["0", "18446744073709551615"], ["1", "18446744073709551614"], ["-1", "1e3"]),
+    // Shard K of N: K from 1 to N.
+    ("shard", ["1/1", "3/3"], ["1/2", "2/3"], ["0/1", "2/1"]),
 ];
 
 #[test]
-fn each_knob_renders_at_the_ends_of_its_range() {
-    for (option, lo, hi, _, _) in RANGES {
-        for value in [lo, hi] {
+fn each_option_renders_at_and_just_inside_the_ends_of_its_range() {
+    for (option, ends, inside, _) in RANGES {
+        for value in ends.into_iter().chain(inside) {
             let (o, _, out) = render(option, value);
             assert!(
                 o.status.success(),
                 "--{option} {value}: {}",
                 String::from_utf8_lossy(&o.stderr)
             );
-            assert!(std::fs::metadata(&out).unwrap().len() > 0, "--{option} {value}");
+            // A shard other than the first of a one-input run selects nothing to render.
+            let selected = option != "shard" || value.starts_with("1/");
+            assert_eq!(out.exists(), selected, "--{option} {value}");
+            if selected {
+                assert!(std::fs::metadata(&out).unwrap().len() > 0, "--{option} {value}");
+            }
         }
     }
 }
 
 #[test]
-fn each_knob_outside_its_range_is_refused_at_once() {
+fn each_option_outside_its_range_is_refused_at_once() {
     let mut cases: Vec<(&str, &str)> =
-        RANGES.iter().flat_map(|r| [(r.0, r.3), (r.0, r.4)]).collect();
+        RANGES.iter().flat_map(|r| [(r.0, r.3[0]), (r.0, r.3[1])]).collect();
     cases.extend([
         ("tolerance", "1e-9"),
+        ("stamp-spacing", "1e-9"),
         ("dpi", "1e9"),
         ("tolerance", "NaN"),
         ("physics-step", "-1"),
+        ("size", "inf"),
     ]);
     for (option, value) in cases {
         let (o, took, out) = render(option, value);
@@ -72,8 +106,89 @@ fn each_knob_outside_its_range_is_refused_at_once() {
         assert_eq!(o.status.code(), Some(2), "--{option} {value}: {err}");
         assert_eq!(err.trim().lines().count(), 1, "--{option} {value}: {err}");
         assert!(err.contains(&format!("--{option}")), "--{option} {value}: {err}");
+        // The value as typed, or as the number it parses to (1e-9 shows as 0.000000001).
+        let parsed = value.parse::<f64>().map(|v| v.to_string()).unwrap_or_default();
+        assert!(err.contains(value) || err.contains(&parsed), "--{option} {value}: {err}");
+        if !["seed", "shard"].contains(&option) {
+            assert!(err.contains(" must be in ") && err.contains(" ..= "), "{err}");
+        }
         assert!(took < Duration::from_secs(1), "--{option} {value} took {took:?}");
         assert!(!out.exists(), "--{option} {value} left {}", out.display());
+    }
+}
+
+#[test]
+fn bench_checks_its_options_before_any_work() {
+    for (flag, value) in [("--repeats", "0"), ("--repeats", "101"), ("--physics-step", "1e-9")] {
+        let out_dir = out_file(&format!("bench{flag}{value}"));
+        let args = ["bench", "--quick", "--out", out_dir.to_str().unwrap(), flag, value];
+        let (o, took) = bristle(&args);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{flag} {value}: {err}");
+        assert_eq!(err.trim().lines().count(), 1, "{err}");
+        assert!(err.contains(flag) && err.contains(" must be in "), "{err}");
+        assert!(took < Duration::from_secs(1), "{flag} {value} took {took:?}");
+        assert!(!out_dir.exists());
+    }
+}
+
+/// The round-point preset as JSON, with `field` (a dotted path) set to `value`.
+fn brush_file(field: &str, value: serde_json::Value) -> PathBuf {
+    let (o, _) = bristle(&["brushes", "--save", "round-point"]);
+    assert!(o.status.success());
+    let mut brush: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let mut slot = &mut brush;
+    for key in field.split('.') {
+        slot = &mut slot[key];
+    }
+    *slot = value;
+    let path = out_file(&format!("brush-{field}-{}.json", slot));
+    std::fs::write(&path, serde_json::to_vec_pretty(&brush).unwrap()).unwrap();
+    path
+}
+
+#[test]
+fn brush_files_get_the_same_ranges_naming_the_file_and_the_field() {
+    use serde_json::json;
+    let input =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("fixtures/json/perfect_freehand_onePoint.json");
+    // (field, in range at the ends, just outside).
+    let cases: [(&str, [serde_json::Value; 2], [serde_json::Value; 2]); 8] = [
+        ("size_mm", [json!(0.1), json!(300)], [json!(0.09), json!(301)]),
+        ("length_mm", [json!(0.5), json!(300)], [json!(0.49), json!(301)]),
+        ("bristles", [json!(1), json!(4)], [json!(0), json!(4097)]),
+        ("stiffness", [json!(0), json!(1)], [json!(-0.01), json!(1.01)]),
+        ("thickness", [json!(0), json!(1)], [json!(-0.01), json!(1.01)]),
+        ("opacity", [json!(0), json!(1)], [json!(-0.01), json!(1.01)]),
+        ("jitter_deg", [json!(0), json!(30)], [json!(-1), json!(31)]),
+        ("tip.fan_spread_deg", [json!(0), json!(170)], [json!(-1), json!(171)]),
+    ];
+    let out = out_file("brush-file.svg");
+    for (field, inside, outside) in cases {
+        for (value, ok) in inside.into_iter().map(|v| (v, true)).chain(outside.map(|v| (v, false)))
+        {
+            let _ = std::fs::remove_file(&out);
+            let brush = brush_file(field, value.clone());
+            let mut args = vec!["render", input.to_str().unwrap(), "-o", out.to_str().unwrap()];
+            args.extend(["--brush", brush.to_str().unwrap()]);
+            if field != "bristles" {
+                args.extend(["--bristles", "2"]);
+            }
+            let (o, took) = bristle(&args);
+            let err = String::from_utf8_lossy(&o.stderr);
+            if ok {
+                assert!(o.status.success(), "{field} {value}: {err}");
+                assert!(out.exists(), "{field} {value}");
+                continue;
+            }
+            assert_eq!(o.status.code(), Some(2), "{field} {value}: {err}");
+            assert_eq!(err.trim().lines().count(), 1, "{err}");
+            let expected = format!("{}: {field}: must be in ", brush.display());
+            assert!(err.contains(&expected), "{field} {value}: {err}");
+            assert!(err.contains(&format!("got {value}")), "{field} {value}: {err}");
+            assert!(took < Duration::from_secs(1), "{field} {value} took {took:?}");
+            assert!(!out.exists());
+        }
     }
 }
 

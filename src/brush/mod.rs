@@ -16,7 +16,7 @@ mod presets;
 
 use serde::{Deserialize, Serialize};
 
-use crate::error::{BristleError, Result};
+use crate::error::{out_of_range, within, BristleError, Result};
 
 pub use placement::SplitMix64;
 pub use pose::{FerrulePose, PressureMapping};
@@ -24,6 +24,29 @@ pub use presets::{preset, preset_names, PRESET_DESCRIPTIONS};
 
 /// Most bristles a brush may have.
 pub const MAX_BRISTLES: u32 = 4096;
+
+/// Ranges (inclusive) of the numeric brush parameters, shared by brush JSON files and the
+/// command line's overrides. Each means something physically; outside them a brush is
+/// either not a brush or a render runs away (a 0.01 mm brush of 8 bristles stamps half a
+/// million poses along a 10 cm stroke).
+pub mod ranges {
+    /// Brush size (round diameter, flat width), mm: a fine liner to a wide wall brush.
+    pub const SIZE_MM: (f64, f64) = (0.1, 300.0);
+    /// Length of the longest bristle, mm.
+    pub const LENGTH_MM: (f64, f64) = (0.5, 300.0);
+    /// Simulated bristles.
+    pub const BRISTLES: (u32, u32) = (1, super::MAX_BRISTLES);
+    /// Stiffness, thickness and opacity: fractions.
+    pub const FRACTION: (f64, f64) = (0.0, 1.0);
+    /// Random lean of a bristle from its ideal direction, degrees.
+    pub const JITTER_DEG: (f64, f64) = (0.0, 30.0);
+    /// Full opening angle of a fan, degrees.
+    pub const FAN_SPREAD_DEG: (f64, f64) = (0.0, 170.0);
+    /// Coordinates of a cross-section polygon, in units of the brush size.
+    pub const SECTION: (f64, f64) = (-100.0, 100.0);
+    /// Rest length of a bristle as a fraction of the longest (a length profile's values).
+    pub const LENGTH_FRACTION: (f64, f64) = (0.01, 1.0);
+}
 /// Young's modulus of nylon, Pa: the modulus at stiffness 0.5.
 pub const NYLON_YOUNGS_MODULUS_PA: f64 = 3.0e9;
 /// Density of nylon, kg/m^3.
@@ -325,47 +348,52 @@ pub fn parse_color(text: &str) -> Option<[u8; 3]> {
 }
 
 fn validate(p: &BrushParams) -> Result<()> {
-    let bad = |field: &str, msg: String| Err(BristleError::usage(format!("brush {field}: {msg}")));
-    let in_range = |v: f64, lo: f64, hi: f64| v.is_finite() && v >= lo && v <= hi;
-    if !(p.size_mm.is_finite() && p.size_mm > 0.0 && p.size_mm <= 1000.0) {
-        return bad("size_mm", format!("must be in (0, 1000] mm, got {}", p.size_mm));
-    }
-    if !(p.length_mm.is_finite() && p.length_mm > 0.0 && p.length_mm <= 1000.0) {
-        return bad("length_mm", format!("must be in (0, 1000] mm, got {}", p.length_mm));
-    }
-    if p.bristles < 1 || p.bristles > MAX_BRISTLES {
-        return bad("bristles", format!("must be 1..{MAX_BRISTLES}, got {}", p.bristles));
+    // Errors are placed at the field ("size_mm: must be in ..."), so a brush file's error
+    // reads `FILE: FIELD: message`.
+    let bad = |field: &str, msg: String| Err(BristleError::usage(msg).at(field));
+    let range = |field: &str, v: f64, r: (f64, f64), unit: &str| {
+        if within(v, r) {
+            Ok(())
+        } else {
+            bad(field, out_of_range(v, r, unit))
+        }
+    };
+    range("size_mm", p.size_mm, ranges::SIZE_MM, "mm")?;
+    range("length_mm", p.length_mm, ranges::LENGTH_MM, "mm")?;
+    if !(ranges::BRISTLES.0..=ranges::BRISTLES.1).contains(&p.bristles) {
+        return bad("bristles", out_of_range(p.bristles, ranges::BRISTLES, ""));
     }
     for (field, v) in
         [("stiffness", p.stiffness), ("thickness", p.thickness), ("opacity", p.opacity)]
     {
-        if !in_range(v, 0.0, 1.0) {
-            return bad(field, format!("must be in 0..1, got {v}"));
-        }
+        range(field, v, ranges::FRACTION, "")?;
     }
     if parse_color(&p.color).is_none() {
         return bad("color", format!("must be #rrggbb or #rgb, got {:?}", p.color));
     }
     let mut last = -1.0;
     for (i, q) in p.pressure_curve.iter().enumerate() {
-        if !(in_range(q[0], 0.0, 1.0) && in_range(q[1], 0.0, 1.0)) || q[0] < last {
+        if !(within(q[0], ranges::FRACTION) && within(q[1], ranges::FRACTION)) || q[0] < last {
             return bad(
                 "pressure_curve",
-                format!("point {i} must lie in 0..1 with increasing stylus pressure"),
+                format!("point {i} must lie in 0 ..= 1 with increasing stylus pressure"),
             );
         }
         last = q[0];
     }
-    if !in_range(p.jitter_deg, 0.0, 30.0) {
-        return bad("jitter_deg", format!("must be in 0..30, got {}", p.jitter_deg));
-    }
+    range("jitter_deg", p.jitter_deg, ranges::JITTER_DEG, "degrees")?;
     let tip = &p.tip;
-    if !in_range(tip.fan_spread_deg, 0.0, 170.0) {
-        return bad("tip.fan_spread_deg", format!("must be in 0..170, got {}", tip.fan_spread_deg));
-    }
+    range("tip.fan_spread_deg", tip.fan_spread_deg, ranges::FAN_SPREAD_DEG, "degrees")?;
     if let CrossSection::Polygon(points) = &tip.cross_section {
-        if points.len() < 3 || points.iter().flatten().any(|v| !v.is_finite() || v.abs() > 100.0) {
-            return bad("tip.cross_section", "needs at least 3 finite points [x, y]".into());
+        if points.len() < 3 || points.iter().flatten().any(|&v| !within(v, ranges::SECTION)) {
+            return bad(
+                "tip.cross_section",
+                format!(
+                    "needs at least 3 points [x, y] with coordinates in {} ..= {}",
+                    ranges::SECTION.0,
+                    ranges::SECTION.1
+                ),
+            );
         }
         if polygon_area(points).abs() < 1e-6 {
             return bad("tip.cross_section", "encloses no area".into());
@@ -380,10 +408,14 @@ fn validate(p: &BrushParams) -> Result<()> {
     }
     let mut last = f64::NEG_INFINITY;
     for (i, q) in profile.iter().enumerate() {
-        if !q[0].is_finite() || q[0] < last || !(q[1].is_finite() && q[1] > 0.0 && q[1] <= 1.0) {
+        if !q[0].is_finite() || q[0] < last || !within(q[1], ranges::LENGTH_FRACTION) {
             return bad(
                 "tip.length_profile.points",
-                format!("point {i} must have increasing coordinate and fraction in (0, 1]"),
+                format!(
+                    "point {i} must have increasing coordinate and fraction in {} ..= {}",
+                    ranges::LENGTH_FRACTION.0,
+                    ranges::LENGTH_FRACTION.1
+                ),
             );
         }
         last = q[0];
@@ -524,13 +556,21 @@ mod tests {
                 "cross_section",
             ),
             (with(|p| p.tip.length_profile.points.clear()), "length_profile"),
+            (with(|p| p.tip.length_profile.points = vec![[0.0, 0.001]]), "length_profile"),
+            (with(|p| p.jitter_deg = 31.0), "jitter_deg"),
         ];
         for (params, field) in cases {
             let err = Brush::build(&params).unwrap_err();
             assert_eq!(err.kind, crate::error::ErrorKind::Usage);
-            assert!(err.message.contains(field), "{}", err.message);
+            assert!(err.to_string().contains(field), "{err}");
         }
         assert!(serde_json::from_str::<BrushParams>(r#"{"sise_mm": 3}"#).is_err());
+        let err = Brush::build(&with(|p| p.size_mm = 0.05)).unwrap_err();
+        assert_eq!(err.to_string(), "size_mm: must be in 0.1 ..= 300 mm, got 0.05");
+        let (size, length) = (ranges::SIZE_MM, ranges::LENGTH_MM);
+        for (size, length) in [(size.0, length.0), (size.1, length.1)] {
+            assert!(Brush::build(&with(|p| (p.size_mm, p.length_mm) = (size, length))).is_ok());
+        }
     }
 
     #[test]

@@ -11,7 +11,7 @@ use bristle::error::{BristleError, Result};
 use bristle::input::read_recording;
 use serde::Serialize;
 
-use super::brush_args::{checked, ranges, BrushArgs, DriverArgs};
+use super::brush_args::{checked, checked_count, ranges, BrushArgs, DriverArgs};
 use super::io::{read_input, write_atomic, write_json};
 
 /// Recordings benched when none are given: every bundled fixture.
@@ -44,7 +44,7 @@ pub struct BenchArgs {
     /// Folder for bench.csv, bench.json and bench.svg.
     #[arg(long, value_name = "DIR", default_value = "bench-out")]
     pub out: String,
-    /// Timed repeats per setting (the median is reported).
+    /// Timed repeats per setting (the median is reported), 1..=100.
     #[arg(long, value_name = "N")]
     pub repeats: Option<usize>,
     /// Only these knobs (comma separated): physics_step_mm, stamp_spacing, vertices,
@@ -95,7 +95,11 @@ pub fn run(args: BenchArgs) -> Result<i32> {
         }
         inputs.truncate(1);
     }
-    let repeats = args.repeats.unwrap_or(if args.quick { 1 } else { 3 });
+    let repeats = checked_count(
+        args.repeats.unwrap_or(if args.quick { 1 } else { 3 }),
+        "repeats",
+        ranges::REPEATS,
+    )?;
     let mut sweeps = knob_sweeps(&defaults, args.quick);
     if !args.knobs.is_empty() {
         for k in &args.knobs {

@@ -2,8 +2,8 @@
 //! or a JSON file as written by `bristle brushes --save`), per-parameter overrides, and the
 //! stroke driver's knobs.
 
-use bristle::brush::{preset, preset_names, BrushParams};
-use bristle::error::{BristleError, Result};
+use bristle::brush::{preset, preset_names, ranges as brush_ranges, BrushParams};
+use bristle::error::{out_of_range, BristleError, Result};
 
 use super::io::read_input;
 
@@ -12,53 +12,52 @@ pub struct BrushArgs {
     /// Brush: a preset name (see `bristle brushes`) or a brush JSON file.
     #[arg(long, value_name = "PRESET|FILE.json", default_value = "round-point")]
     pub brush: String,
-    /// Brush size (round diameter, flat width), mm.
+    /// Brush size (round diameter, flat width), mm, 0.1..=300.
     #[arg(long, value_name = "MM")]
     pub size: Option<f64>,
-    /// Length of the longest bristle, mm.
+    /// Length of the longest bristle, mm, 0.5..=300.
     #[arg(long, value_name = "MM")]
     pub length: Option<f64>,
-    /// Number of bristles, 1..4096.
+    /// Number of bristles, 1..=4096.
     #[arg(long, value_name = "N")]
     pub bristles: Option<u32>,
-    /// Bristle stiffness, 0 (soft) .. 1 (stiff).
+    /// Bristle stiffness, 0 (soft) ..= 1 (stiff).
     #[arg(long, value_name = "0..1")]
     pub stiffness: Option<f64>,
-    /// Bristle thickness relative to full coverage, 0..1.
+    /// Bristle thickness relative to full coverage, 0..=1.
     #[arg(long, value_name = "0..1")]
     pub thickness: Option<f64>,
-    /// Paint opacity, 0..1.
+    /// Paint opacity, 0..=1.
     #[arg(long, value_name = "0..1")]
     pub opacity: Option<f64>,
     /// Paint colour, #rrggbb.
     #[arg(long, value_name = "#RRGGBB")]
     pub color: Option<String>,
-    /// Seed of the bristle placement.
+    /// Seed of the bristle placement: any number 0..=18446744073709551615.
     #[arg(long, value_name = "N")]
     pub seed: Option<u64>,
 }
 
 impl BrushArgs {
-    /// The brush parameters these options ask for (validated later by `Brush::build`).
+    /// The brush parameters these options ask for: each override range-checked here (the
+    /// error names the option), the rest validated by `Brush::build` (naming the file).
     pub fn params(&self) -> Result<BrushParams> {
         let mut params = load_brush(&self.brush)?;
-        if let Some(v) = self.size {
-            params.size_mm = v;
-        }
-        if let Some(v) = self.length {
-            params.length_mm = v;
+        let fraction = brush_ranges::FRACTION;
+        let overrides = [
+            (self.size, "size", brush_ranges::SIZE_MM, "mm", &mut params.size_mm),
+            (self.length, "length", brush_ranges::LENGTH_MM, "mm", &mut params.length_mm),
+            (self.stiffness, "stiffness", fraction, "", &mut params.stiffness),
+            (self.thickness, "thickness", fraction, "", &mut params.thickness),
+            (self.opacity, "opacity", fraction, "", &mut params.opacity),
+        ];
+        for (value, option, range, unit, field) in overrides {
+            if let Some(v) = value {
+                *field = checked(v, option, range, unit)?;
+            }
         }
         if let Some(v) = self.bristles {
-            params.bristles = v;
-        }
-        if let Some(v) = self.stiffness {
-            params.stiffness = v;
-        }
-        if let Some(v) = self.thickness {
-            params.thickness = v;
-        }
-        if let Some(v) = self.opacity {
-            params.opacity = v;
+            params.bristles = checked_count(v, "bristles", brush_ranges::BRISTLES)?;
         }
         if let Some(v) = &self.color {
             params.color = v.clone();
@@ -123,7 +122,7 @@ pub struct DriverArgs {
     /// Stamp spacing as a fraction of the bristle diameter, 0.01..=4.
     #[arg(long, value_name = "FRACTION", default_value_t = 0.5)]
     pub stamp_spacing: f64,
-    /// Vertices per bristle (two root vertices included), 3..64.
+    /// Vertices per bristle (two root vertices included), 3..=64.
     #[arg(long, value_name = "N", default_value_t = 6)]
     pub vertices: usize,
 }
@@ -142,29 +141,42 @@ pub mod ranges {
     pub const TOLERANCE_MM: (f64, f64) = (0.001, 10.0);
     /// Blank border around a drawing, mm: up to a metre.
     pub const MARGIN_MM: (f64, f64) = (0.0, 1000.0);
+    /// Vertices per bristle, the two root vertices included: one free segment (a stiff
+    /// stick) to 62 (more than any bristle's bending shows; each costs a dense solve).
+    pub const VERTICES: (usize, usize) = (3, 64);
+    /// Raster resolution, pixels per inch: a 2.5 mm pixel to 5 micrometres.
+    pub const DPI: (f64, f64) = (10.0, 4800.0);
+    /// Paint load, pick-up wetness and mixing rate: fractions.
+    pub const FRACTION: (f64, f64) = (0.0, 1.0);
+    /// Timed repeats of each bench setting.
+    pub const REPEATS: (usize, usize) = (1, 100);
 }
 
 /// `value` if it is a number within `range`, else a usage error naming the option, the value
 /// and the range.
 pub fn checked(value: f64, option: &str, range: (f64, f64), unit: &str) -> Result<f64> {
-    if value.is_finite() && (range.0..=range.1).contains(&value) {
+    if bristle::error::within(value, range) {
         Ok(value)
     } else {
-        Err(BristleError::usage(format!(
-            "--{option} must be in {} ..= {} {unit}, got {value}",
-            range.0, range.1
-        )))
+        Err(BristleError::usage(format!("--{option} {}", out_of_range(value, range, unit))))
+    }
+}
+
+/// [`checked`] for counts.
+pub fn checked_count<T>(value: T, option: &str, range: (T, T)) -> Result<T>
+where
+    T: PartialOrd + std::fmt::Display + Copy,
+{
+    if range.0 <= value && value <= range.1 {
+        Ok(value)
+    } else {
+        Err(BristleError::usage(format!("--{option} {}", out_of_range(value, range, ""))))
     }
 }
 
 impl DriverArgs {
     pub fn settings(&self) -> Result<bristle::stroke::DriverSettings> {
-        if !(3..=64).contains(&self.vertices) {
-            return Err(BristleError::usage(format!(
-                "--vertices must be 3..64, got {}",
-                self.vertices
-            )));
-        }
+        checked_count(self.vertices, "vertices", ranges::VERTICES)?;
         let defaults = bristle::stroke::DriverSettings::default();
         Ok(bristle::stroke::DriverSettings {
             physics_step_mm: checked(

@@ -76,7 +76,7 @@ pub struct RenderArgs {
 /// Raster output and paint-transfer options.
 #[derive(clap::Args, Clone)]
 pub struct RasterArgs {
-    /// Raster resolution, pixels per inch.
+    /// Raster resolution, pixels per inch, 10..=4800.
     #[arg(long, value_name = "DPI", default_value_t = 300.0)]
     pub dpi: f64,
     /// Paint onto this PNG image instead of blank paper (its pixels cover the drawing's view
@@ -92,15 +92,15 @@ pub struct RasterArgs {
     /// Write the canvas without an alpha channel (paper white).
     #[arg(long)]
     pub no_alpha: bool,
-    /// Paint in the brush's reservoir, 0..1 (low runs dry).
+    /// Paint in the brush's reservoir, 0..=1 (low runs dry).
     #[arg(long, value_name = "0..1", default_value_t = 1.0)]
-    pub load: f32,
-    /// How much canvas paint the bristles pick up, 0..1.
+    pub load: f64,
+    /// How much canvas paint the bristles pick up, 0..=1.
     #[arg(long, value_name = "0..1", default_value_t = 0.0)]
-    pub wetness: f32,
-    /// How fast picked-up paint mixes into the deposit, 0..1.
+    pub wetness: f64,
+    /// How fast picked-up paint mixes into the deposit, 0..=1.
     #[arg(long, value_name = "0..1", default_value_t = 0.5)]
-    pub mixing: f32,
+    pub mixing: f64,
     /// Keep a paint-amount channel so picked-up paint is conserved.
     #[arg(long)]
     pub paint_amount: bool,
@@ -313,13 +313,9 @@ fn job_from_args(args: &RenderArgs) -> Result<Job> {
     checked(args.tolerance, "tolerance", ranges::TOLERANCE_MM, "mm")?;
     checked(args.margin, "margin", ranges::MARGIN_MM, "mm")?;
     let r = &args.raster;
-    if !(r.dpi.is_finite() && r.dpi > 0.0 && r.dpi <= 4800.0) {
-        return Err(BristleError::usage(format!("--dpi must be in (0, 4800], got {}", r.dpi)));
-    }
+    checked(r.dpi, "dpi", ranges::DPI, "pixels per inch")?;
     for (name, v) in [("load", r.load), ("wetness", r.wetness), ("mixing", r.mixing)] {
-        if !(0.0..=1.0).contains(&v) {
-            return Err(BristleError::usage(format!("--{name} must be in 0..1, got {v}")));
-        }
+        checked(v, name, ranges::FRACTION, "")?;
     }
     let input_format = match &args.input_format {
         None => None,
@@ -516,7 +512,8 @@ fn render_one(input: &str, targets: &Targets, job: &Job) -> Result<(Stats, usize
     if !raster_targets.is_empty() {
         let mut canvas = new_canvas(job, view_box)?;
         let r = &job.raster;
-        let paint = pipeline::raster_paint(&job.brush, r.load, r.wetness, r.mixing);
+        let paint =
+            pipeline::raster_paint(&job.brush, r.load as f32, r.wetness as f32, r.mixing as f32);
         paint.validate()?;
         pipeline::paint_recording(&mut canvas, &contacts, &paint, &mut stats);
         for (path, format) in raster_targets {
