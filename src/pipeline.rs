@@ -9,6 +9,7 @@ use std::time::Instant;
 use serde::Serialize;
 
 use crate::brush::{Brush, BrushParams};
+use crate::error::{BristleError, Result};
 use crate::input::Recording;
 use crate::path::BrushPath;
 use crate::raster::{Canvas, PaintSettings};
@@ -61,6 +62,51 @@ pub fn estimate_work(
     // Saturating: an estimate past u64 is refused like any other large one.
     let count = |v: f64| if v.is_finite() && v < u64::MAX as f64 { v as u64 } else { u64::MAX };
     WorkEstimate { bristle_steps: count(steps * bristles), poses: count(stamps * bristles) }
+}
+
+/// Bristle steps a render may be estimated at without `--no-limits`: about 13 minutes of
+/// physics on one core (an hour of handwriting with the default brush is about 28 million).
+pub const MAX_BRISTLE_STEPS: u64 = 100_000_000;
+/// Contact poses a render may be estimated at without `--no-limits`: about 3 GB of poses.
+pub const MAX_POSES: u64 = 50_000_000;
+/// Raster canvas pixels without `--no-limits`: A4 at 1200 dpi is 140 million; 300 million
+/// take 1.2 GB as 8-bit RGBA, 6 GB as 32-bit CMYK with alpha.
+pub const MAX_CANVAS_PIXELS: u64 = 300_000_000;
+
+/// Refuses a render whose estimate (and raster canvas, 0 for none) passes a limit, with an
+/// error naming the estimate, the limit and the options that bring it down.
+pub fn check_work(estimate: &WorkEstimate, canvas_pixels: u64) -> Result<()> {
+    let refuse = |what: &str, n: u64, limit: u64, options: &str| {
+        Err(BristleError::input(format!(
+            "this render is estimated at {n} {what} (limit {limit}); {options}, or pass \
+             --no-limits"
+        )))
+    };
+    if estimate.bristle_steps > MAX_BRISTLE_STEPS {
+        return refuse(
+            "bristle steps",
+            estimate.bristle_steps,
+            MAX_BRISTLE_STEPS,
+            "raise --physics-step or lower --bristles",
+        );
+    }
+    if estimate.poses > MAX_POSES {
+        return refuse(
+            "contact poses",
+            estimate.poses,
+            MAX_POSES,
+            "raise --stamp-spacing or lower --bristles",
+        );
+    }
+    if canvas_pixels > MAX_CANVAS_PIXELS {
+        return refuse(
+            "canvas pixels",
+            canvas_pixels,
+            MAX_CANVAS_PIXELS,
+            "lower --dpi or --margin",
+        );
+    }
+    Ok(())
 }
 
 /// Pixels of the raster canvas of `recording` at `dpi`, estimated before simulating: the

@@ -7,7 +7,7 @@ use bristle::input::summary::{summarize, RecordingSummary};
 use bristle::input::{read_recording, InputFormat};
 use serde::Serialize;
 
-use super::io::{read_input, write_json};
+use super::io::{read_input_limited, write_json};
 
 #[derive(clap::Args)]
 pub struct InspectArgs {
@@ -36,7 +36,8 @@ pub fn run(args: InspectArgs) -> Result<i32> {
     let mut reports = Vec::new();
     let mut failed = false;
     for file in &args.files {
-        let result = read_input(file).and_then(|b| read_recording(&b, file, args.input_format));
+        let result = read_input_limited(file, bristle::input::MAX_INPUT_BYTES)
+            .and_then(|b| read_recording(&b, file, args.input_format));
         match result {
             Ok(rec) => {
                 let mut summary = summarize(&rec);

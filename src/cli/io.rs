@@ -18,6 +18,32 @@ pub fn read_input(path: &str) -> Result<Vec<u8>> {
     std::fs::read(path).map_err(|e| BristleError::input(format!("cannot read: {e}")).in_file(path))
 }
 
+/// Reads a recording's bytes (or standard input for `-`), refusing a file larger than
+/// `max_bytes` before reading it (`ReadLimits::max_bytes`).
+pub fn read_input_limited(path: &str, max_bytes: u64) -> Result<Vec<u8>> {
+    let too_big = |size: u64| {
+        BristleError::input(format!(
+            "{size} bytes, more than the limit of {max_bytes}; pass --no-limits to read it \
+             anyway"
+        ))
+        .in_file(path)
+    };
+    if path == "-" {
+        let mut buf = Vec::new();
+        std::io::stdin().take(max_bytes.saturating_add(1)).read_to_end(&mut buf).map_err(|e| {
+            BristleError::input(format!("cannot read standard input: {e}")).in_file("-")
+        })?;
+        if buf.len() as u64 > max_bytes {
+            return Err(too_big(buf.len() as u64));
+        }
+        return Ok(buf);
+    }
+    match std::fs::metadata(path) {
+        Ok(meta) if meta.is_file() && meta.len() > max_bytes => Err(too_big(meta.len())),
+        _ => read_input(path),
+    }
+}
+
 /// Writes `bytes` to `path` (standard output for `-`) through a temporary file and a rename.
 pub fn write_atomic(path: &str, bytes: &[u8]) -> Result<()> {
     if path == "-" {

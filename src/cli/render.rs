@@ -14,7 +14,7 @@ use serde::Serialize;
 
 use bristle::brush::Brush;
 use bristle::error::{BristleError, Result};
-use bristle::input::{read_recording, InputFormat};
+use bristle::input::{read_recording_with, InputFormat, ReadLimits};
 use bristle::pipeline;
 use bristle::raster::{BitDepth, Canvas, CanvasSpec, ColorModel, ImageFormat};
 use bristle::stats::Stats;
@@ -22,7 +22,7 @@ use bristle::stroke::{DriverSettings, PosesFile, StrokeContacts};
 use bristle::vector::{write_pdf, write_svg};
 
 use super::brush_args::{checked, ranges, BrushArgs, DriverArgs};
-use super::io::{read_input, write_atomic, write_json};
+use super::io::{read_input, read_input_limited, write_atomic, write_json};
 
 #[derive(clap::Args)]
 pub struct RenderArgs {
@@ -62,7 +62,8 @@ pub struct RenderArgs {
     #[arg(long, value_name = "MM", default_value_t = pipeline::DEFAULT_MARGIN_MM)]
     pub margin: f64,
     /// Render even when the work estimate passes the limits (100 million bristle steps, 50
-    /// million contact poses, 300 million canvas pixels).
+    /// million contact poses, 300 million canvas pixels) or an input passes the caps (512 MiB,
+    /// 1 million strokes, 5 million samples).
     #[arg(long)]
     pub no_limits: bool,
     #[command(flatten)]
@@ -407,56 +408,12 @@ fn progress_bar(len: usize) -> Option<indicatif::ProgressBar> {
 }
 
 /// Renders one input to its targets; returns its counters and stroke count.
-/// Bristle steps a render may be estimated at without `--no-limits`: about 13 minutes of
-/// physics on one core (an hour of handwriting with the default brush is about 28 million).
-const MAX_BRISTLE_STEPS: u64 = 100_000_000;
-/// Contact poses a render may be estimated at without `--no-limits`: about 3 GB of poses.
-const MAX_POSES: u64 = 50_000_000;
-/// Raster canvas pixels without `--no-limits`: A4 at 1200 dpi is 140 million; 300 million
-/// take 1.2 GB as 8-bit RGBA, 6 GB as 32-bit CMYK with alpha.
-const MAX_CANVAS_PIXELS: u64 = 300_000_000;
-
-/// An error naming the estimate, the limit and the options that bring it down, if the
-/// estimate passes a limit.
-fn refuse_runaway(estimate: &pipeline::WorkEstimate, canvas_pixels: u64) -> Result<()> {
-    let refuse = |what: &str, n: u64, limit: u64, options: &str| {
-        Err(BristleError::input(format!(
-            "this render is estimated at {n} {what} (limit {limit}); {options}, or pass \
-             --no-limits"
-        )))
-    };
-    if estimate.bristle_steps > MAX_BRISTLE_STEPS {
-        return refuse(
-            "bristle steps",
-            estimate.bristle_steps,
-            MAX_BRISTLE_STEPS,
-            "raise --physics-step or lower --bristles",
-        );
-    }
-    if estimate.poses > MAX_POSES {
-        return refuse(
-            "contact poses",
-            estimate.poses,
-            MAX_POSES,
-            "raise --stamp-spacing or lower --bristles",
-        );
-    }
-    if canvas_pixels > MAX_CANVAS_PIXELS {
-        return refuse(
-            "canvas pixels",
-            canvas_pixels,
-            MAX_CANVAS_PIXELS,
-            "lower --dpi or --margin",
-        );
-    }
-    Ok(())
-}
-
 fn render_one(input: &str, targets: &Targets, job: &Job) -> Result<(Stats, usize)> {
     let mut stats = Stats::default();
     let start = Instant::now();
-    let bytes = read_input(input)?;
-    let recording = read_recording(&bytes, input, job.input_format)?;
+    let limits = if job.no_limits { ReadLimits::NONE } else { ReadLimits::DEFAULT };
+    let bytes = read_input_limited(input, limits.max_bytes)?;
+    let recording = read_recording_with(&bytes, input, job.input_format, &limits)?;
     if recording.strokes.is_empty() {
         return Err(BristleError::input("the recording holds no strokes").in_file(input));
     }
@@ -471,7 +428,8 @@ fn render_one(input: &str, targets: &Targets, job: &Job) -> Result<(Stats, usize
             pipeline::estimate_canvas_px(&recording, &job.brush, job.margin_mm, job.raster.dpi);
     }
     if !job.no_limits {
-        refuse_runaway(&estimate, stats.estimated_canvas_pixels).map_err(|e| e.in_file(input))?;
+        pipeline::check_work(&estimate, stats.estimated_canvas_pixels)
+            .map_err(|e| e.in_file(input))?;
     }
 
     let sims = pipeline::simulate_recording(&recording, &job.brush, &job.driver, &mut stats);

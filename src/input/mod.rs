@@ -29,10 +29,55 @@ pub const SYNTHETIC_SPEED_MM_PER_S: f64 = 100.0;
 /// Pixels per inch for formats that store pixels (MyPaint, SVG user units, JSON "px" default).
 pub const DEFAULT_DPI: f64 = 96.0;
 pub const MM_PER_IN: f64 = 25.4;
-/// Most samples one recording may hold; a larger file is refused rather than exhausting memory.
-pub const MAX_SAMPLES: usize = 20_000_000;
-/// Most bytes a gzip stream may inflate to (a guard against gzip bombs).
-pub const MAX_INFLATED_BYTES: u64 = 1 << 30;
+/// Most samples one recording may hold: about 6 hours of pen-down time at 240 Hz (an hour of
+/// handwriting holds well under a million). Reading takes about 200 bytes a sample, so a file
+/// at the cap takes about 1 GB.
+pub const MAX_SAMPLES: usize = 5_000_000;
+/// Most strokes one recording may hold, empty ones included: an hour of handwriting holds
+/// about ten thousand.
+pub const MAX_STROKES: usize = 1_000_000;
+/// Most bytes one input may hold, after inflating when it is gzip (a guard against gzip
+/// bombs): room for [`MAX_SAMPLES`] samples at 100 bytes each, more than our JSON with every
+/// channel needs.
+pub const MAX_INPUT_BYTES: u64 = 512 << 20;
+
+/// Caps on what one input may hold, so that an untrusted file is refused rather than
+/// exhausting memory: its bytes (after inflating), its strokes and its samples.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct ReadLimits {
+    pub max_bytes: u64,
+    pub max_strokes: usize,
+    pub max_samples: usize,
+}
+
+impl ReadLimits {
+    /// [`MAX_INPUT_BYTES`], [`MAX_STROKES`], [`MAX_SAMPLES`].
+    pub const DEFAULT: ReadLimits = ReadLimits {
+        max_bytes: MAX_INPUT_BYTES,
+        max_strokes: MAX_STROKES,
+        max_samples: MAX_SAMPLES,
+    };
+    /// No caps (`--no-limits`): a file is read whatever it holds.
+    pub const NONE: ReadLimits =
+        ReadLimits { max_bytes: u64::MAX, max_strokes: usize::MAX, max_samples: usize::MAX };
+}
+
+impl Default for ReadLimits {
+    fn default() -> Self {
+        ReadLimits::DEFAULT
+    }
+}
+
+/// The error of an input past one of its [`ReadLimits`].
+pub(crate) fn over_limit(
+    count: impl std::fmt::Display,
+    what: &str,
+    limit: impl std::fmt::Display,
+) -> BristleError {
+    BristleError::input(format!(
+        "{count} {what}, more than the limit of {limit}; pass --no-limits to read it anyway"
+    ))
+}
 
 /// Pen tilt: altitude above the canvas plane and azimuth within it.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -186,19 +231,38 @@ impl Recording {
     }
 }
 
-/// Reads a recording from `bytes`. `name` is the file name (used to choose the format by
-/// extension when `format` is `None` and the content does not tell); errors carry it.
+/// Reads a recording from `bytes` within the default [`ReadLimits`]. `name` is the file name
+/// (used to choose the format by extension when `format` is `None` and the content does not
+/// tell); errors carry it.
 pub fn read_recording(bytes: &[u8], name: &str, format: Option<InputFormat>) -> Result<Recording> {
-    read_any(bytes, name, format).map_err(|e| e.in_file(name))
+    read_recording_with(bytes, name, format, &ReadLimits::DEFAULT)
 }
 
-fn read_any(bytes: &[u8], name: &str, format: Option<InputFormat>) -> Result<Recording> {
+/// [`read_recording`] within `limits`.
+pub fn read_recording_with(
+    bytes: &[u8],
+    name: &str,
+    format: Option<InputFormat>,
+    limits: &ReadLimits,
+) -> Result<Recording> {
+    read_any(bytes, name, format, limits).map_err(|e| e.in_file(name))
+}
+
+fn read_any(
+    bytes: &[u8],
+    name: &str,
+    format: Option<InputFormat>,
+    limits: &ReadLimits,
+) -> Result<Recording> {
     if bytes.is_empty() {
         return Err(BristleError::input("file is empty").at("line 1"));
     }
+    if bytes.len() as u64 > limits.max_bytes {
+        return Err(over_limit(bytes.len(), "bytes", limits.max_bytes));
+    }
     let inflated;
     let content: &[u8] = if sniff::is_gzip(bytes) {
-        inflated = sniff::gunzip(bytes)?;
+        inflated = sniff::gunzip(bytes, limits.max_bytes)?;
         &inflated
     } else {
         // Xournal++ always writes gzip; uncompressed Xournal XML is accepted too. Content of
@@ -227,7 +291,7 @@ fn read_any(bytes: &[u8], name: &str, format: Option<InputFormat>) -> Result<Rec
         InputFormat::Xopp => xopp::read(content)?,
         InputFormat::Svg => svg::read(content)?,
     };
-    finish(raw, format)
+    finish(raw, format, limits)
 }
 
 /// A stroke as a reader produced it, with the channels it really carried. Samples whose
@@ -268,12 +332,13 @@ pub(crate) struct RawRecording {
 
 /// The rules every format shares: validation, hover splitting, dropping empty strokes,
 /// synthetic time, channel bookkeeping.
-fn finish(raw: RawRecording, format: InputFormat) -> Result<Recording> {
+fn finish(raw: RawRecording, format: InputFormat, limits: &ReadLimits) -> Result<Recording> {
+    if raw.strokes.len() > limits.max_strokes {
+        return Err(over_limit(raw.strokes.len(), "strokes", limits.max_strokes));
+    }
     let total: usize = raw.strokes.iter().map(|s| s.samples.len()).sum();
-    if total > MAX_SAMPLES {
-        return Err(BristleError::input(format!(
-            "{total} samples, more than the limit of {MAX_SAMPLES}"
-        )));
+    if total > limits.max_samples {
+        return Err(over_limit(total, "samples", limits.max_samples));
     }
     if let Some([w, h]) = raw.document_size_mm {
         if !(w.is_finite() && h.is_finite() && w >= 0.0 && h >= 0.0) {
@@ -515,7 +580,7 @@ mod tests {
     #[test]
     fn zero_pressure_splits_and_single_samples_are_dabs() {
         let r = raw(vec![at(0.0, 0.2), at(1.0, 0.0), at(2.0, 0.3), at(3.0, 0.0)], true, false);
-        let rec = finish(r, InputFormat::Json).unwrap();
+        let rec = finish(r, InputFormat::Json, &ReadLimits::DEFAULT).unwrap();
         assert_eq!(rec.strokes.len(), 2);
         assert_eq!(rec.strokes[0].samples.len(), 1);
         assert_eq!(rec.strokes[1].samples[0].x_mm, 2.0);
@@ -527,7 +592,7 @@ mod tests {
     #[test]
     fn synthetic_time_follows_arc_length() {
         let r = raw(vec![at(0.0, 0.5), at(3.0, 0.5), at(3.0, 0.5), at(13.0, 0.5)], false, false);
-        let rec = finish(r, InputFormat::Json).unwrap();
+        let rec = finish(r, InputFormat::Json, &ReadLimits::DEFAULT).unwrap();
         let t: Vec<f64> = rec.strokes[0].samples.iter().map(|s| s.t_s).collect();
         assert_eq!(t.len(), 4);
         assert!((t[1] - 0.03).abs() < 1e-12 && (t[2] - 0.03).abs() < 1e-12);
@@ -540,8 +605,35 @@ mod tests {
         a.t_s = 1.0;
         let mut b = at(1.0, 0.5);
         b.t_s = 0.5;
-        let err = finish(raw(vec![a, b], false, true), InputFormat::Json).unwrap_err();
+        let err = finish(raw(vec![a, b], false, true), InputFormat::Json, &ReadLimits::DEFAULT)
+            .unwrap_err();
         assert_eq!(err.to_string(), "stroke 1, sample 2: time runs backwards (0.5 s after 1 s)");
+    }
+
+    #[test]
+    fn strokes_and_samples_past_the_caps_are_refused() {
+        let limits = ReadLimits { max_bytes: 1000, max_strokes: 2, max_samples: 3 };
+        let mut r = raw(vec![at(0.0, 0.5), at(1.0, 0.5), at(2.0, 0.5)], true, false);
+        assert!(finish(r.clone(), InputFormat::Json, &limits).is_ok());
+        r.strokes[0].samples.push(at(3.0, 0.5));
+        let err = finish(r.clone(), InputFormat::Json, &limits).unwrap_err();
+        assert_eq!(
+            err.to_string(),
+            "4 samples, more than the limit of 3; pass --no-limits to read it anyway"
+        );
+        assert!(finish(r.clone(), InputFormat::Json, &ReadLimits::NONE).is_ok());
+        // Empty strokes count: they cost memory too.
+        r.strokes.extend([RawStroke::new("stroke 2"), RawStroke::new("stroke 3")]);
+        let err = finish(r, InputFormat::Json, &limits).unwrap_err();
+        assert!(err.to_string().starts_with("3 strokes, more than the limit of 2"), "{err}");
+        let err = read_recording_with(
+            b"{\"strokes\": []}",
+            "big.json",
+            None,
+            &ReadLimits { max_bytes: 10, ..limits },
+        )
+        .unwrap_err();
+        assert!(err.to_string().starts_with("big.json: 15 bytes, more than the limit of 10"));
     }
 
     #[test]

@@ -2,27 +2,36 @@
 
 use std::io::Read;
 
-use super::{InputFormat, MAX_INFLATED_BYTES};
+use super::InputFormat;
 use crate::error::{BristleError, Result};
 
 pub(crate) fn is_gzip(bytes: &[u8]) -> bool {
     bytes.starts_with(&[0x1f, 0x8b])
 }
 
-/// Inflates a gzip stream (all members), refusing more than [`MAX_INFLATED_BYTES`].
-pub(crate) fn gunzip(bytes: &[u8]) -> Result<Vec<u8>> {
-    let mut out = Vec::new();
-    let decoder = flate2::read::MultiGzDecoder::new(bytes);
-    decoder
-        .take(MAX_INFLATED_BYTES + 1)
-        .read_to_end(&mut out)
-        .map_err(|e| BristleError::input(format!("corrupt gzip data: {e}")).at("gzip stream"))?;
-    if out.len() as u64 > MAX_INFLATED_BYTES {
+/// Inflates a gzip stream (all members), refusing more than `max_bytes`. The stream is first
+/// inflated into nothing, only counting, so refusing a gzip bomb holds no memory (a 2.4 MB
+/// bomb inflates to 2.4 GB); a stream within the limit is then inflated into a buffer of its
+/// exact size.
+pub(crate) fn gunzip(bytes: &[u8], max_bytes: u64) -> Result<Vec<u8>> {
+    let corrupt = |e: std::io::Error| {
+        BristleError::input(format!("corrupt gzip data: {e}")).at("gzip stream")
+    };
+    let mut counting = flate2::read::MultiGzDecoder::new(bytes).take(max_bytes.saturating_add(1));
+    let size = std::io::copy(&mut counting, &mut std::io::sink()).map_err(corrupt)?;
+    if size > max_bytes {
         return Err(BristleError::input(format!(
-            "gzip data inflates to more than {MAX_INFLATED_BYTES} bytes"
+            "gzip data inflates to more than the limit of {max_bytes} bytes; pass --no-limits \
+             to read it anyway"
         ))
         .at("gzip stream"));
     }
+    let mut out = Vec::new();
+    out.try_reserve_exact(size as usize).map_err(|_| {
+        BristleError::input(format!("gzip data inflates to {size} bytes, more than memory holds"))
+            .at("gzip stream")
+    })?;
+    flate2::read::MultiGzDecoder::new(bytes).read_to_end(&mut out).map_err(corrupt)?;
     Ok(out)
 }
 

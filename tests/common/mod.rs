@@ -62,3 +62,31 @@ pub fn scratch_dir(test: &str) -> PathBuf {
 pub fn assert_close(a: f64, b: f64, tol: f64) {
     assert!((a - b).abs() <= tol, "{a} differs from {b} by more than {tol}");
 }
+
+/// How a child process ended, and its peak resident memory.
+#[derive(Debug, Clone, Copy)]
+pub struct Ended {
+    /// Exit code, when it exited.
+    pub code: Option<i32>,
+    /// The signal that ended it, when one did.
+    pub signal: Option<i32>,
+    /// Peak resident memory of the child alone, bytes (`wait4`'s resource usage).
+    pub max_rss_bytes: u64,
+}
+
+/// Waits for `child` with `wait4`, which also reports its peak resident memory (the child is
+/// reaped here: do not wait for it again).
+pub fn wait_measured(child: &std::process::Child) -> Ended {
+    let mut status: libc::c_int = 0;
+    // SAFETY: rusage is plain data; wait4 fills it and the status of our own child.
+    let mut usage: libc::rusage = unsafe { std::mem::zeroed() };
+    let pid = child.id() as libc::pid_t;
+    let reaped = unsafe { libc::wait4(pid, &mut status, 0, &mut usage) };
+    assert_eq!(reaped, pid, "wait4 failed");
+    Ended {
+        code: libc::WIFEXITED(status).then(|| libc::WEXITSTATUS(status)),
+        signal: libc::WIFSIGNALED(status).then(|| libc::WTERMSIG(status)),
+        // ru_maxrss is in kilobytes on Linux.
+        max_rss_bytes: usage.ru_maxrss as u64 * 1024,
+    }
+}
