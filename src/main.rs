@@ -64,6 +64,11 @@ fn parse_cli() -> Cli {
 
 fn main() {
     let cli = parse_cli();
+    // From here on SIGINT and SIGTERM remove every temporary file before exiting.
+    if let Err(err) = cli::interrupt::install() {
+        eprintln!("bristle: {err}");
+        std::process::exit(err.exit_code());
+    }
     let result = match cli.command {
         Command::Inspect(args) => cli::inspect::run(args),
         Command::Rod(args) => cli::rod::run(args),

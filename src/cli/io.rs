@@ -1,8 +1,8 @@
 //! File I/O for the CLI: reading inputs (or stdin), writing outputs atomically (temporary file
-//! in the same folder, then rename, so a failed run leaves no partial file), `--stats`.
+//! in the same folder, then rename, so a failed or interrupted run leaves no partial file: see
+//! `interrupt`), `--stats`.
 
 use std::io::{Read, Write};
-use std::path::Path;
 
 use bristle::error::{BristleError, Result};
 
@@ -53,29 +53,8 @@ pub fn write_atomic(path: &str, bytes: &[u8]) -> Result<()> {
             .and_then(|_| out.flush())
             .map_err(|e| BristleError::internal(format!("cannot write standard output: {e}")));
     }
-    let target = Path::new(path);
-    let dir = match target.parent() {
-        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
-        _ => Path::new(".").to_path_buf(),
-    };
-    let file_name = target
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_else(|| "output".to_string());
-    let tmp = dir.join(format!(".{file_name}.{}.tmp", std::process::id()));
-    let fail =
-        |e: std::io::Error| BristleError::internal(format!("cannot write: {e}")).in_file(path);
-    let result = (|| {
-        let mut f = std::fs::File::create(&tmp)?;
-        f.write_all(bytes)?;
-        f.sync_all()?;
-        std::fs::rename(&tmp, target)
-    })();
-    if let Err(e) = result {
-        let _ = std::fs::remove_file(&tmp);
-        return Err(fail(e));
-    }
-    Ok(())
+    let staged = super::interrupt::stage(path, bytes)?;
+    super::interrupt::commit(vec![staged], || {})
 }
 
 /// Writes a serializable value as pretty JSON to `dest` (`-` for standard output).

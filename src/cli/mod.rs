@@ -4,6 +4,7 @@ pub mod bench;
 pub mod brush_args;
 pub mod brushes;
 pub mod inspect;
+pub mod interrupt;
 pub mod io;
 pub mod render;
 pub mod rod;

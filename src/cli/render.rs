@@ -5,7 +5,7 @@
 //! files, each failing alone. Only the stages an output needs run: no sweeps without vector
 //! output, no rasterization without raster output.
 
-use std::io::IsTerminal;
+use std::io::{IsTerminal, Write};
 use std::path::Path;
 use std::time::Instant;
 
@@ -22,7 +22,8 @@ use bristle::stroke::{DriverSettings, PosesFile, StrokeContacts};
 use bristle::vector::{write_pdf, write_svg};
 
 use super::brush_args::{checked, ranges, BrushArgs, DriverArgs};
-use super::io::{read_input, read_input_limited, write_atomic, write_json};
+use super::interrupt;
+use super::io::{read_input, read_input_limited, write_atomic};
 
 #[derive(clap::Args)]
 pub struct RenderArgs {
@@ -162,9 +163,7 @@ struct Targets {
     poses: Option<String>,
 }
 
-/// A batch input, its targets, its result (counters and stroke count) and its wall time, s.
-type FileOutcome = (String, Targets, Result<(Stats, usize)>, f64);
-
+/// One input's line of a batch summary.
 #[derive(Serialize)]
 struct FileSummary {
     input: String,
@@ -175,14 +174,74 @@ struct FileSummary {
     contacts: u64,
     output_bytes: u64,
     seconds: f64,
+    /// The process exit code its error asks for (0 when it rendered).
+    #[serde(skip)]
+    exit_code: i32,
+}
+
+impl FileSummary {
+    fn failed(input: &str, error: String, exit_code: i32, seconds: f64) -> FileSummary {
+        FileSummary {
+            exit_code,
+            input: input.to_string(),
+            output: None,
+            ok: false,
+            error: Some(error),
+            strokes: 0,
+            contacts: 0,
+            output_bytes: 0,
+            seconds,
+        }
+    }
 }
 
 #[derive(Serialize)]
 struct BatchSummary {
     rendered: usize,
     failed: usize,
+    /// Inputs not done because the run was interrupted (SIGINT, SIGTERM).
+    not_done: usize,
+    interrupted: bool,
     shard: Option<String>,
     files: Vec<FileSummary>,
+}
+
+/// Per batch input (in input order), its summary line and counters once it is done: filled
+/// as each one's outputs are committed, read by the final summary or by an interrupt's.
+type Done = std::sync::Arc<std::sync::Mutex<Vec<Option<(FileSummary, Stats)>>>>;
+
+/// The summary of a batch from what is done; inputs not done are listed as such.
+fn batch_summary(
+    inputs: &[String],
+    done: Vec<Option<(FileSummary, Stats)>>,
+    shard: Option<String>,
+    interrupted: bool,
+) -> BatchSummary {
+    let files: Vec<FileSummary> = inputs
+        .iter()
+        .zip(done)
+        .map(|(input, d)| match d {
+            Some((file, _)) => file,
+            None => FileSummary::failed(input, "not done: the run was interrupted".into(), 1, 0.0),
+        })
+        .collect();
+    let rendered = files.iter().filter(|f| f.ok).count();
+    let not_done = if interrupted {
+        files
+            .iter()
+            .filter(|f| f.error.as_deref().is_some_and(|e| e.starts_with("not done")))
+            .count()
+    } else {
+        0
+    };
+    BatchSummary {
+        rendered,
+        failed: files.len() - rendered - not_done,
+        not_done,
+        interrupted,
+        shard,
+        files,
+    }
 }
 
 pub fn run(args: RenderArgs) -> Result<i32> {
@@ -204,33 +263,45 @@ pub fn run(args: RenderArgs) -> Result<i32> {
         BristleError::usage(format!("cannot create output folder: {e}")).in_file(&dir)
     })?;
     let targets = batch_targets(&inputs, &dir, format)?;
-
-    let progress = progress_bar(targets.len());
-    let results: Vec<FileOutcome> = targets
-        .into_par_iter()
-        .map(|(input, targets)| {
-            let start = Instant::now();
-            let result = render_one(&input, &targets, &job);
-            if let Some(bar) = &progress {
-                bar.inc(1);
+    let names: Vec<String> = targets.iter().map(|(input, _)| input.clone()).collect();
+    let done: Done = std::sync::Arc::new(std::sync::Mutex::new(
+        std::iter::repeat_with(|| None).take(targets.len()).collect(),
+    ));
+    if let Some(dest) = args.summary.clone() {
+        // On SIGINT or SIGTERM: the files committed so far stay, the summary says which.
+        let (done, names, shard) = (done.clone(), names.clone(), args.shard.clone());
+        interrupt::set_hook(Box::new(move || {
+            let done = std::mem::take(&mut *done.lock().unwrap_or_else(|e| e.into_inner()));
+            let summary = batch_summary(&names, done, shard, true);
+            let result = json_bytes(&summary).and_then(|bytes| {
+                if dest == "-" {
+                    std::io::stdout()
+                        .write_all(&bytes)
+                        .map_err(|e| BristleError::internal(e.to_string()))
+                } else {
+                    interrupt::write_unregistered(&dest, &bytes)
+                }
+            });
+            if let Err(e) = result {
+                eprintln!("bristle: {e}");
             }
-            (input, targets, result, start.elapsed().as_secs_f64())
-        })
-        .collect();
-    if let Some(bar) = &progress {
-        bar.finish_and_clear();
+        }));
     }
 
-    let mut total = Stats::default();
-    let mut files = Vec::new();
-    let mut worst_exit = 0;
-    for (input, targets, result, seconds) in results {
+    let progress = progress_bar(targets.len());
+    targets.into_par_iter().enumerate().for_each(|(i, (input, targets))| {
+        let start = Instant::now();
+        let result = render_one(&input, &targets, &job);
+        let seconds = start.elapsed().as_secs_f64();
         let output = targets.output.map(|(path, _)| path);
-        match result {
-            Ok((stats, strokes)) => {
-                total.add(&stats);
-                files.push(FileSummary {
-                    input,
+        let record = |line: FileSummary, stats: Stats| {
+            let mut done = done.lock().unwrap_or_else(|e| e.into_inner());
+            done[i] = Some((line, stats));
+        };
+        let committed = match result {
+            Ok((stats, strokes, staged)) => {
+                let line = FileSummary {
+                    input: input.clone(),
                     output,
                     ok: true,
                     error: None,
@@ -238,41 +309,70 @@ pub fn run(args: RenderArgs) -> Result<i32> {
                     contacts: stats.contacts,
                     output_bytes: stats.output_bytes,
                     seconds,
-                });
+                    exit_code: 0,
+                };
+                // The outputs and their line in the summary, together.
+                interrupt::commit(staged, || record(line, stats))
             }
-            Err(err) => {
-                eprintln!("bristle: {err}");
-                worst_exit = worst_exit.max(err.exit_code());
-                files.push(FileSummary {
-                    input,
-                    output: None,
-                    ok: false,
-                    error: Some(err.to_string()),
-                    strokes: 0,
-                    contacts: 0,
-                    output_bytes: 0,
-                    seconds,
-                });
-            }
+            Err(err) => Err(err),
+        };
+        if let Err(err) = committed {
+            let line = FileSummary::failed(&input, err.to_string(), err.exit_code(), seconds);
+            let _ = interrupt::commit(Vec::new(), || record(line, Stats::default()));
+        }
+        if let Some(bar) = &progress {
+            bar.inc(1);
+        }
+    });
+    if let Some(bar) = &progress {
+        bar.finish_and_clear();
+    }
+
+    let done: Vec<Option<(FileSummary, Stats)>> = {
+        let mut slots = done.lock().unwrap_or_else(|e| e.into_inner());
+        slots.iter_mut().map(|slot| slot.take()).collect()
+    };
+    let mut total = Stats::default();
+    let mut worst_exit = 0;
+    for (file, stats) in done.iter().flatten() {
+        total.add(stats);
+        if let Some(err) = &file.error {
+            eprintln!("bristle: {err}");
+            worst_exit = worst_exit.max(file.exit_code);
         }
     }
-    let failed = files.iter().filter(|f| !f.ok).count();
-    if failed > 0 {
-        eprintln!("bristle: {failed} of {} inputs failed", files.len());
+    let summary = batch_summary(&names, done, args.shard.clone(), false);
+    if summary.failed > 0 {
+        eprintln!("bristle: {} of {} inputs failed", summary.failed, summary.files.len());
     }
+    let mut staged = Vec::new();
     if let Some(dest) = &args.stats {
-        write_json(dest, &total)?;
+        stage_output(dest, &json_bytes(&total)?, &mut staged)?;
     }
     if let Some(dest) = &args.summary {
-        let summary = BatchSummary {
-            rendered: files.len() - failed,
-            failed,
-            shard: args.shard.clone(),
-            files,
-        };
-        write_json(dest, &summary)?;
+        stage_output(dest, &json_bytes(&summary)?, &mut staged)?;
     }
+    interrupt::commit_final(staged)?;
     Ok(worst_exit)
+}
+
+/// Pretty JSON and a newline.
+fn json_bytes<T: Serialize>(value: &T) -> Result<Vec<u8>> {
+    let mut bytes = serde_json::to_vec_pretty(value)
+        .map_err(|e| BristleError::internal(format!("cannot serialize JSON: {e}")))?;
+    bytes.push(b'\n');
+    Ok(bytes)
+}
+
+/// Writes `bytes` to standard output for `-`, else stages them for `path` (see
+/// [`interrupt::commit`]).
+fn stage_output(path: &str, bytes: &[u8], staged: &mut Vec<interrupt::Staged>) -> Result<()> {
+    if path == "-" {
+        write_atomic(path, bytes)
+    } else {
+        staged.push(interrupt::stage(path, bytes)?);
+        Ok(())
+    }
 }
 
 fn run_single(args: &RenderArgs, job: &Job, inputs: &[String]) -> Result<i32> {
@@ -303,10 +403,12 @@ fn run_single(args: &RenderArgs, job: &Job, inputs: &[String]) -> Result<i32> {
         ));
     }
     let targets = Targets { output, preview: args.preview.clone(), poses: args.poses.clone() };
-    let (stats, _) = render_one(input, &targets, job)?;
+    let (stats, _, mut staged) = render_one(input, &targets, job)?;
     if let Some(dest) = &args.stats {
-        write_json(dest, &stats)?;
+        stage_output(dest, &json_bytes(&stats)?, &mut staged)?;
     }
+    // Every output of the run at once: an interrupt before this leaves none of them.
+    interrupt::commit_final(staged)?;
     Ok(0)
 }
 
@@ -407,8 +509,14 @@ fn progress_bar(len: usize) -> Option<indicatif::ProgressBar> {
     Some(bar)
 }
 
-/// Renders one input to its targets; returns its counters and stroke count.
-fn render_one(input: &str, targets: &Targets, job: &Job) -> Result<(Stats, usize)> {
+/// Renders one input to its targets; returns its counters, its stroke count and its outputs,
+/// staged (standard output is written at once).
+fn render_one(
+    input: &str,
+    targets: &Targets,
+    job: &Job,
+) -> Result<(Stats, usize, Vec<interrupt::Staged>)> {
+    let mut staged = Vec::new();
     let mut stats = Stats::default();
     let start = Instant::now();
     let limits = if job.no_limits { ReadLimits::NONE } else { ReadLimits::DEFAULT };
@@ -442,7 +550,7 @@ fn render_one(input: &str, targets: &Targets, job: &Job) -> Result<(Stats, usize
         let mut bytes = serde_json::to_vec(&file)
             .map_err(|e| BristleError::internal(format!("cannot serialize poses: {e}")))?;
         bytes.push(b'\n');
-        write_atomic(path, &bytes)?;
+        stage_output(path, &bytes, &mut staged)?;
     }
 
     let vector = targets.output.as_ref().filter(|(_, f)| !f.is_raster());
@@ -457,7 +565,7 @@ fn render_one(input: &str, targets: &Targets, job: &Job) -> Result<(Stats, usize
             _ => write_svg(&drawing).into_bytes(),
         };
         stats.output_bytes += bytes.len() as u64;
-        write_atomic(path, &bytes)?;
+        stage_output(path, &bytes, &mut staged)?;
         stats.time_s.write += start.elapsed().as_secs_f64();
     }
 
@@ -482,11 +590,11 @@ fn render_one(input: &str, targets: &Targets, job: &Job) -> Result<(Stats, usize
             };
             // The PNG encoder's own error for CMYK already points to TIFF.
             let bytes = canvas.encode(image)?;
-            write_atomic(path, &bytes)?;
+            stage_output(path, &bytes, &mut staged)?;
             stats.time_s.write += start.elapsed().as_secs_f64();
         }
     }
-    Ok((stats, recording.strokes.len()))
+    Ok((stats, recording.strokes.len(), staged))
 }
 
 fn new_canvas(job: &Job, view_box: [f64; 4]) -> Result<Canvas> {

@@ -1,0 +1,167 @@
+//! Ctrl-C and SIGTERM leave no output file and no temporary file behind.
+//!
+//! Outputs are written to temporary files ([`stage`]) registered here, and renamed into place
+//! together by [`commit`]. A signal (caught on a thread of its own, `signal-hook`) takes the
+//! same lock as a commit, removes every registered temporary file, runs the hook a batch left
+//! (which writes its summary: the files already committed stay, the summary says which were
+//! not done), and exits with 130 (SIGINT) or 143 (SIGTERM). Since a temporary file is created
+//! and a commit renames under that lock, a signal comes either before a commit (nothing of it
+//! is in place) or after it (all of it is), never half way.
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::sync::{Mutex, MutexGuard};
+
+use bristle::error::{BristleError, Result};
+
+/// What a signal cleans up.
+struct State {
+    /// Temporary files written but not yet renamed into place.
+    temps: Vec<PathBuf>,
+    /// Run once on a signal, before exiting (a batch writes its summary).
+    hook: Option<Box<dyn FnOnce() + Send>>,
+}
+
+static STATE: Mutex<State> = Mutex::new(State { temps: Vec::new(), hook: None });
+
+fn lock() -> MutexGuard<'static, State> {
+    // A thread that panicked while holding the lock left the list itself intact.
+    STATE.lock().unwrap_or_else(|e| e.into_inner())
+}
+
+/// Catches SIGINT and SIGTERM for the rest of the process.
+pub fn install() -> Result<()> {
+    use signal_hook::consts::{SIGINT, SIGTERM};
+    let mut signals = signal_hook::iterator::Signals::new([SIGINT, SIGTERM])
+        .map_err(|e| BristleError::internal(format!("cannot catch signals: {e}")))?;
+    std::thread::Builder::new()
+        .name("signals".into())
+        .spawn(move || {
+            if let Some(signal) = signals.forever().next() {
+                // Held until the process exits: no file is created or renamed after this.
+                let mut state = lock();
+                for tmp in state.temps.drain(..) {
+                    let _ = std::fs::remove_file(tmp);
+                }
+                if let Some(hook) = state.hook.take() {
+                    hook();
+                }
+                let name = if signal == SIGINT { "SIGINT" } else { "SIGTERM" };
+                eprintln!("bristle: interrupted ({name}): no partial output was left");
+                std::process::exit(128 + signal);
+            }
+        })
+        .map_err(|e| BristleError::internal(format!("cannot catch signals: {e}")))?;
+    Ok(())
+}
+
+/// Sets the hook a signal runs before exiting (replacing any earlier one). It runs with the
+/// lock held: it must not stage or commit files itself (use [`write_unregistered`]).
+pub fn set_hook(hook: Box<dyn FnOnce() + Send>) {
+    lock().hook = Some(hook);
+}
+
+/// An output written to a temporary file beside its target, not yet in place. Dropped
+/// uncommitted (an error later in the run), its temporary file is removed.
+pub struct Staged {
+    tmp: PathBuf,
+    target: PathBuf,
+    committed: bool,
+}
+
+impl Drop for Staged {
+    fn drop(&mut self) {
+        if !self.committed {
+            lock().temps.retain(|t| t != &self.tmp);
+            let _ = std::fs::remove_file(&self.tmp);
+        }
+    }
+}
+
+/// The temporary file `.NAME.PID.N.tmp` beside `target`.
+fn temp_path(target: &Path) -> PathBuf {
+    static COUNTER: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
+    let n = COUNTER.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    let dir = match target.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
+        _ => Path::new(".").to_path_buf(),
+    };
+    let name = target
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "output".to_string());
+    dir.join(format!(".{name}.{}.{n}.tmp", std::process::id()))
+}
+
+fn write_fail(path: &Path, e: std::io::Error) -> BristleError {
+    BristleError::internal(format!("cannot write: {e}")).in_file(path.to_string_lossy())
+}
+
+/// Writes `bytes` to a registered temporary file beside `path`, synced to disk.
+pub fn stage(path: &str, bytes: &[u8]) -> Result<Staged> {
+    let target = PathBuf::from(path);
+    let tmp = temp_path(&target);
+    let mut file = {
+        // Created under the lock, so that a signal either sees it registered or finds it
+        // not yet made.
+        let mut state = lock();
+        let file = std::fs::File::create(&tmp).map_err(|e| write_fail(&target, e))?;
+        state.temps.push(tmp.clone());
+        file
+    };
+    let staged = Staged { tmp, target, committed: false };
+    file.write_all(bytes)
+        .and_then(|_| file.sync_all())
+        .map_err(|e| write_fail(&staged.target, e))?;
+    Ok(staged)
+}
+
+/// Renames every staged file into place and then runs `then`, all under the lock, so that a
+/// signal sees all of it done or none. On an error the files not yet renamed are removed.
+pub fn commit(staged: Vec<Staged>, then: impl FnOnce()) -> Result<()> {
+    commit_with(staged, |_| then())
+}
+
+/// Commits the last outputs of a run and drops the hook with them: from here on a signal
+/// finds nothing left to do.
+pub fn commit_final(staged: Vec<Staged>) -> Result<()> {
+    let mut hook = None;
+    let result = commit_with(staged, |state| hook = state.hook.take());
+    // Dropped outside the lock: the hook may own things whose drop takes time.
+    drop(hook);
+    result
+}
+
+fn commit_with(staged: Vec<Staged>, then: impl FnOnce(&mut State)) -> Result<()> {
+    let mut state = lock();
+    let mut result = Ok(());
+    for mut s in staged {
+        if result.is_ok() {
+            result = std::fs::rename(&s.tmp, &s.target).map_err(|e| write_fail(&s.target, e));
+        }
+        if result.is_err() {
+            let _ = std::fs::remove_file(&s.tmp);
+        }
+        state.temps.retain(|t| t != &s.tmp);
+        s.committed = true;
+    }
+    if result.is_ok() {
+        then(&mut state);
+    }
+    result
+}
+
+/// Writes `bytes` to `path` through a temporary file and a rename, outside the registry: for
+/// a hook, which runs with the lock held.
+pub fn write_unregistered(path: &str, bytes: &[u8]) -> Result<()> {
+    let target = PathBuf::from(path);
+    let tmp = temp_path(&target);
+    let result = std::fs::File::create(&tmp)
+        .and_then(|mut f| f.write_all(bytes).and_then(|_| f.sync_all()))
+        .and_then(|_| std::fs::rename(&tmp, &target));
+    if let Err(e) = result {
+        let _ = std::fs::remove_file(&tmp);
+        return Err(write_fail(&target, e));
+    }
+    Ok(())
+}
