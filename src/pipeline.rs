@@ -10,7 +10,7 @@ use serde::Serialize;
 
 use crate::brush::{Brush, BrushParams};
 use crate::error::{BristleError, Result};
-use crate::input::Recording;
+use crate::input::{Recording, Stroke};
 use crate::path::BrushPath;
 use crate::raster::{Canvas, PaintSettings};
 use crate::stats::Stats;
@@ -50,12 +50,7 @@ pub fn estimate_work(
     let landing_mm = brush.bristles.iter().map(|b| b.rest_length_mm).fold(0.0, f64::max);
     let (mut steps, mut stamps) = (0.0f64, 0.0f64);
     for stroke in &recording.strokes {
-        let length_mm: f64 = stroke
-            .samples
-            .windows(2)
-            .map(|w| (w[1].x_mm - w[0].x_mm).hypot(w[1].y_mm - w[0].y_mm))
-            .filter(|d| d.is_finite())
-            .sum();
+        let length_mm = stroke_length_mm(stroke);
         steps += ((length_mm + landing_mm) / step_mm).ceil() + 1.0;
         stamps += (length_mm / stamp_mm).ceil() + 1.0;
     }
@@ -139,6 +134,93 @@ pub fn estimate_canvas_px(recording: &Recording, brush: &Brush, margin_mm: f64, 
     }
 }
 
+/// Length of a stroke's polyline through its samples, mm (the smoothed path is no longer).
+pub fn stroke_length_mm(stroke: &Stroke) -> f64 {
+    stroke
+        .samples
+        .windows(2)
+        .map(|w| (w[1].x_mm - w[0].x_mm).hypot(w[1].y_mm - w[0].y_mm))
+        .filter(|d| d.is_finite())
+        .sum()
+}
+
+/// [`stroke_length_mm`] of every stroke: what progress is counted in.
+pub fn stroke_lengths_mm(recording: &Recording) -> Vec<f64> {
+    recording.strokes.iter().map(stroke_length_mm).collect()
+}
+
+/// A stage of a render whose progress is reported.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Stage {
+    /// Simulating the bristles along the strokes.
+    Physics,
+    /// Sweeping the contact ellipses into vector outlines.
+    Sweep,
+    /// Painting the contact ellipses onto the raster canvas.
+    Raster,
+}
+
+impl Stage {
+    pub fn name(self) -> &'static str {
+        match self {
+            Stage::Physics => "physics",
+            Stage::Sweep => "sweeps",
+            Stage::Raster => "raster",
+        }
+    }
+}
+
+/// How far a stage has come, counted in path length ([`stroke_lengths_mm`]): reported when
+/// the stage starts and after each stroke.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Progress {
+    pub stage: Stage,
+    pub done_mm: f64,
+    pub total_mm: f64,
+    pub strokes_done: usize,
+    pub strokes: usize,
+}
+
+/// Receives [`Progress`] on the thread that runs the stage. The library never prints: a
+/// caller that wants a progress bar draws it here. Observing changes nothing of the result.
+pub type Observer<'a> = &'a (dyn Fn(Progress) + Sync);
+
+/// An observer that ignores everything.
+pub fn no_observer(_: Progress) {}
+
+/// Reports one stage's progress stroke by stroke.
+struct Reporter<'a> {
+    stage: Stage,
+    lengths_mm: &'a [f64],
+    total_mm: f64,
+    done_mm: f64,
+    observer: Observer<'a>,
+}
+
+impl<'a> Reporter<'a> {
+    fn start(stage: Stage, lengths_mm: &'a [f64], observer: Observer<'a>) -> Reporter<'a> {
+        let total_mm = lengths_mm.iter().sum();
+        let reporter = Reporter { stage, lengths_mm, total_mm, done_mm: 0.0, observer };
+        reporter.report(0);
+        reporter
+    }
+
+    fn stroke_done(&mut self, index: usize) {
+        self.done_mm += self.lengths_mm.get(index).copied().unwrap_or(0.0);
+        self.report(index + 1);
+    }
+
+    fn report(&self, strokes_done: usize) {
+        (self.observer)(Progress {
+            stage: self.stage,
+            done_mm: self.done_mm,
+            total_mm: self.total_mm,
+            strokes_done,
+            strokes: self.lengths_mm.len(),
+        });
+    }
+}
+
 /// Simulates every stroke of a recording with one brush. Strokes are independent (each starts
 /// from a brush at rest above the canvas), so a hover between strokes costs nothing.
 pub fn simulate_recording(
@@ -147,11 +229,29 @@ pub fn simulate_recording(
     driver: &DriverSettings,
     stats: &mut Stats,
 ) -> Vec<StrokeSimulation> {
+    simulate_recording_observed(recording, brush, driver, stats, &no_observer)
+}
+
+/// [`simulate_recording`], reporting progress to `observer` after each stroke.
+pub fn simulate_recording_observed(
+    recording: &Recording,
+    brush: &Brush,
+    driver: &DriverSettings,
+    stats: &mut Stats,
+    observer: Observer<'_>,
+) -> Vec<StrokeSimulation> {
     let start = Instant::now();
+    let lengths = stroke_lengths_mm(recording);
+    let mut progress = Reporter::start(Stage::Physics, &lengths, observer);
     let sims = recording
         .strokes
         .iter()
-        .map(|stroke| simulate_stroke(brush, &BrushPath::new(stroke), driver, stats))
+        .enumerate()
+        .map(|(i, stroke)| {
+            let sim = simulate_stroke(brush, &BrushPath::new(stroke), driver, stats);
+            progress.stroke_done(i);
+            sim
+        })
         .collect();
     stats.time_s.physics += start.elapsed().as_secs_f64();
     sims
@@ -171,12 +271,28 @@ pub fn sweep_strokes(
     paint: Paint,
     stats: &mut Stats,
 ) -> Vec<StrokeSweeps> {
+    sweep_strokes_observed(contacts, &[], tolerance_mm, paint, stats, &no_observer)
+}
+
+/// [`sweep_strokes`], reporting progress to `observer` after each stroke (`lengths_mm`: the
+/// strokes' [`stroke_lengths_mm`]).
+pub fn sweep_strokes_observed(
+    contacts: &[&StrokeContacts],
+    lengths_mm: &[f64],
+    tolerance_mm: f64,
+    paint: Paint,
+    stats: &mut Stats,
+    observer: Observer<'_>,
+) -> Vec<StrokeSweeps> {
     let start = Instant::now();
+    let mut progress = Reporter::start(Stage::Sweep, lengths_mm, observer);
     let out = contacts
         .iter()
-        .map(|stroke| {
+        .enumerate()
+        .map(|(i, stroke)| {
             let sweeps = sweep_stroke(stroke, tolerance_mm);
             record_sweep_stats(stats, stroke, &sweeps);
+            progress.stroke_done(i);
             StrokeSweeps { sweeps, paint }
         })
         .collect();
@@ -270,9 +386,24 @@ pub fn paint_recording(
     paint: &PaintSettings,
     stats: &mut Stats,
 ) {
+    paint_recording_observed(canvas, strokes, &[], paint, stats, &no_observer);
+}
+
+/// [`paint_recording`], reporting progress to `observer` after each stroke (`lengths_mm`: the
+/// strokes' [`stroke_lengths_mm`]).
+pub fn paint_recording_observed(
+    canvas: &mut Canvas,
+    strokes: &[&StrokeContacts],
+    lengths_mm: &[f64],
+    paint: &PaintSettings,
+    stats: &mut Stats,
+    observer: Observer<'_>,
+) {
     let start = Instant::now();
-    for stroke in strokes {
+    let mut progress = Reporter::start(Stage::Raster, lengths_mm, observer);
+    for (i, stroke) in strokes.iter().enumerate() {
         canvas.paint_stroke(stroke, paint, stats);
+        progress.stroke_done(i);
     }
     stats.time_s.raster += start.elapsed().as_secs_f64();
 }

@@ -291,7 +291,7 @@ pub fn run(args: RenderArgs) -> Result<i32> {
     let progress = progress_bar(targets.len());
     targets.into_par_iter().enumerate().for_each(|(i, (input, targets))| {
         let start = Instant::now();
-        let result = render_one(&input, &targets, &job);
+        let result = render_one(&input, &targets, &job, &pipeline::no_observer);
         let seconds = start.elapsed().as_secs_f64();
         let output = targets.output.map(|(path, _)| path);
         let record = |line: FileSummary, stats: Stats| {
@@ -403,7 +403,15 @@ fn run_single(args: &RenderArgs, job: &Job, inputs: &[String]) -> Result<i32> {
         ));
     }
     let targets = Targets { output, preview: args.preview.clone(), poses: args.poses.clone() };
-    let (stats, _, mut staged) = render_one(input, &targets, job)?;
+    let progress = RenderProgress::on_terminal();
+    let observe = |p: pipeline::Progress| {
+        if let Some(bar) = &progress {
+            bar.show(p);
+        }
+    };
+    let rendered = render_one(input, &targets, job, &observe);
+    drop(progress);
+    let (stats, _, mut staged) = rendered?;
     if let Some(dest) = &args.stats {
         stage_output(dest, &json_bytes(&stats)?, &mut staged)?;
     }
@@ -509,12 +517,73 @@ fn progress_bar(len: usize) -> Option<indicatif::ProgressBar> {
     Some(bar)
 }
 
+/// The progress bar of a single render on a terminal: the stage, the path length it has
+/// done, its rate and the time it has left. Cleared when dropped.
+struct RenderProgress {
+    bar: indicatif::ProgressBar,
+    /// The stage shown and when it started.
+    stage: std::sync::Mutex<Option<(pipeline::Stage, Instant)>>,
+}
+
+impl RenderProgress {
+    /// A bar when standard error is a terminal, else none (scripts' logs stay clean).
+    fn on_terminal() -> Option<RenderProgress> {
+        if !std::io::stderr().is_terminal() {
+            return None;
+        }
+        let bar = indicatif::ProgressBar::new(1);
+        if let Ok(style) = indicatif::ProgressStyle::with_template(
+            "{spinner} {elapsed:>4} {prefix:7} {bar:30} {msg}",
+        ) {
+            bar.set_style(style);
+        }
+        // The spinner turns while a long stroke is simulated between reports.
+        bar.enable_steady_tick(std::time::Duration::from_millis(200));
+        Some(RenderProgress { bar, stage: std::sync::Mutex::new(None) })
+    }
+
+    fn show(&self, p: pipeline::Progress) {
+        let mut stage = self.stage.lock().unwrap_or_else(|e| e.into_inner());
+        let started = match *stage {
+            Some((s, t)) if s == p.stage => t,
+            _ => {
+                let now = Instant::now();
+                *stage = Some((p.stage, now));
+                self.bar.set_prefix(p.stage.name());
+                now
+            }
+        };
+        // Micrometres, so that short strokes still move the bar.
+        self.bar.set_length(((p.total_mm * 1000.0) as u64).max(1));
+        self.bar.set_position((p.done_mm * 1000.0) as u64);
+        let seconds = started.elapsed().as_secs_f64();
+        let rate = if seconds > 0.0 { p.done_mm / seconds } else { 0.0 };
+        let left = if rate > 0.0 {
+            let s = ((p.total_mm - p.done_mm) / rate).round() as u64;
+            format!("{}:{:02} left", s / 60, s % 60)
+        } else {
+            "time left unknown".to_string()
+        };
+        self.bar.set_message(format!(
+            "{:.0}/{:.0} mm ({}/{} strokes), {rate:.0} mm/s, {left}",
+            p.done_mm, p.total_mm, p.strokes_done, p.strokes
+        ));
+    }
+}
+
+impl Drop for RenderProgress {
+    fn drop(&mut self) {
+        self.bar.finish_and_clear();
+    }
+}
+
 /// Renders one input to its targets; returns its counters, its stroke count and its outputs,
 /// staged (standard output is written at once).
 fn render_one(
     input: &str,
     targets: &Targets,
     job: &Job,
+    observer: pipeline::Observer<'_>,
 ) -> Result<(Stats, usize, Vec<interrupt::Staged>)> {
     let mut staged = Vec::new();
     let mut stats = Stats::default();
@@ -540,7 +609,14 @@ fn render_one(
             .map_err(|e| e.in_file(input))?;
     }
 
-    let sims = pipeline::simulate_recording(&recording, &job.brush, &job.driver, &mut stats);
+    let sims = pipeline::simulate_recording_observed(
+        &recording,
+        &job.brush,
+        &job.driver,
+        &mut stats,
+        observer,
+    );
+    let lengths_mm = pipeline::stroke_lengths_mm(&recording);
     let contacts: Vec<&StrokeContacts> = sims.iter().map(|s| &s.contacts).collect();
     let view_box = pipeline::view_box_mm(&contacts, &recording, job.margin_mm);
 
@@ -556,7 +632,14 @@ fn render_one(
     let vector = targets.output.as_ref().filter(|(_, f)| !f.is_raster());
     if let Some((path, format)) = vector {
         let paint = pipeline::vector_paint(&job.brush);
-        let sweeps = pipeline::sweep_strokes(&contacts, job.tolerance_mm, paint, &mut stats);
+        let sweeps = pipeline::sweep_strokes_observed(
+            &contacts,
+            &lengths_mm,
+            job.tolerance_mm,
+            paint,
+            &mut stats,
+            observer,
+        );
         let meta = pipeline::metadata_json(&job.brush, &job.driver, job.tolerance_mm);
         let drawing = pipeline::drawing(sweeps, view_box, meta, job.tolerance_mm);
         let start = Instant::now();
@@ -581,7 +664,14 @@ fn render_one(
         let paint =
             pipeline::raster_paint(&job.brush, r.load as f32, r.wetness as f32, r.mixing as f32);
         paint.validate()?;
-        pipeline::paint_recording(&mut canvas, &contacts, &paint, &mut stats);
+        pipeline::paint_recording_observed(
+            &mut canvas,
+            &contacts,
+            &lengths_mm,
+            &paint,
+            &mut stats,
+            observer,
+        );
         for (path, format) in raster_targets {
             let start = Instant::now();
             let image = match format {
