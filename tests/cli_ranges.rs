@@ -232,6 +232,29 @@ fn a_render_estimated_past_the_limits_is_refused_at_once() {
 }
 
 #[test]
+fn bench_refuses_a_setting_estimated_past_the_limits_before_any_work() {
+    // 100 m: 25.6 million bristle steps at the default 0.25 mm step, four times that at the
+    // quick bench's 0.0625 mm reference.
+    let input = out_file("hundred-metres.json");
+    let json = r#"{"version": 1, "units": "mm", "strokes": [{"samples": [
+        {"x": 0, "y": 0, "pressure": 0.5}, {"x": 100000, "y": 0, "pressure": 0.5}]}]}"#;
+    std::fs::write(&input, json).unwrap();
+    let out_dir = out_file("bench-hundred-metres");
+    let args = ["bench", input.to_str().unwrap(), "--quick", "--out", out_dir.to_str().unwrap()];
+    let (o, took) = bristle(&[&args[..], &["--knobs", "physics_step_mm"]].concat());
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert_eq!(err.trim().lines().count(), 1, "{err}");
+    assert!(err.contains("hundred-metres.json: the bench's physics_step_mm 0.0625 run"), "{err}");
+    assert!(
+        err.contains("bristle steps (limit 100000000)") && err.contains("--no-limits"),
+        "{err}"
+    );
+    assert!(took < Duration::from_secs(1), "took {took:?}");
+    assert!(!out_dir.exists());
+}
+
+#[test]
 fn the_work_estimate_is_in_the_stats_and_near_the_work_done() {
     let input = Path::new(env!("CARGO_MANIFEST_DIR")).join("fixtures/json/example.json");
     let stats = out_file("example-stats.json");

@@ -5,14 +5,16 @@ use std::fmt::Write as _;
 
 use bristle::bench::{
     knob_sweeps, noise_floor, pareto_front, summarize, sweep_knob_with, DefaultRun, Knob,
-    KnobSummary, NoiseFloor, Row, Settings, DEFAULT_ERROR_LIMIT_MM, NOISE_MM,
+    KnobSummary, KnobSweep, NoiseFloor, Row, Settings, DEFAULT_ERROR_LIMIT_MM, NOISE_MM,
 };
+use bristle::brush::Brush;
 use bristle::error::{BristleError, Result};
-use bristle::input::read_recording;
+use bristle::input::{read_recording_with, ReadLimits, Recording};
+use bristle::pipeline;
 use serde::Serialize;
 
 use super::brush_args::{checked, checked_count, ranges, BrushArgs, DriverArgs};
-use super::io::{read_input, write_atomic, write_json};
+use super::io::{read_input_limited, write_atomic, write_json};
 
 /// Recordings benched when none are given: every bundled fixture.
 const DEFAULT_INPUTS: [&str; 11] = [
@@ -51,6 +53,10 @@ pub struct BenchArgs {
     /// bristles, tolerance_mm.
     #[arg(long, value_name = "KNOBS", value_delimiter = ',')]
     pub knobs: Vec<String>,
+    /// Bench even settings whose work estimate passes the render limits, and inputs past the
+    /// input caps (see `render --no-limits`).
+    #[arg(long)]
+    pub no_limits: bool,
     /// Curve-fit tolerance of the default settings, mm, 0.001..=10.
     #[arg(long, value_name = "MM", default_value_t = bristle::pipeline::DEFAULT_TOLERANCE_MM)]
     pub tolerance: f64,
@@ -110,20 +116,31 @@ pub fn run(args: BenchArgs) -> Result<i32> {
         sweeps.retain(|s| args.knobs.iter().any(|k| k == s.knob.name()));
     }
 
+    // Every input read, and every setting's work estimated, before any of it is benched.
+    let limits = if args.no_limits { ReadLimits::NONE } else { ReadLimits::DEFAULT };
+    let mut recordings = Vec::new();
+    for input in &inputs {
+        let bytes = read_input_limited(input, limits.max_bytes)?;
+        let recording = read_recording_with(&bytes, input, None, &limits)?;
+        if !args.no_limits {
+            check_sweeps_work(input, &recording, &defaults, &sweeps)?;
+        }
+        recordings.push(recording);
+    }
+
     let mut rows = Vec::new();
     let mut noise = Vec::new();
-    for input in &inputs {
-        let recording = read_recording(&read_input(input)?, input, None)?;
+    for (input, recording) in inputs.iter().zip(&recordings) {
         let mut default_run = DefaultRun::default();
         for sweep in &sweeps {
             let knob_rows =
-                sweep_knob_with(input, &recording, &defaults, sweep, repeats, &mut default_run)?;
+                sweep_knob_with(input, recording, &defaults, sweep, repeats, &mut default_run)?;
             for row in &knob_rows {
                 eprintln!("{}", table_line(row));
             }
             rows.extend(knob_rows);
         }
-        let floor = noise_floor(input, &recording, &defaults, &mut default_run)?;
+        let floor = noise_floor(input, recording, &defaults, &mut default_run)?;
         eprintln!("{}", noise_line(&floor));
         noise.push(floor);
     }
@@ -155,6 +172,47 @@ pub fn run(args: BenchArgs) -> Result<i32> {
     print!("{}", summary_text(&summary, defaults_under_limit));
     println!("wrote {}, {} and {}", path("bench.csv"), path("bench.json"), path("bench.svg"));
     Ok(0)
+}
+
+/// Refuses a bench whose sweeps would run a setting (the reference included) estimated past
+/// the render limits on `recording`, naming the input, the knob and the setting.
+fn check_sweeps_work(
+    input: &str,
+    recording: &Recording,
+    defaults: &Settings,
+    sweeps: &[KnobSweep],
+) -> Result<()> {
+    for sweep in sweeps {
+        for &value in sweep.settings.iter().chain([&sweep.reference]) {
+            // What `Settings::with` changes that the estimate sees: the step, the spacing and
+            // the bristle count (vertices and the fit tolerance cost more work per step, not
+            // more steps).
+            let (mut brush, mut driver) = (defaults.brush.clone(), defaults.driver.clone());
+            match sweep.knob {
+                Knob::PhysicsStep => driver.physics_step_mm = value,
+                Knob::StampSpacing => driver.stamp_spacing = value,
+                Knob::Bristles => brush.bristles = value.round().clamp(1.0, 4096.0) as u32,
+                Knob::Vertices | Knob::Tolerance => {}
+            }
+            let estimate = pipeline::estimate_work(recording, &Brush::build(&brush)?, &driver);
+            let over = [
+                ("bristle steps", estimate.bristle_steps, pipeline::MAX_BRISTLE_STEPS),
+                ("contact poses", estimate.poses, pipeline::MAX_POSES),
+            ]
+            .into_iter()
+            .find(|(_, n, limit)| n > limit);
+            if let Some((what, n, limit)) = over {
+                return Err(BristleError::input(format!(
+                    "the bench's {} {value} run is estimated at {n} {what} (limit {limit}); \
+                     bench fewer --bristles, leave the knob out with --knobs, or pass \
+                     --no-limits",
+                    sweep.knob.name()
+                ))
+                .in_file(input));
+            }
+        }
+    }
+    Ok(())
 }
 
 /// The default's verdict in a table line: within the limit, over it, or a look knob.
