@@ -6,7 +6,6 @@ mod common;
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
 /// Every file of `dir` with its contents.
@@ -28,13 +27,7 @@ fn interrupt(
     after: Duration,
     ready: impl Fn() -> bool,
 ) -> (common::Ended, String) {
-    #[allow(clippy::zombie_processes)] // reaped by `wait_measured`
-    let mut child = Command::new(env!("CARGO_BIN_EXE_bristle"))
-        .args(args)
-        .stdout(Stdio::null())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("cannot start the bristle binary");
+    let child = common::spawn_bristle(args);
     let start = Instant::now();
     while start.elapsed() < after || !ready() {
         assert!(start.elapsed() < Duration::from_secs(120), "never ready");
@@ -42,11 +35,7 @@ fn interrupt(
     }
     // SAFETY: a signal to our own child, which has not been waited for yet.
     assert_eq!(unsafe { libc::kill(child.id() as libc::pid_t, signal) }, 0);
-    let ended = common::wait_measured(&child);
-    let mut err = String::new();
-    if let Some(mut stderr) = child.stderr.take() {
-        let _ = std::io::Read::read_to_string(&mut stderr, &mut err);
-    }
+    let (ended, err) = common::wait_with_stderr(child);
     (ended, err)
 }
 

@@ -6,7 +6,6 @@ mod common;
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Stdio};
 
 use bristle::brush::{preset, Brush};
 use bristle::input::{read_recording, InputFormat, MAX_INPUT_BYTES, MAX_SAMPLES, MAX_STROKES};
@@ -16,19 +15,7 @@ use bristle::stroke::DriverSettings;
 /// Runs the real binary, returning its exit code, its standard error and its peak resident
 /// memory in bytes.
 fn run_measured(args: &[&str]) -> (Option<i32>, String, u64) {
-    #[allow(clippy::zombie_processes)] // reaped by `wait_measured`
-    let mut child = Command::new(env!("CARGO_BIN_EXE_bristle"))
-        .args(args)
-        .stdout(Stdio::null())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("cannot start the bristle binary");
-    // Standard error is one line: the pipe holds it until the child has been waited for.
-    let ended = common::wait_measured(&child);
-    let mut err = String::new();
-    if let Some(mut stderr) = child.stderr.take() {
-        let _ = std::io::Read::read_to_string(&mut stderr, &mut err);
-    }
+    let (ended, err) = common::wait_with_stderr(common::spawn_bristle(args));
     (ended.code, err, ended.max_rss_bytes)
 }
 

@@ -275,8 +275,9 @@ pub fn run(args: RenderArgs) -> Result<i32> {
             let summary = batch_summary(&names, done, shard, true);
             let result = json_bytes(&summary).and_then(|bytes| {
                 if dest == "-" {
-                    std::io::stdout()
-                        .write_all(&bytes)
+                    let mut out = std::io::stdout().lock();
+                    out.write_all(&bytes)
+                        .and_then(|_| out.flush())
                         .map_err(|e| BristleError::internal(e.to_string()))
                 } else {
                     interrupt::write_unregistered(&dest, &bytes)

@@ -90,3 +90,26 @@ pub fn wait_measured(child: &std::process::Child) -> Ended {
         max_rss_bytes: usage.ru_maxrss as u64 * 1024,
     }
 }
+
+/// Starts the real binary with `args`, standard output discarded and standard error piped;
+/// end it with [`wait_with_stderr`].
+#[allow(clippy::zombie_processes)] // reaped by `wait_with_stderr`
+pub fn spawn_bristle(args: &[&str]) -> std::process::Child {
+    Command::new(env!("CARGO_BIN_EXE_bristle"))
+        .args(args)
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .expect("cannot start the bristle binary")
+}
+
+/// Waits for a child of [`spawn_bristle`]: how it ended and its standard error (a few lines,
+/// which the pipe holds until then).
+pub fn wait_with_stderr(mut child: std::process::Child) -> (Ended, String) {
+    let ended = wait_measured(&child);
+    let mut err = String::new();
+    if let Some(mut stderr) = child.stderr.take() {
+        let _ = std::io::Read::read_to_string(&mut stderr, &mut err);
+    }
+    (ended, err)
+}
