@@ -94,6 +94,27 @@ fn strokes_past_the_cap_are_refused_unless_no_limits() {
     assert!(err.contains("many.json: the recording holds no strokes"), "{err}");
 }
 
+#[test]
+fn samples_past_the_cap_are_refused_before_they_are_built() {
+    let dir = common::scratch_dir("input_limits_samples");
+    // One stroke of MAX_SAMPLES + 1 points: 20 MB of text, 280 MB once built as samples.
+    let file = dir.join("long.xopp");
+    let points = "0 0 ".repeat(MAX_SAMPLES + 1);
+    let xml = format!(
+        "<xournal><page width=\"100\" height=\"100\"><stroke width=\"1\">{points}</stroke>\
+         </page></xournal>"
+    );
+    std::fs::write(&file, xml).unwrap();
+    let out = dir.join("long.svg");
+    let (code, err, rss) =
+        run_measured(&["render", file.to_str().unwrap(), "-o", out.to_str().unwrap()]);
+    println!("{MAX_SAMPLES} + 1 samples refused at a peak of {:.1} MB", rss as f64 / 1e6);
+    assert_eq!(code, Some(2), "{err}");
+    let expected = format!("long.xopp: line 1, stroke 1: more than {MAX_SAMPLES} samples");
+    assert!(err.contains(&expected) && err.contains("--no-limits"), "{err}");
+    assert!(rss < 150_000_000, "peak resident {rss} bytes");
+}
+
 /// Every recording we read under `dir` (by extension), recursively.
 fn recordings(dir: &Path, out: &mut Vec<PathBuf>) {
     let Ok(entries) = std::fs::read_dir(dir) else { return };

@@ -14,7 +14,7 @@ use std::collections::HashMap;
 use roxmltree::{Document, Node};
 
 use super::{
-    default_sample, node_line, parse_xml, utf8, RawRecording, RawStroke, Tilt, DEFAULT_DPI,
+    default_sample, node_line, parse_xml, utf8, Budget, RawRecording, RawStroke, Tilt, DEFAULT_DPI,
     MM_PER_IN,
 };
 use crate::error::{BristleError, Result};
@@ -254,9 +254,9 @@ impl<'a, 'input> Reader<'a, 'input> {
     }
 }
 
-pub(crate) fn read(bytes: &[u8]) -> Result<RawRecording> {
+pub(crate) fn read(bytes: &[u8], budget: &mut Budget) -> Result<RawRecording> {
     let text = utf8(bytes)?;
-    let doc = parse_xml(text)?;
+    let doc = parse_xml(text, budget)?;
     let root = doc.root_element();
     if local(root) != "ink" {
         return Err(BristleError::input(format!(
@@ -267,15 +267,17 @@ pub(crate) fn read(bytes: &[u8]) -> Result<RawRecording> {
     }
     let ids = doc.descendants().filter_map(|n| id_of(n).map(|id| (id, n))).collect();
     let mut reader = Reader { doc: &doc, ids, cache: HashMap::new() };
-    let mut state = Stream { current: Format::default_xy(), trace_index: 0, strokes: Vec::new() };
+    let mut state =
+        Stream { current: Format::default_xy(), trace_index: 0, strokes: Vec::new(), budget };
     walk(&mut reader, root, None, &mut state)?;
     Ok(RawRecording { strokes: post_process(state.strokes), document_size_mm: None })
 }
 
-struct Stream {
+struct Stream<'b> {
     current: Format,
     trace_index: usize,
     strokes: Vec<(RawStroke, TraceExtra)>,
+    budget: &'b mut Budget,
 }
 
 /// What a trace needs after all traces are read.
@@ -288,7 +290,7 @@ fn walk<'a, 'input>(
     reader: &mut Reader<'a, 'input>,
     parent: Node<'a, 'input>,
     group_format: Option<&Format>,
-    state: &mut Stream,
+    state: &mut Stream<'_>,
 ) -> Result<()> {
     for node in parent.children().filter(Node::is_element) {
         match local(node) {
@@ -326,6 +328,13 @@ fn walk<'a, 'input>(
                 // Comments or CDATA may split the data into several text nodes.
                 let text: String =
                     node.descendants().filter(Node::is_text).filter_map(|n| n.text()).collect();
+                // Counted before the points are decoded: they are separated by commas.
+                let count = text.bytes().filter(|&b| b == b',').count() + 1;
+                let budget = &mut state.budget;
+                budget
+                    .stroke()
+                    .and_then(|_| budget.samples(count))
+                    .map_err(|e| e.at(place.clone()))?;
                 let points = decode(&text, &format, &place)?;
                 state.strokes.push(build_stroke(&format, &points, time_offset, place)?);
             }

@@ -6,7 +6,9 @@
 
 use serde::Deserialize;
 
-use super::{default_sample, RawRecording, RawStroke, Tilt, DEFAULT_DPI, MM_PER_IN};
+use super::{
+    default_sample, over_limit, Budget, RawRecording, RawStroke, Tilt, DEFAULT_DPI, MM_PER_IN,
+};
 use crate::error::{BristleError, Result};
 
 #[derive(Deserialize)]
@@ -70,7 +72,20 @@ impl JsonSample {
     }
 }
 
-pub(crate) fn read(bytes: &[u8]) -> Result<RawRecording> {
+pub(crate) fn read(bytes: &[u8], budget: &mut Budget) -> Result<RawRecording> {
+    // serde builds every sample before we see one: bound them first. Every sample and every
+    // stroke is a JSON object, and the format has no other objects but the file (nor strings
+    // that could hold braces but its units), so the braces bound the samples and strokes.
+    let objects = bytes.iter().filter(|&&b| b == b'{').count();
+    let allowed =
+        budget.limits.max_samples.saturating_add(budget.limits.max_strokes).saturating_add(1);
+    if objects > allowed {
+        return Err(over_limit(
+            objects,
+            "JSON objects",
+            format!("{allowed} (samples, strokes and the file)"),
+        ));
+    }
     let file: File = serde_json::from_slice(bytes).map_err(|e| {
         let message = e.to_string();
         let message = message.rsplit_once(" at line ").map_or(message.as_str(), |(m, _)| m);

@@ -68,6 +68,53 @@ impl Default for ReadLimits {
     }
 }
 
+/// Counts the samples and strokes a reader makes against the [`ReadLimits`], so that a file is
+/// refused as soon as it passes a cap, before the rest of it is turned into samples (a 512 MiB
+/// file of four-byte InkML points would otherwise become 134 million samples, 25 GB, before
+/// [`finish`] counted them).
+pub(crate) struct Budget {
+    limits: ReadLimits,
+    samples: usize,
+    strokes: usize,
+}
+
+impl Budget {
+    pub(crate) fn new(limits: &ReadLimits) -> Budget {
+        Budget { limits: *limits, samples: 0, strokes: 0 }
+    }
+
+    /// Counts `n` more samples.
+    pub(crate) fn samples(&mut self, n: usize) -> Result<()> {
+        self.samples = self.samples.saturating_add(n);
+        if self.samples > self.limits.max_samples {
+            return Err(past_limit(self.limits.max_samples, "samples"));
+        }
+        Ok(())
+    }
+
+    /// Counts one more stroke.
+    pub(crate) fn stroke(&mut self) -> Result<()> {
+        self.strokes = self.strokes.saturating_add(1);
+        if self.strokes > self.limits.max_strokes {
+            return Err(past_limit(self.limits.max_strokes, "strokes"));
+        }
+        Ok(())
+    }
+
+    /// Most XML elements a file may hold before it is parsed into a tree (about 100 bytes an
+    /// element): four a stroke, and 10,000 more.
+    fn max_xml_elements(&self) -> usize {
+        self.limits.max_strokes.saturating_mul(4).saturating_add(10_000)
+    }
+}
+
+/// The error of an input found past one of its [`ReadLimits`] while it is read.
+pub(crate) fn past_limit(limit: usize, what: &str) -> BristleError {
+    BristleError::input(format!(
+        "more than {limit} {what}, the limit; pass --no-limits to read it anyway"
+    ))
+}
+
 /// The error of an input past one of its [`ReadLimits`].
 pub(crate) fn over_limit(
     count: impl std::fmt::Display,
@@ -284,12 +331,13 @@ fn read_any(
         Some(f) => f,
         None => sniff::choose(content, name)?,
     };
+    let budget = &mut Budget::new(limits);
     let raw = match format {
-        InputFormat::Json => json::read(content)?,
-        InputFormat::Inkml => inkml::read(content)?,
-        InputFormat::Mypaint => mypaint::read(content)?,
-        InputFormat::Xopp => xopp::read(content)?,
-        InputFormat::Svg => svg::read(content)?,
+        InputFormat::Json => json::read(content, budget)?,
+        InputFormat::Inkml => inkml::read(content, budget)?,
+        InputFormat::Mypaint => mypaint::read(content, budget)?,
+        InputFormat::Xopp => xopp::read(content, budget)?,
+        InputFormat::Svg => svg::read(content, budget)?,
     };
     finish(raw, format, limits)
 }
@@ -494,8 +542,8 @@ pub(crate) fn utf8(bytes: &[u8]) -> Result<&str> {
 }
 
 /// Parses XML with roxmltree, turning its error into "line L, column C: message".
-pub(crate) fn parse_xml(text: &str) -> Result<roxmltree::Document<'_>> {
-    check_xml_depth(text)?;
+pub(crate) fn parse_xml<'a>(text: &'a str, budget: &Budget) -> Result<roxmltree::Document<'a>> {
+    check_xml(text, budget)?;
     let opts = roxmltree::ParsingOptions { allow_dtd: true, ..Default::default() };
     roxmltree::Document::parse_with_options(text, opts).map_err(|e| xml_error(text, &e))
 }
@@ -504,11 +552,17 @@ pub(crate) fn parse_xml(text: &str) -> Result<roxmltree::Document<'_>> {
 /// documents would overflow the stack of the recursive XML parsers.
 pub const MAX_XML_DEPTH: usize = 1000;
 
-/// Refuses XML nested deeper than [`MAX_XML_DEPTH`], by a quick scan of the tags (before any
-/// recursive parser sees the text).
-pub(crate) fn check_xml_depth(text: &str) -> Result<()> {
+/// Refuses XML nested deeper than [`MAX_XML_DEPTH`] or holding more elements than `budget`
+/// allows, by a quick scan of the tags (before any parser builds a tree of it).
+pub(crate) fn check_xml(text: &str, budget: &Budget) -> Result<()> {
+    check_xml_shape(text, budget.max_xml_elements())
+}
+
+/// [`check_xml`] with the element cap given.
+fn check_xml_shape(text: &str, max_elements: usize) -> Result<()> {
     let b = text.as_bytes();
     let mut depth = 0usize;
+    let mut elements = 0usize;
     let mut i = 0;
     while let Some(off) = b[i..].iter().position(|&c| c == b'<') {
         i += off + 1;
@@ -525,6 +579,11 @@ pub(crate) fn check_xml_depth(text: &str) -> Result<()> {
             Some(b'!') | None => {}
             Some(_) => {
                 let end = b[i..].iter().position(|&c| c == b'>').map_or(b.len(), |e| i + e);
+                elements += 1;
+                if elements > max_elements {
+                    return Err(past_limit(max_elements, "XML elements")
+                        .at(format!("line {}", line_of(text, i))));
+                }
                 if end == 0 || b.get(end - 1) != Some(&b'/') {
                     depth += 1;
                     if depth > MAX_XML_DEPTH {
@@ -637,6 +696,37 @@ mod tests {
     }
 
     #[test]
+    fn readers_refuse_as_soon_as_a_cap_is_passed() {
+        let limits = ReadLimits { max_bytes: 1 << 20, max_strokes: 2, max_samples: 3 };
+        let read = |bytes: &[u8], name: &str| read_recording_with(bytes, name, None, &limits);
+        let err = read(b"0 0 0 1\n1 1 1 1\n2 2 2 1\n3 3 3 1\n", "t.dat").unwrap_err();
+        assert_eq!(
+            err.to_string(),
+            "t.dat: line 4: more than 3 samples, the limit; pass --no-limits to read it anyway"
+        );
+        let xopp = |strokes: &str| {
+            format!("<xournal><page width=\"100\" height=\"100\">{strokes}</page></xournal>")
+        };
+        let one = "<stroke width=\"1\">0 0 1 1</stroke>";
+        assert!(read(xopp(one).as_bytes(), "t.xopp").is_ok());
+        let err = read(xopp(&one.repeat(2)).as_bytes(), "t.xopp").unwrap_err();
+        assert!(err.to_string().contains("stroke 2: more than 3 samples, the limit"), "{err}");
+        let err =
+            read(xopp("<stroke>0 0</stroke>".repeat(3).as_str()).as_bytes(), "t.xopp").unwrap_err();
+        assert!(err.to_string().contains("stroke 3: more than 2 strokes, the limit"), "{err}");
+        // JSON: the braces bound samples and strokes before serde builds them, and the exact
+        // counts are checked after.
+        let json = |n: usize| {
+            let samples = vec![r#"{"x": 0, "y": 0}"#; n].join(", ");
+            format!(r#"{{"strokes": [{{"samples": [{samples}]}}]}}"#)
+        };
+        let err = read(json(5).as_bytes(), "t.json").unwrap_err();
+        assert!(err.to_string().starts_with("t.json: 7 JSON objects, more than the limit"));
+        let err = read(json(4).as_bytes(), "t.json").unwrap_err();
+        assert!(err.to_string().starts_with("t.json: 4 samples, more than the limit of 3"));
+    }
+
+    #[test]
     fn plane_angles_to_altitude_azimuth() {
         let t = Tilt::from_plane_angles(0.0, 0.0);
         assert_eq!(t, Tilt { altitude_rad: std::f64::consts::FRAC_PI_2, azimuth_rad: 0.0 });
@@ -653,11 +743,13 @@ mod tests {
     #[test]
     fn deep_xml_is_refused_before_parsing() {
         let deep = format!("<a>{}{}</a>", "<b>".repeat(MAX_XML_DEPTH), "</b>".repeat(1000));
-        let err = check_xml_depth(&deep).unwrap_err();
+        let err = check_xml_shape(&deep, usize::MAX).unwrap_err();
         assert_eq!(err.to_string(), "line 1: elements nested more than 1000 deep");
         let flat =
             format!("<a>{}</a>", "<b/><c x='1'></c><!-- <d> --><![CDATA[<e>]]>".repeat(5000));
-        assert!(check_xml_depth(&flat).is_ok());
+        assert!(check_xml_shape(&flat, usize::MAX).is_ok());
+        let err = check_xml_shape(&flat, 100).unwrap_err();
+        assert!(err.to_string().starts_with("line 1: more than 100 XML elements, the limit"));
     }
 
     #[test]

@@ -3,10 +3,10 @@
 //! [`DEFAULT_DPI`]; y points down. Pressure 0 rows are the pen hovering between strokes. Blank
 //! lines and lines starting with `#` are skipped.
 
-use super::{default_sample, utf8, RawRecording, RawStroke, DEFAULT_DPI, MM_PER_IN};
+use super::{default_sample, utf8, Budget, RawRecording, RawStroke, DEFAULT_DPI, MM_PER_IN};
 use crate::error::{BristleError, Result};
 
-pub(crate) fn read(bytes: &[u8]) -> Result<RawRecording> {
+pub(crate) fn read(bytes: &[u8], budget: &mut Budget) -> Result<RawRecording> {
     let text = utf8(bytes)?;
     let mm_per_px = MM_PER_IN / DEFAULT_DPI;
     // One timeline for the whole file: hover rows still count for time order, so the stroke
@@ -58,6 +58,7 @@ pub(crate) fn read(bytes: &[u8]) -> Result<RawRecording> {
                 BristleError::input(format!("pressure {pressure} is outside 0..1")).at(place)
             );
         }
+        budget.samples(1).map_err(|e| e.at(place.clone()))?;
         let mut s = default_sample(x * mm_per_px, y * mm_per_px);
         s.t_s = t;
         s.pressure = pressure;

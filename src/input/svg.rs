@@ -11,7 +11,7 @@
 use kurbo::{BezPath, PathEl, Point};
 
 use super::{
-    check_xml_depth, default_sample, xml_error, RawRecording, RawStroke, DEFAULT_DPI, MM_PER_IN,
+    check_xml, default_sample, xml_error, Budget, RawRecording, RawStroke, DEFAULT_DPI, MM_PER_IN,
 };
 use crate::error::{BristleError, Result};
 
@@ -24,8 +24,8 @@ struct Found {
     place: String,
 }
 
-pub(crate) fn read(bytes: &[u8]) -> Result<RawRecording> {
-    check_xml_depth(&String::from_utf8_lossy(bytes))?;
+pub(crate) fn read(bytes: &[u8], budget: &mut Budget) -> Result<RawRecording> {
+    check_xml(&String::from_utf8_lossy(bytes), budget)?;
     let tree = usvg::Tree::from_data(bytes, &usvg::Options::default()).map_err(|e| match e {
         usvg::Error::ParsingFailed(xml) => {
             let text = String::from_utf8_lossy(bytes);
@@ -46,7 +46,11 @@ pub(crate) fn read(bytes: &[u8]) -> Result<RawRecording> {
             Some(w) if widest > 0.0 => Some((w / widest).clamp(0.0, 1.0)),
             _ => None,
         };
-        out.strokes.extend(flatten(&f, pressure));
+        for stroke in flatten(&f, pressure) {
+            budget.stroke().map_err(|e| e.at(stroke.place.clone()))?;
+            budget.samples(stroke.samples.len()).map_err(|e| e.at(stroke.place.clone()))?;
+            out.strokes.push(stroke);
+        }
     }
     Ok(out)
 }

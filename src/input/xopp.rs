@@ -9,7 +9,9 @@
 
 use roxmltree::Node;
 
-use super::{default_sample, node_line, parse_xml, utf8, RawRecording, RawStroke, MM_PER_IN};
+use super::{
+    default_sample, node_line, parse_xml, utf8, Budget, RawRecording, RawStroke, MM_PER_IN,
+};
 use crate::error::{BristleError, Result};
 
 const MM_PER_PT: f64 = MM_PER_IN / 72.0;
@@ -41,9 +43,9 @@ fn page_size(page: Node<'_, '_>, place: &str) -> Result<(f64, f64)> {
     Ok((get("width")?, get("height")?))
 }
 
-pub(crate) fn read(bytes: &[u8]) -> Result<RawRecording> {
+pub(crate) fn read(bytes: &[u8], budget: &mut Budget) -> Result<RawRecording> {
     let text = utf8(bytes)?;
-    let doc = parse_xml(text)?;
+    let doc = parse_xml(text, budget)?;
     let root = doc.root_element();
     if root.tag_name().name() != "xournal" {
         return Err(BristleError::input(format!(
@@ -64,6 +66,12 @@ pub(crate) fn read(bytes: &[u8]) -> Result<RawRecording> {
             if node.attribute("tool") == Some("eraser") {
                 continue;
             }
+            // Counted before the coordinates are parsed: a point is two numbers.
+            let points = node.text().map_or(0, |t| t.split_ascii_whitespace().count() / 2);
+            budget
+                .stroke()
+                .and_then(|_| budget.samples(points))
+                .map_err(|e| e.at(place.clone()))?;
             out.strokes.push(stroke(node, page_top_pt, place)?);
         }
         page_top_pt += h;
