@@ -62,10 +62,27 @@ fn parse_cli() -> Cli {
     }
 }
 
+/// Threads `RAYON_NUM_THREADS` may ask for: 0 (one per core) up to 256, or the machine's core
+/// count where that is more. Thousands of threads on a few cores only spin: 5000 made a
+/// one-sample render take 18 s instead of 0.06 s.
+fn check_thread_count() -> bristle::error::Result<()> {
+    let Some(value) = std::env::var_os("RAYON_NUM_THREADS") else { return Ok(()) };
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let most = cores.max(256);
+    let text = value.to_string_lossy();
+    match text.trim().parse::<usize>() {
+        Ok(n) if n <= most => Ok(()),
+        _ => Err(bristle::error::BristleError::usage(format!(
+            "RAYON_NUM_THREADS {}",
+            bristle::error::out_of_range(text.as_ref(), ("0", &most.to_string()), "threads")
+        ))),
+    }
+}
+
 fn main() {
     let cli = parse_cli();
     // From here on SIGINT and SIGTERM remove every temporary file before exiting.
-    if let Err(err) = cli::interrupt::install() {
+    if let Err(err) = check_thread_count().and_then(|_| cli::interrupt::install()) {
         eprintln!("bristle: {err}");
         std::process::exit(err.exit_code());
     }

@@ -132,6 +132,41 @@ fn bench_checks_its_options_before_any_work() {
     }
 }
 
+#[test]
+fn the_thread_count_has_a_range_too() {
+    let input =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("fixtures/json/perfect_freehand_onePoint.json");
+    let out = out_file("threads.svg");
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let most = cores.max(256);
+    let run = |threads: &str| {
+        let _ = std::fs::remove_file(&out);
+        let start = Instant::now();
+        let o = Command::new(env!("CARGO_BIN_EXE_bristle"))
+            .args(["render", input.to_str().unwrap(), "-o", out.to_str().unwrap()])
+            .env("RAYON_NUM_THREADS", threads)
+            .output()
+            .unwrap();
+        (o, start.elapsed())
+    };
+    // 0 is rayon's "one thread per core".
+    for threads in ["0".to_string(), "1".into(), most.to_string()] {
+        let (o, _) = run(&threads);
+        assert!(o.status.success(), "{threads}: {}", String::from_utf8_lossy(&o.stderr));
+        assert!(out.exists(), "{threads}");
+    }
+    for threads in [(most + 1).to_string(), "5000".into(), "-1".into(), "many".into()] {
+        let (o, took) = run(&threads);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{threads}: {err}");
+        assert_eq!(err.trim().lines().count(), 1, "{err}");
+        let expected = format!("RAYON_NUM_THREADS must be in 0 ..= {most} threads, got {threads}");
+        assert!(err.contains(&expected), "{err}");
+        assert!(took < Duration::from_secs(1), "{threads} took {took:?}");
+        assert!(!out.exists());
+    }
+}
+
 /// The round-point preset as JSON, with `field` (a dotted path) set to `value`.
 fn brush_file(field: &str, value: serde_json::Value) -> PathBuf {
     let (o, _) = bristle(&["brushes", "--save", "round-point"]);
