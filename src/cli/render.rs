@@ -210,13 +210,15 @@ struct BatchSummary {
 /// as each one's outputs are committed, read by the final summary or by an interrupt's.
 type Done = std::sync::Arc<std::sync::Mutex<Vec<Option<(FileSummary, Stats)>>>>;
 
-/// The summary of a batch from what is done; inputs not done are listed as such.
+/// The summary of a batch from what is done; inputs not done (only after an interrupt) are
+/// listed as such.
 fn batch_summary(
     inputs: &[String],
     done: Vec<Option<(FileSummary, Stats)>>,
     shard: Option<String>,
     interrupted: bool,
 ) -> BatchSummary {
+    let not_done = done.iter().filter(|d| d.is_none()).count();
     let files: Vec<FileSummary> = inputs
         .iter()
         .zip(done)
@@ -226,14 +228,6 @@ fn batch_summary(
         })
         .collect();
     let rendered = files.iter().filter(|f| f.ok).count();
-    let not_done = if interrupted {
-        files
-            .iter()
-            .filter(|f| f.error.as_deref().is_some_and(|e| e.starts_with("not done")))
-            .count()
-    } else {
-        0
-    };
     BatchSummary {
         rendered,
         failed: files.len() - rendered - not_done,
