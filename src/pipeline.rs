@@ -9,7 +9,8 @@ use std::time::Instant;
 use serde::Serialize;
 
 use crate::brush::{Brush, BrushParams};
-use crate::input::Recording;
+use crate::error::{BristleError, Result};
+use crate::input::{Recording, Stroke};
 use crate::path::BrushPath;
 use crate::raster::{Canvas, PaintSettings};
 use crate::stats::Stats;
@@ -49,18 +50,58 @@ pub fn estimate_work(
     let landing_mm = brush.bristles.iter().map(|b| b.rest_length_mm).fold(0.0, f64::max);
     let (mut steps, mut stamps) = (0.0f64, 0.0f64);
     for stroke in &recording.strokes {
-        let length_mm: f64 = stroke
-            .samples
-            .windows(2)
-            .map(|w| (w[1].x_mm - w[0].x_mm).hypot(w[1].y_mm - w[0].y_mm))
-            .filter(|d| d.is_finite())
-            .sum();
+        let length_mm = stroke_length_mm(stroke);
         steps += ((length_mm + landing_mm) / step_mm).ceil() + 1.0;
         stamps += (length_mm / stamp_mm).ceil() + 1.0;
     }
     // Saturating: an estimate past u64 is refused like any other large one.
     let count = |v: f64| if v.is_finite() && v < u64::MAX as f64 { v as u64 } else { u64::MAX };
     WorkEstimate { bristle_steps: count(steps * bristles), poses: count(stamps * bristles) }
+}
+
+/// Bristle steps a render may be estimated at without `--no-limits`: about 13 minutes of
+/// physics on one core (an hour of handwriting with the default brush is about 28 million).
+pub const MAX_BRISTLE_STEPS: u64 = 100_000_000;
+/// Contact poses a render may be estimated at without `--no-limits`: about 3 GB of poses.
+pub const MAX_POSES: u64 = 50_000_000;
+/// Raster canvas pixels without `--no-limits`: A4 at 1200 dpi is 140 million; 300 million
+/// take 1.2 GB as 8-bit RGBA, 6 GB as 32-bit CMYK with alpha.
+pub const MAX_CANVAS_PIXELS: u64 = 300_000_000;
+
+/// Refuses a render whose estimate (and raster canvas, 0 for none) passes a limit, with an
+/// error naming the estimate, the limit and the options that bring it down.
+pub fn check_work(estimate: &WorkEstimate, canvas_pixels: u64) -> Result<()> {
+    let refuse = |what: &str, n: u64, limit: u64, options: &str| {
+        Err(BristleError::input(format!(
+            "this render is estimated at {n} {what} (limit {limit}); {options}, or pass \
+             --no-limits"
+        )))
+    };
+    if estimate.bristle_steps > MAX_BRISTLE_STEPS {
+        return refuse(
+            "bristle steps",
+            estimate.bristle_steps,
+            MAX_BRISTLE_STEPS,
+            "raise --physics-step or lower --bristles",
+        );
+    }
+    if estimate.poses > MAX_POSES {
+        return refuse(
+            "contact poses",
+            estimate.poses,
+            MAX_POSES,
+            "raise --stamp-spacing or lower --bristles",
+        );
+    }
+    if canvas_pixels > MAX_CANVAS_PIXELS {
+        return refuse(
+            "canvas pixels",
+            canvas_pixels,
+            MAX_CANVAS_PIXELS,
+            "lower --dpi or --margin",
+        );
+    }
+    Ok(())
 }
 
 /// Pixels of the raster canvas of `recording` at `dpi`, estimated before simulating: the
@@ -93,6 +134,93 @@ pub fn estimate_canvas_px(recording: &Recording, brush: &Brush, margin_mm: f64, 
     }
 }
 
+/// Length of a stroke's polyline through its samples, mm (the smoothed path is no longer).
+pub fn stroke_length_mm(stroke: &Stroke) -> f64 {
+    stroke
+        .samples
+        .windows(2)
+        .map(|w| (w[1].x_mm - w[0].x_mm).hypot(w[1].y_mm - w[0].y_mm))
+        .filter(|d| d.is_finite())
+        .sum()
+}
+
+/// [`stroke_length_mm`] of every stroke: what progress is counted in.
+pub fn stroke_lengths_mm(recording: &Recording) -> Vec<f64> {
+    recording.strokes.iter().map(stroke_length_mm).collect()
+}
+
+/// A stage of a render whose progress is reported.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Stage {
+    /// Simulating the bristles along the strokes.
+    Physics,
+    /// Sweeping the contact ellipses into vector outlines.
+    Sweep,
+    /// Painting the contact ellipses onto the raster canvas.
+    Raster,
+}
+
+impl Stage {
+    pub fn name(self) -> &'static str {
+        match self {
+            Stage::Physics => "physics",
+            Stage::Sweep => "sweeps",
+            Stage::Raster => "raster",
+        }
+    }
+}
+
+/// How far a stage has come, counted in path length ([`stroke_lengths_mm`]): reported when
+/// the stage starts and after each stroke.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Progress {
+    pub stage: Stage,
+    pub done_mm: f64,
+    pub total_mm: f64,
+    pub strokes_done: usize,
+    pub strokes: usize,
+}
+
+/// Receives [`Progress`] on the thread that runs the stage. The library never prints: a
+/// caller that wants a progress bar draws it here. Observing changes nothing of the result.
+pub type Observer<'a> = &'a (dyn Fn(Progress) + Sync);
+
+/// An observer that ignores everything.
+pub fn no_observer(_: Progress) {}
+
+/// Reports one stage's progress stroke by stroke.
+struct Reporter<'a> {
+    stage: Stage,
+    lengths_mm: &'a [f64],
+    total_mm: f64,
+    done_mm: f64,
+    observer: Observer<'a>,
+}
+
+impl<'a> Reporter<'a> {
+    fn start(stage: Stage, lengths_mm: &'a [f64], observer: Observer<'a>) -> Reporter<'a> {
+        let total_mm = lengths_mm.iter().sum();
+        let reporter = Reporter { stage, lengths_mm, total_mm, done_mm: 0.0, observer };
+        reporter.report(0);
+        reporter
+    }
+
+    fn stroke_done(&mut self, index: usize) {
+        self.done_mm += self.lengths_mm.get(index).copied().unwrap_or(0.0);
+        self.report(index + 1);
+    }
+
+    fn report(&self, strokes_done: usize) {
+        (self.observer)(Progress {
+            stage: self.stage,
+            done_mm: self.done_mm,
+            total_mm: self.total_mm,
+            strokes_done,
+            strokes: self.lengths_mm.len(),
+        });
+    }
+}
+
 /// Simulates every stroke of a recording with one brush. Strokes are independent (each starts
 /// from a brush at rest above the canvas), so a hover between strokes costs nothing.
 pub fn simulate_recording(
@@ -101,11 +229,29 @@ pub fn simulate_recording(
     driver: &DriverSettings,
     stats: &mut Stats,
 ) -> Vec<StrokeSimulation> {
+    simulate_recording_observed(recording, brush, driver, stats, &no_observer)
+}
+
+/// [`simulate_recording`], reporting progress to `observer` after each stroke.
+pub fn simulate_recording_observed(
+    recording: &Recording,
+    brush: &Brush,
+    driver: &DriverSettings,
+    stats: &mut Stats,
+    observer: Observer<'_>,
+) -> Vec<StrokeSimulation> {
     let start = Instant::now();
+    let lengths = stroke_lengths_mm(recording);
+    let mut progress = Reporter::start(Stage::Physics, &lengths, observer);
     let sims = recording
         .strokes
         .iter()
-        .map(|stroke| simulate_stroke(brush, &BrushPath::new(stroke), driver, stats))
+        .enumerate()
+        .map(|(i, stroke)| {
+            let sim = simulate_stroke(brush, &BrushPath::new(stroke), driver, stats);
+            progress.stroke_done(i);
+            sim
+        })
         .collect();
     stats.time_s.physics += start.elapsed().as_secs_f64();
     sims
@@ -125,12 +271,28 @@ pub fn sweep_strokes(
     paint: Paint,
     stats: &mut Stats,
 ) -> Vec<StrokeSweeps> {
+    sweep_strokes_observed(contacts, &[], tolerance_mm, paint, stats, &no_observer)
+}
+
+/// [`sweep_strokes`], reporting progress to `observer` after each stroke (`lengths_mm`: the
+/// strokes' [`stroke_lengths_mm`]).
+pub fn sweep_strokes_observed(
+    contacts: &[&StrokeContacts],
+    lengths_mm: &[f64],
+    tolerance_mm: f64,
+    paint: Paint,
+    stats: &mut Stats,
+    observer: Observer<'_>,
+) -> Vec<StrokeSweeps> {
     let start = Instant::now();
+    let mut progress = Reporter::start(Stage::Sweep, lengths_mm, observer);
     let out = contacts
         .iter()
-        .map(|stroke| {
+        .enumerate()
+        .map(|(i, stroke)| {
             let sweeps = sweep_stroke(stroke, tolerance_mm);
             record_sweep_stats(stats, stroke, &sweeps);
+            progress.stroke_done(i);
             StrokeSweeps { sweeps, paint }
         })
         .collect();
@@ -224,9 +386,24 @@ pub fn paint_recording(
     paint: &PaintSettings,
     stats: &mut Stats,
 ) {
+    paint_recording_observed(canvas, strokes, &[], paint, stats, &no_observer);
+}
+
+/// [`paint_recording`], reporting progress to `observer` after each stroke (`lengths_mm`: the
+/// strokes' [`stroke_lengths_mm`]).
+pub fn paint_recording_observed(
+    canvas: &mut Canvas,
+    strokes: &[&StrokeContacts],
+    lengths_mm: &[f64],
+    paint: &PaintSettings,
+    stats: &mut Stats,
+    observer: Observer<'_>,
+) {
     let start = Instant::now();
-    for stroke in strokes {
+    let mut progress = Reporter::start(Stage::Raster, lengths_mm, observer);
+    for (i, stroke) in strokes.iter().enumerate() {
         canvas.paint_stroke(stroke, paint, stats);
+        progress.stroke_done(i);
     }
     stats.time_s.raster += start.elapsed().as_secs_f64();
 }

@@ -5,7 +5,7 @@
 //! files, each failing alone. Only the stages an output needs run: no sweeps without vector
 //! output, no rasterization without raster output.
 
-use std::io::IsTerminal;
+use std::io::{IsTerminal, Write};
 use std::path::Path;
 use std::time::Instant;
 
@@ -14,7 +14,7 @@ use serde::Serialize;
 
 use bristle::brush::Brush;
 use bristle::error::{BristleError, Result};
-use bristle::input::{read_recording, InputFormat};
+use bristle::input::{read_recording_with, InputFormat, ReadLimits};
 use bristle::pipeline;
 use bristle::raster::{BitDepth, Canvas, CanvasSpec, ColorModel, ImageFormat};
 use bristle::stats::Stats;
@@ -22,7 +22,8 @@ use bristle::stroke::{DriverSettings, PosesFile, StrokeContacts};
 use bristle::vector::{write_pdf, write_svg};
 
 use super::brush_args::{checked, ranges, BrushArgs, DriverArgs};
-use super::io::{read_input, write_atomic, write_json};
+use super::interrupt;
+use super::io::{read_input, read_input_limited, write_atomic};
 
 #[derive(clap::Args)]
 pub struct RenderArgs {
@@ -62,7 +63,8 @@ pub struct RenderArgs {
     #[arg(long, value_name = "MM", default_value_t = pipeline::DEFAULT_MARGIN_MM)]
     pub margin: f64,
     /// Render even when the work estimate passes the limits (100 million bristle steps, 50
-    /// million contact poses, 300 million canvas pixels).
+    /// million contact poses, 300 million canvas pixels) or an input passes the caps (512 MiB,
+    /// 1 million strokes, 5 million samples).
     #[arg(long)]
     pub no_limits: bool,
     #[command(flatten)]
@@ -76,7 +78,7 @@ pub struct RenderArgs {
 /// Raster output and paint-transfer options.
 #[derive(clap::Args, Clone)]
 pub struct RasterArgs {
-    /// Raster resolution, pixels per inch.
+    /// Raster resolution, pixels per inch, 10..=4800.
     #[arg(long, value_name = "DPI", default_value_t = 300.0)]
     pub dpi: f64,
     /// Paint onto this PNG image instead of blank paper (its pixels cover the drawing's view
@@ -92,15 +94,15 @@ pub struct RasterArgs {
     /// Write the canvas without an alpha channel (paper white).
     #[arg(long)]
     pub no_alpha: bool,
-    /// Paint in the brush's reservoir, 0..1 (low runs dry).
+    /// Paint in the brush's reservoir, 0..=1 (low runs dry).
     #[arg(long, value_name = "0..1", default_value_t = 1.0)]
-    pub load: f32,
-    /// How much canvas paint the bristles pick up, 0..1.
+    pub load: f64,
+    /// How much canvas paint the bristles pick up, 0..=1.
     #[arg(long, value_name = "0..1", default_value_t = 0.0)]
-    pub wetness: f32,
-    /// How fast picked-up paint mixes into the deposit, 0..1.
+    pub wetness: f64,
+    /// How fast picked-up paint mixes into the deposit, 0..=1.
     #[arg(long, value_name = "0..1", default_value_t = 0.5)]
-    pub mixing: f32,
+    pub mixing: f64,
     /// Keep a paint-amount channel so picked-up paint is conserved.
     #[arg(long)]
     pub paint_amount: bool,
@@ -161,9 +163,7 @@ struct Targets {
     poses: Option<String>,
 }
 
-/// A batch input, its targets, its result (counters and stroke count) and its wall time, s.
-type FileOutcome = (String, Targets, Result<(Stats, usize)>, f64);
-
+/// One input's line of a batch summary.
 #[derive(Serialize)]
 struct FileSummary {
     input: String,
@@ -174,14 +174,68 @@ struct FileSummary {
     contacts: u64,
     output_bytes: u64,
     seconds: f64,
+    /// The process exit code its error asks for (0 when it rendered).
+    #[serde(skip)]
+    exit_code: i32,
+}
+
+impl FileSummary {
+    fn failed(input: &str, error: String, exit_code: i32, seconds: f64) -> FileSummary {
+        FileSummary {
+            exit_code,
+            input: input.to_string(),
+            output: None,
+            ok: false,
+            error: Some(error),
+            strokes: 0,
+            contacts: 0,
+            output_bytes: 0,
+            seconds,
+        }
+    }
 }
 
 #[derive(Serialize)]
 struct BatchSummary {
     rendered: usize,
     failed: usize,
+    /// Inputs not done because the run was interrupted (SIGINT, SIGTERM).
+    not_done: usize,
+    interrupted: bool,
     shard: Option<String>,
     files: Vec<FileSummary>,
+}
+
+/// Per batch input (in input order), its summary line and counters once it is done: filled
+/// as each one's outputs are committed, read by the final summary or by an interrupt's.
+type Done = std::sync::Arc<std::sync::Mutex<Vec<Option<(FileSummary, Stats)>>>>;
+
+/// The summary of a batch from what is done; inputs not done (only after an interrupt) are
+/// listed as such.
+fn batch_summary(
+    inputs: &[String],
+    done: Vec<Option<(FileSummary, Stats)>>,
+    shard: Option<String>,
+    interrupted: bool,
+) -> BatchSummary {
+    let not_done = done.iter().filter(|d| d.is_none()).count();
+    let files: Vec<FileSummary> = inputs
+        .iter()
+        .zip(done)
+        .map(|(input, d)| match d {
+            Some((file, _)) => file,
+            None => FileSummary::failed(input, "not done: the run was interrupted".into(), 1, 0.0),
+        })
+        .collect();
+    let rendered = files.iter().filter(|f| f.ok).count();
+    BatchSummary {
+        rendered,
+        failed: files.len() - rendered - not_done,
+        not_done,
+        interrupted,
+        shard,
+        files,
+    }
 }
 
 pub fn run(args: RenderArgs) -> Result<i32> {
@@ -203,33 +257,46 @@ pub fn run(args: RenderArgs) -> Result<i32> {
         BristleError::usage(format!("cannot create output folder: {e}")).in_file(&dir)
     })?;
     let targets = batch_targets(&inputs, &dir, format)?;
-
-    let progress = progress_bar(targets.len());
-    let results: Vec<FileOutcome> = targets
-        .into_par_iter()
-        .map(|(input, targets)| {
-            let start = Instant::now();
-            let result = render_one(&input, &targets, &job);
-            if let Some(bar) = &progress {
-                bar.inc(1);
+    let names: Vec<String> = targets.iter().map(|(input, _)| input.clone()).collect();
+    let done: Done = std::sync::Arc::new(std::sync::Mutex::new(
+        std::iter::repeat_with(|| None).take(targets.len()).collect(),
+    ));
+    if let Some(dest) = args.summary.clone() {
+        // On SIGINT or SIGTERM: the files committed so far stay, the summary says which.
+        let (done, names, shard) = (done.clone(), names.clone(), args.shard.clone());
+        interrupt::set_hook(Box::new(move || {
+            let done = std::mem::take(&mut *done.lock().unwrap_or_else(|e| e.into_inner()));
+            let summary = batch_summary(&names, done, shard, true);
+            let result = json_bytes(&summary).and_then(|bytes| {
+                if dest == "-" {
+                    let mut out = std::io::stdout().lock();
+                    out.write_all(&bytes)
+                        .and_then(|_| out.flush())
+                        .map_err(|e| BristleError::internal(e.to_string()))
+                } else {
+                    interrupt::write_unregistered(&dest, &bytes)
+                }
+            });
+            if let Err(e) = result {
+                eprintln!("bristle: {e}");
             }
-            (input, targets, result, start.elapsed().as_secs_f64())
-        })
-        .collect();
-    if let Some(bar) = &progress {
-        bar.finish_and_clear();
+        }));
     }
 
-    let mut total = Stats::default();
-    let mut files = Vec::new();
-    let mut worst_exit = 0;
-    for (input, targets, result, seconds) in results {
+    let progress = progress_bar(targets.len());
+    targets.into_par_iter().enumerate().for_each(|(i, (input, targets))| {
+        let start = Instant::now();
+        let result = render_one(&input, &targets, &job, &pipeline::no_observer);
+        let seconds = start.elapsed().as_secs_f64();
         let output = targets.output.map(|(path, _)| path);
-        match result {
-            Ok((stats, strokes)) => {
-                total.add(&stats);
-                files.push(FileSummary {
-                    input,
+        let record = |line: FileSummary, stats: Stats| {
+            let mut done = done.lock().unwrap_or_else(|e| e.into_inner());
+            done[i] = Some((line, stats));
+        };
+        let committed = match result {
+            Ok((stats, strokes, staged)) => {
+                let line = FileSummary {
+                    input: input.clone(),
                     output,
                     ok: true,
                     error: None,
@@ -237,41 +304,70 @@ pub fn run(args: RenderArgs) -> Result<i32> {
                     contacts: stats.contacts,
                     output_bytes: stats.output_bytes,
                     seconds,
-                });
+                    exit_code: 0,
+                };
+                // The outputs and their line in the summary, together.
+                interrupt::commit(staged, || record(line, stats))
             }
-            Err(err) => {
-                eprintln!("bristle: {err}");
-                worst_exit = worst_exit.max(err.exit_code());
-                files.push(FileSummary {
-                    input,
-                    output: None,
-                    ok: false,
-                    error: Some(err.to_string()),
-                    strokes: 0,
-                    contacts: 0,
-                    output_bytes: 0,
-                    seconds,
-                });
-            }
+            Err(err) => Err(err),
+        };
+        if let Err(err) = committed {
+            let line = FileSummary::failed(&input, err.to_string(), err.exit_code(), seconds);
+            let _ = interrupt::commit(Vec::new(), || record(line, Stats::default()));
+        }
+        if let Some(bar) = &progress {
+            bar.inc(1);
+        }
+    });
+    if let Some(bar) = &progress {
+        bar.finish_and_clear();
+    }
+
+    let done: Vec<Option<(FileSummary, Stats)>> = {
+        let mut slots = done.lock().unwrap_or_else(|e| e.into_inner());
+        slots.iter_mut().map(|slot| slot.take()).collect()
+    };
+    let mut total = Stats::default();
+    let mut worst_exit = 0;
+    for (file, stats) in done.iter().flatten() {
+        total.add(stats);
+        if let Some(err) = &file.error {
+            eprintln!("bristle: {err}");
+            worst_exit = worst_exit.max(file.exit_code);
         }
     }
-    let failed = files.iter().filter(|f| !f.ok).count();
-    if failed > 0 {
-        eprintln!("bristle: {failed} of {} inputs failed", files.len());
+    let summary = batch_summary(&names, done, args.shard.clone(), false);
+    if summary.failed > 0 {
+        eprintln!("bristle: {} of {} inputs failed", summary.failed, summary.files.len());
     }
+    let mut staged = Vec::new();
     if let Some(dest) = &args.stats {
-        write_json(dest, &total)?;
+        stage_output(dest, &json_bytes(&total)?, &mut staged)?;
     }
     if let Some(dest) = &args.summary {
-        let summary = BatchSummary {
-            rendered: files.len() - failed,
-            failed,
-            shard: args.shard.clone(),
-            files,
-        };
-        write_json(dest, &summary)?;
+        stage_output(dest, &json_bytes(&summary)?, &mut staged)?;
     }
+    interrupt::commit_final(staged)?;
     Ok(worst_exit)
+}
+
+/// Pretty JSON and a newline.
+fn json_bytes<T: Serialize>(value: &T) -> Result<Vec<u8>> {
+    let mut bytes = serde_json::to_vec_pretty(value)
+        .map_err(|e| BristleError::internal(format!("cannot serialize JSON: {e}")))?;
+    bytes.push(b'\n');
+    Ok(bytes)
+}
+
+/// Writes `bytes` to standard output for `-`, else stages them for `path` (see
+/// [`interrupt::commit`]).
+fn stage_output(path: &str, bytes: &[u8], staged: &mut Vec<interrupt::Staged>) -> Result<()> {
+    if path == "-" {
+        write_atomic(path, bytes)
+    } else {
+        staged.push(interrupt::stage(path, bytes)?);
+        Ok(())
+    }
 }
 
 fn run_single(args: &RenderArgs, job: &Job, inputs: &[String]) -> Result<i32> {
@@ -302,10 +398,20 @@ fn run_single(args: &RenderArgs, job: &Job, inputs: &[String]) -> Result<i32> {
         ));
     }
     let targets = Targets { output, preview: args.preview.clone(), poses: args.poses.clone() };
-    let (stats, _) = render_one(input, &targets, job)?;
+    let progress = RenderProgress::on_terminal();
+    let observe = |p: pipeline::Progress| {
+        if let Some(bar) = &progress {
+            bar.show(p);
+        }
+    };
+    let rendered = render_one(input, &targets, job, &observe);
+    drop(progress);
+    let (stats, _, mut staged) = rendered?;
     if let Some(dest) = &args.stats {
-        write_json(dest, &stats)?;
+        stage_output(dest, &json_bytes(&stats)?, &mut staged)?;
     }
+    // Every output of the run at once: an interrupt before this leaves none of them.
+    interrupt::commit_final(staged)?;
     Ok(0)
 }
 
@@ -313,13 +419,9 @@ fn job_from_args(args: &RenderArgs) -> Result<Job> {
     checked(args.tolerance, "tolerance", ranges::TOLERANCE_MM, "mm")?;
     checked(args.margin, "margin", ranges::MARGIN_MM, "mm")?;
     let r = &args.raster;
-    if !(r.dpi.is_finite() && r.dpi > 0.0 && r.dpi <= 4800.0) {
-        return Err(BristleError::usage(format!("--dpi must be in (0, 4800], got {}", r.dpi)));
-    }
+    checked(r.dpi, "dpi", ranges::DPI, "pixels per inch")?;
     for (name, v) in [("load", r.load), ("wetness", r.wetness), ("mixing", r.mixing)] {
-        if !(0.0..=1.0).contains(&v) {
-            return Err(BristleError::usage(format!("--{name} must be in 0..1, got {v}")));
-        }
+        checked(v, name, ranges::FRACTION, "")?;
     }
     let input_format = match &args.input_format {
         None => None,
@@ -410,57 +512,80 @@ fn progress_bar(len: usize) -> Option<indicatif::ProgressBar> {
     Some(bar)
 }
 
-/// Renders one input to its targets; returns its counters and stroke count.
-/// Bristle steps a render may be estimated at without `--no-limits`: about 13 minutes of
-/// physics on one core (an hour of handwriting with the default brush is about 28 million).
-const MAX_BRISTLE_STEPS: u64 = 100_000_000;
-/// Contact poses a render may be estimated at without `--no-limits`: about 3 GB of poses.
-const MAX_POSES: u64 = 50_000_000;
-/// Raster canvas pixels without `--no-limits`: A4 at 1200 dpi is 140 million; 300 million
-/// take 1.2 GB as 8-bit RGBA, 6 GB as 32-bit CMYK with alpha.
-const MAX_CANVAS_PIXELS: u64 = 300_000_000;
-
-/// An error naming the estimate, the limit and the options that bring it down, if the
-/// estimate passes a limit.
-fn refuse_runaway(estimate: &pipeline::WorkEstimate, canvas_pixels: u64) -> Result<()> {
-    let refuse = |what: &str, n: u64, limit: u64, options: &str| {
-        Err(BristleError::input(format!(
-            "this render is estimated at {n} {what} (limit {limit}); {options}, or pass \
-             --no-limits"
-        )))
-    };
-    if estimate.bristle_steps > MAX_BRISTLE_STEPS {
-        return refuse(
-            "bristle steps",
-            estimate.bristle_steps,
-            MAX_BRISTLE_STEPS,
-            "raise --physics-step or lower --bristles",
-        );
-    }
-    if estimate.poses > MAX_POSES {
-        return refuse(
-            "contact poses",
-            estimate.poses,
-            MAX_POSES,
-            "raise --stamp-spacing or lower --bristles",
-        );
-    }
-    if canvas_pixels > MAX_CANVAS_PIXELS {
-        return refuse(
-            "canvas pixels",
-            canvas_pixels,
-            MAX_CANVAS_PIXELS,
-            "lower --dpi or --margin",
-        );
-    }
-    Ok(())
+/// The progress bar of a single render on a terminal: the stage, the path length it has
+/// done, its rate and the time it has left. Cleared when dropped.
+struct RenderProgress {
+    bar: indicatif::ProgressBar,
+    /// The stage shown and when it started.
+    stage: std::sync::Mutex<Option<(pipeline::Stage, Instant)>>,
 }
 
-fn render_one(input: &str, targets: &Targets, job: &Job) -> Result<(Stats, usize)> {
+impl RenderProgress {
+    /// A bar when standard error is a terminal, else none (scripts' logs stay clean).
+    fn on_terminal() -> Option<RenderProgress> {
+        if !std::io::stderr().is_terminal() {
+            return None;
+        }
+        let bar = indicatif::ProgressBar::new(1);
+        if let Ok(style) = indicatif::ProgressStyle::with_template(
+            "{spinner} {elapsed:>4} {prefix:7} {bar:30} {msg}",
+        ) {
+            bar.set_style(style);
+        }
+        // The spinner turns while a long stroke is simulated between reports.
+        bar.enable_steady_tick(std::time::Duration::from_millis(200));
+        Some(RenderProgress { bar, stage: std::sync::Mutex::new(None) })
+    }
+
+    fn show(&self, p: pipeline::Progress) {
+        let mut stage = self.stage.lock().unwrap_or_else(|e| e.into_inner());
+        let started = match *stage {
+            Some((s, t)) if s == p.stage => t,
+            _ => {
+                let now = Instant::now();
+                *stage = Some((p.stage, now));
+                self.bar.set_prefix(p.stage.name());
+                now
+            }
+        };
+        // Micrometres, so that short strokes still move the bar.
+        self.bar.set_length(((p.total_mm * 1000.0) as u64).max(1));
+        self.bar.set_position((p.done_mm * 1000.0) as u64);
+        let seconds = started.elapsed().as_secs_f64();
+        let rate = if seconds > 0.0 { p.done_mm / seconds } else { 0.0 };
+        let left = if rate > 0.0 {
+            let s = ((p.total_mm - p.done_mm) / rate).round() as u64;
+            format!("{}:{:02} left", s / 60, s % 60)
+        } else {
+            "time left unknown".to_string()
+        };
+        self.bar.set_message(format!(
+            "{:.0}/{:.0} mm ({}/{} strokes), {rate:.0} mm/s, {left}",
+            p.done_mm, p.total_mm, p.strokes_done, p.strokes
+        ));
+    }
+}
+
+impl Drop for RenderProgress {
+    fn drop(&mut self) {
+        self.bar.finish_and_clear();
+    }
+}
+
+/// Renders one input to its targets; returns its counters, its stroke count and its outputs,
+/// staged (standard output is written at once).
+fn render_one(
+    input: &str,
+    targets: &Targets,
+    job: &Job,
+    observer: pipeline::Observer<'_>,
+) -> Result<(Stats, usize, Vec<interrupt::Staged>)> {
+    let mut staged = Vec::new();
     let mut stats = Stats::default();
     let start = Instant::now();
-    let bytes = read_input(input)?;
-    let recording = read_recording(&bytes, input, job.input_format)?;
+    let limits = if job.no_limits { ReadLimits::NONE } else { ReadLimits::DEFAULT };
+    let bytes = read_input_limited(input, limits.max_bytes)?;
+    let recording = read_recording_with(&bytes, input, job.input_format, &limits)?;
     if recording.strokes.is_empty() {
         return Err(BristleError::input("the recording holds no strokes").in_file(input));
     }
@@ -475,10 +600,18 @@ fn render_one(input: &str, targets: &Targets, job: &Job) -> Result<(Stats, usize
             pipeline::estimate_canvas_px(&recording, &job.brush, job.margin_mm, job.raster.dpi);
     }
     if !job.no_limits {
-        refuse_runaway(&estimate, stats.estimated_canvas_pixels).map_err(|e| e.in_file(input))?;
+        pipeline::check_work(&estimate, stats.estimated_canvas_pixels)
+            .map_err(|e| e.in_file(input))?;
     }
 
-    let sims = pipeline::simulate_recording(&recording, &job.brush, &job.driver, &mut stats);
+    let sims = pipeline::simulate_recording_observed(
+        &recording,
+        &job.brush,
+        &job.driver,
+        &mut stats,
+        observer,
+    );
+    let lengths_mm = pipeline::stroke_lengths_mm(&recording);
     let contacts: Vec<&StrokeContacts> = sims.iter().map(|s| &s.contacts).collect();
     let view_box = pipeline::view_box_mm(&contacts, &recording, job.margin_mm);
 
@@ -488,13 +621,20 @@ fn render_one(input: &str, targets: &Targets, job: &Job) -> Result<(Stats, usize
         let mut bytes = serde_json::to_vec(&file)
             .map_err(|e| BristleError::internal(format!("cannot serialize poses: {e}")))?;
         bytes.push(b'\n');
-        write_atomic(path, &bytes)?;
+        stage_output(path, &bytes, &mut staged)?;
     }
 
     let vector = targets.output.as_ref().filter(|(_, f)| !f.is_raster());
     if let Some((path, format)) = vector {
         let paint = pipeline::vector_paint(&job.brush);
-        let sweeps = pipeline::sweep_strokes(&contacts, job.tolerance_mm, paint, &mut stats);
+        let sweeps = pipeline::sweep_strokes_observed(
+            &contacts,
+            &lengths_mm,
+            job.tolerance_mm,
+            paint,
+            &mut stats,
+            observer,
+        );
         let meta = pipeline::metadata_json(&job.brush, &job.driver, job.tolerance_mm);
         let drawing = pipeline::drawing(sweeps, view_box, meta, job.tolerance_mm);
         let start = Instant::now();
@@ -503,7 +643,7 @@ fn render_one(input: &str, targets: &Targets, job: &Job) -> Result<(Stats, usize
             _ => write_svg(&drawing).into_bytes(),
         };
         stats.output_bytes += bytes.len() as u64;
-        write_atomic(path, &bytes)?;
+        stage_output(path, &bytes, &mut staged)?;
         stats.time_s.write += start.elapsed().as_secs_f64();
     }
 
@@ -516,9 +656,17 @@ fn render_one(input: &str, targets: &Targets, job: &Job) -> Result<(Stats, usize
     if !raster_targets.is_empty() {
         let mut canvas = new_canvas(job, view_box)?;
         let r = &job.raster;
-        let paint = pipeline::raster_paint(&job.brush, r.load, r.wetness, r.mixing);
+        let paint =
+            pipeline::raster_paint(&job.brush, r.load as f32, r.wetness as f32, r.mixing as f32);
         paint.validate()?;
-        pipeline::paint_recording(&mut canvas, &contacts, &paint, &mut stats);
+        pipeline::paint_recording_observed(
+            &mut canvas,
+            &contacts,
+            &lengths_mm,
+            &paint,
+            &mut stats,
+            observer,
+        );
         for (path, format) in raster_targets {
             let start = Instant::now();
             let image = match format {
@@ -527,11 +675,11 @@ fn render_one(input: &str, targets: &Targets, job: &Job) -> Result<(Stats, usize
             };
             // The PNG encoder's own error for CMYK already points to TIFF.
             let bytes = canvas.encode(image)?;
-            write_atomic(path, &bytes)?;
+            stage_output(path, &bytes, &mut staged)?;
             stats.time_s.write += start.elapsed().as_secs_f64();
         }
     }
-    Ok((stats, recording.strokes.len()))
+    Ok((stats, recording.strokes.len(), staged))
 }
 
 fn new_canvas(job: &Job, view_box: [f64; 4]) -> Result<Canvas> {

@@ -29,10 +29,102 @@ pub const SYNTHETIC_SPEED_MM_PER_S: f64 = 100.0;
 /// Pixels per inch for formats that store pixels (MyPaint, SVG user units, JSON "px" default).
 pub const DEFAULT_DPI: f64 = 96.0;
 pub const MM_PER_IN: f64 = 25.4;
-/// Most samples one recording may hold; a larger file is refused rather than exhausting memory.
-pub const MAX_SAMPLES: usize = 20_000_000;
-/// Most bytes a gzip stream may inflate to (a guard against gzip bombs).
-pub const MAX_INFLATED_BYTES: u64 = 1 << 30;
+/// Most samples one recording may hold: about 6 hours of pen-down time at 240 Hz (an hour of
+/// handwriting holds well under a million). Reading takes about 200 bytes a sample, so a file
+/// at the cap takes about 1 GB.
+pub const MAX_SAMPLES: usize = 5_000_000;
+/// Most strokes one recording may hold, empty ones included: an hour of handwriting holds
+/// about ten thousand.
+pub const MAX_STROKES: usize = 1_000_000;
+/// Most bytes one input may hold, after inflating when it is gzip (a guard against gzip
+/// bombs): room for [`MAX_SAMPLES`] samples at 100 bytes each, more than our JSON with every
+/// channel needs.
+pub const MAX_INPUT_BYTES: u64 = 512 << 20;
+
+/// Caps on what one input may hold, so that an untrusted file is refused rather than
+/// exhausting memory: its bytes (after inflating), its strokes and its samples.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct ReadLimits {
+    pub max_bytes: u64,
+    pub max_strokes: usize,
+    pub max_samples: usize,
+}
+
+impl ReadLimits {
+    /// [`MAX_INPUT_BYTES`], [`MAX_STROKES`], [`MAX_SAMPLES`].
+    pub const DEFAULT: ReadLimits = ReadLimits {
+        max_bytes: MAX_INPUT_BYTES,
+        max_strokes: MAX_STROKES,
+        max_samples: MAX_SAMPLES,
+    };
+    /// No caps (`--no-limits`): a file is read whatever it holds.
+    pub const NONE: ReadLimits =
+        ReadLimits { max_bytes: u64::MAX, max_strokes: usize::MAX, max_samples: usize::MAX };
+}
+
+impl Default for ReadLimits {
+    fn default() -> Self {
+        ReadLimits::DEFAULT
+    }
+}
+
+/// Counts the samples and strokes a reader makes against the [`ReadLimits`], so that a file is
+/// refused as soon as it passes a cap, before the rest of it is turned into samples (a 512 MiB
+/// file of four-byte InkML points would otherwise become 134 million samples, 25 GB, before
+/// [`finish`] counted them).
+pub(crate) struct Budget {
+    limits: ReadLimits,
+    samples: usize,
+    strokes: usize,
+}
+
+impl Budget {
+    pub(crate) fn new(limits: &ReadLimits) -> Budget {
+        Budget { limits: *limits, samples: 0, strokes: 0 }
+    }
+
+    /// Counts `n` more samples.
+    pub(crate) fn samples(&mut self, n: usize) -> Result<()> {
+        self.samples = self.samples.saturating_add(n);
+        if self.samples > self.limits.max_samples {
+            return Err(past_limit(self.limits.max_samples, "samples"));
+        }
+        Ok(())
+    }
+
+    /// Counts one more stroke.
+    pub(crate) fn stroke(&mut self) -> Result<()> {
+        self.strokes = self.strokes.saturating_add(1);
+        if self.strokes > self.limits.max_strokes {
+            return Err(past_limit(self.limits.max_strokes, "strokes"));
+        }
+        Ok(())
+    }
+
+    /// Most XML elements a file may hold before it is parsed into a tree (about 100 bytes an
+    /// element): four a stroke, and 10,000 more.
+    fn max_xml_elements(&self) -> usize {
+        self.limits.max_strokes.saturating_mul(4).saturating_add(10_000)
+    }
+}
+
+/// The error of an input found past one of its [`ReadLimits`] while it is read.
+pub(crate) fn past_limit(limit: usize, what: &str) -> BristleError {
+    BristleError::input(format!(
+        "more than {limit} {what}, the limit; pass --no-limits to read it anyway"
+    ))
+}
+
+/// The error of an input past one of its [`ReadLimits`].
+pub(crate) fn over_limit(
+    count: impl std::fmt::Display,
+    what: &str,
+    limit: impl std::fmt::Display,
+) -> BristleError {
+    BristleError::input(format!(
+        "{count} {what}, more than the limit of {limit}; pass --no-limits to read it anyway"
+    ))
+}
 
 /// Pen tilt: altitude above the canvas plane and azimuth within it.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -186,19 +278,38 @@ impl Recording {
     }
 }
 
-/// Reads a recording from `bytes`. `name` is the file name (used to choose the format by
-/// extension when `format` is `None` and the content does not tell); errors carry it.
+/// Reads a recording from `bytes` within the default [`ReadLimits`]. `name` is the file name
+/// (used to choose the format by extension when `format` is `None` and the content does not
+/// tell); errors carry it.
 pub fn read_recording(bytes: &[u8], name: &str, format: Option<InputFormat>) -> Result<Recording> {
-    read_any(bytes, name, format).map_err(|e| e.in_file(name))
+    read_recording_with(bytes, name, format, &ReadLimits::DEFAULT)
 }
 
-fn read_any(bytes: &[u8], name: &str, format: Option<InputFormat>) -> Result<Recording> {
+/// [`read_recording`] within `limits`.
+pub fn read_recording_with(
+    bytes: &[u8],
+    name: &str,
+    format: Option<InputFormat>,
+    limits: &ReadLimits,
+) -> Result<Recording> {
+    read_any(bytes, name, format, limits).map_err(|e| e.in_file(name))
+}
+
+fn read_any(
+    bytes: &[u8],
+    name: &str,
+    format: Option<InputFormat>,
+    limits: &ReadLimits,
+) -> Result<Recording> {
     if bytes.is_empty() {
         return Err(BristleError::input("file is empty").at("line 1"));
     }
+    if bytes.len() as u64 > limits.max_bytes {
+        return Err(over_limit(bytes.len(), "bytes", limits.max_bytes));
+    }
     let inflated;
     let content: &[u8] = if sniff::is_gzip(bytes) {
-        inflated = sniff::gunzip(bytes)?;
+        inflated = sniff::gunzip(bytes, limits.max_bytes)?;
         &inflated
     } else {
         // Xournal++ always writes gzip; uncompressed Xournal XML is accepted too. Content of
@@ -220,14 +331,15 @@ fn read_any(bytes: &[u8], name: &str, format: Option<InputFormat>) -> Result<Rec
         Some(f) => f,
         None => sniff::choose(content, name)?,
     };
+    let budget = &mut Budget::new(limits);
     let raw = match format {
-        InputFormat::Json => json::read(content)?,
-        InputFormat::Inkml => inkml::read(content)?,
-        InputFormat::Mypaint => mypaint::read(content)?,
-        InputFormat::Xopp => xopp::read(content)?,
-        InputFormat::Svg => svg::read(content)?,
+        InputFormat::Json => json::read(content, budget)?,
+        InputFormat::Inkml => inkml::read(content, budget)?,
+        InputFormat::Mypaint => mypaint::read(content, budget)?,
+        InputFormat::Xopp => xopp::read(content, budget)?,
+        InputFormat::Svg => svg::read(content, budget)?,
     };
-    finish(raw, format)
+    finish(raw, format, limits)
 }
 
 /// A stroke as a reader produced it, with the channels it really carried. Samples whose
@@ -268,12 +380,13 @@ pub(crate) struct RawRecording {
 
 /// The rules every format shares: validation, hover splitting, dropping empty strokes,
 /// synthetic time, channel bookkeeping.
-fn finish(raw: RawRecording, format: InputFormat) -> Result<Recording> {
+fn finish(raw: RawRecording, format: InputFormat, limits: &ReadLimits) -> Result<Recording> {
+    if raw.strokes.len() > limits.max_strokes {
+        return Err(over_limit(raw.strokes.len(), "strokes", limits.max_strokes));
+    }
     let total: usize = raw.strokes.iter().map(|s| s.samples.len()).sum();
-    if total > MAX_SAMPLES {
-        return Err(BristleError::input(format!(
-            "{total} samples, more than the limit of {MAX_SAMPLES}"
-        )));
+    if total > limits.max_samples {
+        return Err(over_limit(total, "samples", limits.max_samples));
     }
     if let Some([w, h]) = raw.document_size_mm {
         if !(w.is_finite() && h.is_finite() && w >= 0.0 && h >= 0.0) {
@@ -429,8 +542,8 @@ pub(crate) fn utf8(bytes: &[u8]) -> Result<&str> {
 }
 
 /// Parses XML with roxmltree, turning its error into "line L, column C: message".
-pub(crate) fn parse_xml(text: &str) -> Result<roxmltree::Document<'_>> {
-    check_xml_depth(text)?;
+pub(crate) fn parse_xml<'a>(text: &'a str, budget: &Budget) -> Result<roxmltree::Document<'a>> {
+    check_xml(text, budget)?;
     let opts = roxmltree::ParsingOptions { allow_dtd: true, ..Default::default() };
     roxmltree::Document::parse_with_options(text, opts).map_err(|e| xml_error(text, &e))
 }
@@ -439,11 +552,17 @@ pub(crate) fn parse_xml(text: &str) -> Result<roxmltree::Document<'_>> {
 /// documents would overflow the stack of the recursive XML parsers.
 pub const MAX_XML_DEPTH: usize = 1000;
 
-/// Refuses XML nested deeper than [`MAX_XML_DEPTH`], by a quick scan of the tags (before any
-/// recursive parser sees the text).
-pub(crate) fn check_xml_depth(text: &str) -> Result<()> {
+/// Refuses XML nested deeper than [`MAX_XML_DEPTH`] or holding more elements than `budget`
+/// allows, by a quick scan of the tags (before any parser builds a tree of it).
+pub(crate) fn check_xml(text: &str, budget: &Budget) -> Result<()> {
+    check_xml_shape(text, budget.max_xml_elements())
+}
+
+/// [`check_xml`] with the element cap given.
+fn check_xml_shape(text: &str, max_elements: usize) -> Result<()> {
     let b = text.as_bytes();
     let mut depth = 0usize;
+    let mut elements = 0usize;
     let mut i = 0;
     while let Some(off) = b[i..].iter().position(|&c| c == b'<') {
         i += off + 1;
@@ -460,6 +579,11 @@ pub(crate) fn check_xml_depth(text: &str) -> Result<()> {
             Some(b'!') | None => {}
             Some(_) => {
                 let end = b[i..].iter().position(|&c| c == b'>').map_or(b.len(), |e| i + e);
+                elements += 1;
+                if elements > max_elements {
+                    return Err(past_limit(max_elements, "XML elements")
+                        .at(format!("line {}", line_of(text, i))));
+                }
                 if end == 0 || b.get(end - 1) != Some(&b'/') {
                     depth += 1;
                     if depth > MAX_XML_DEPTH {
@@ -515,7 +639,7 @@ mod tests {
     #[test]
     fn zero_pressure_splits_and_single_samples_are_dabs() {
         let r = raw(vec![at(0.0, 0.2), at(1.0, 0.0), at(2.0, 0.3), at(3.0, 0.0)], true, false);
-        let rec = finish(r, InputFormat::Json).unwrap();
+        let rec = finish(r, InputFormat::Json, &ReadLimits::DEFAULT).unwrap();
         assert_eq!(rec.strokes.len(), 2);
         assert_eq!(rec.strokes[0].samples.len(), 1);
         assert_eq!(rec.strokes[1].samples[0].x_mm, 2.0);
@@ -527,7 +651,7 @@ mod tests {
     #[test]
     fn synthetic_time_follows_arc_length() {
         let r = raw(vec![at(0.0, 0.5), at(3.0, 0.5), at(3.0, 0.5), at(13.0, 0.5)], false, false);
-        let rec = finish(r, InputFormat::Json).unwrap();
+        let rec = finish(r, InputFormat::Json, &ReadLimits::DEFAULT).unwrap();
         let t: Vec<f64> = rec.strokes[0].samples.iter().map(|s| s.t_s).collect();
         assert_eq!(t.len(), 4);
         assert!((t[1] - 0.03).abs() < 1e-12 && (t[2] - 0.03).abs() < 1e-12);
@@ -540,8 +664,66 @@ mod tests {
         a.t_s = 1.0;
         let mut b = at(1.0, 0.5);
         b.t_s = 0.5;
-        let err = finish(raw(vec![a, b], false, true), InputFormat::Json).unwrap_err();
+        let err = finish(raw(vec![a, b], false, true), InputFormat::Json, &ReadLimits::DEFAULT)
+            .unwrap_err();
         assert_eq!(err.to_string(), "stroke 1, sample 2: time runs backwards (0.5 s after 1 s)");
+    }
+
+    #[test]
+    fn strokes_and_samples_past_the_caps_are_refused() {
+        let limits = ReadLimits { max_bytes: 1000, max_strokes: 2, max_samples: 3 };
+        let mut r = raw(vec![at(0.0, 0.5), at(1.0, 0.5), at(2.0, 0.5)], true, false);
+        assert!(finish(r.clone(), InputFormat::Json, &limits).is_ok());
+        r.strokes[0].samples.push(at(3.0, 0.5));
+        let err = finish(r.clone(), InputFormat::Json, &limits).unwrap_err();
+        assert_eq!(
+            err.to_string(),
+            "4 samples, more than the limit of 3; pass --no-limits to read it anyway"
+        );
+        assert!(finish(r.clone(), InputFormat::Json, &ReadLimits::NONE).is_ok());
+        // Empty strokes count: they cost memory too.
+        r.strokes.extend([RawStroke::new("stroke 2"), RawStroke::new("stroke 3")]);
+        let err = finish(r, InputFormat::Json, &limits).unwrap_err();
+        assert!(err.to_string().starts_with("3 strokes, more than the limit of 2"), "{err}");
+        let err = read_recording_with(
+            b"{\"strokes\": []}",
+            "big.json",
+            None,
+            &ReadLimits { max_bytes: 10, ..limits },
+        )
+        .unwrap_err();
+        assert!(err.to_string().starts_with("big.json: 15 bytes, more than the limit of 10"));
+    }
+
+    #[test]
+    fn readers_refuse_as_soon_as_a_cap_is_passed() {
+        let limits = ReadLimits { max_bytes: 1 << 20, max_strokes: 2, max_samples: 3 };
+        let read = |bytes: &[u8], name: &str| read_recording_with(bytes, name, None, &limits);
+        let err = read(b"0 0 0 1\n1 1 1 1\n2 2 2 1\n3 3 3 1\n", "t.dat").unwrap_err();
+        assert_eq!(
+            err.to_string(),
+            "t.dat: line 4: more than 3 samples, the limit; pass --no-limits to read it anyway"
+        );
+        let xopp = |strokes: &str| {
+            format!("<xournal><page width=\"100\" height=\"100\">{strokes}</page></xournal>")
+        };
+        let one = "<stroke width=\"1\">0 0 1 1</stroke>";
+        assert!(read(xopp(one).as_bytes(), "t.xopp").is_ok());
+        let err = read(xopp(&one.repeat(2)).as_bytes(), "t.xopp").unwrap_err();
+        assert!(err.to_string().contains("stroke 2: more than 3 samples, the limit"), "{err}");
+        let err =
+            read(xopp("<stroke>0 0</stroke>".repeat(3).as_str()).as_bytes(), "t.xopp").unwrap_err();
+        assert!(err.to_string().contains("stroke 3: more than 2 strokes, the limit"), "{err}");
+        // JSON: the braces bound samples and strokes before serde builds them, and the exact
+        // counts are checked after.
+        let json = |n: usize| {
+            let samples = vec![r#"{"x": 0, "y": 0}"#; n].join(", ");
+            format!(r#"{{"strokes": [{{"samples": [{samples}]}}]}}"#)
+        };
+        let err = read(json(5).as_bytes(), "t.json").unwrap_err();
+        assert!(err.to_string().starts_with("t.json: 7 JSON objects, more than the limit"));
+        let err = read(json(4).as_bytes(), "t.json").unwrap_err();
+        assert!(err.to_string().starts_with("t.json: 4 samples, more than the limit of 3"));
     }
 
     #[test]
@@ -561,11 +743,13 @@ mod tests {
     #[test]
     fn deep_xml_is_refused_before_parsing() {
         let deep = format!("<a>{}{}</a>", "<b>".repeat(MAX_XML_DEPTH), "</b>".repeat(1000));
-        let err = check_xml_depth(&deep).unwrap_err();
+        let err = check_xml_shape(&deep, usize::MAX).unwrap_err();
         assert_eq!(err.to_string(), "line 1: elements nested more than 1000 deep");
         let flat =
             format!("<a>{}</a>", "<b/><c x='1'></c><!-- <d> --><![CDATA[<e>]]>".repeat(5000));
-        assert!(check_xml_depth(&flat).is_ok());
+        assert!(check_xml_shape(&flat, usize::MAX).is_ok());
+        let err = check_xml_shape(&flat, 100).unwrap_err();
+        assert!(err.to_string().starts_with("line 1: more than 100 XML elements, the limit"));
     }
 
     #[test]
