@@ -223,3 +223,27 @@ fn inspect_reads_standard_input() {
     let text = String::from_utf8(out.stdout).unwrap();
     assert!(text.starts_with("-: xopp, 3 strokes, 7 samples"), "{text}");
 }
+
+/// A reader that closes the pipe early (`bristle inspect FILE | head`) is not an error: the
+/// listing stops quietly, exit 0, no panic.
+#[test]
+fn inspect_into_a_closed_pipe_stops_quietly() {
+    use std::process::{Command, Stdio};
+    let file = fixture("mypaint/painting30sec.dat");
+    let file = file.to_string_lossy();
+    // Far more than a pipe holds: the writes after the close must fail with EPIPE.
+    let args: Vec<&str> =
+        std::iter::once("inspect").chain(std::iter::repeat_n(&*file, 200)).collect();
+    let mut child = Command::new(env!("CARGO_BIN_EXE_bristle"))
+        .args(&args)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take());
+    let out = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!err.contains("panicked"), "{err}");
+    assert_eq!(out.status.code(), Some(0), "{err}");
+    assert!(err.is_empty(), "{err}");
+}

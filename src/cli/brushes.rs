@@ -6,7 +6,7 @@ use bristle::error::{BristleError, Result};
 use serde::Serialize;
 
 use super::brush_args::load_brush;
-use super::io::{write_atomic, write_json};
+use super::io::{print_out, write_atomic, write_json};
 
 #[derive(clap::Args)]
 pub struct BrushesArgs {
@@ -54,18 +54,19 @@ pub fn run(args: BrushesArgs) -> Result<i32> {
         write_json("-", &listed)?;
         return Ok(0);
     }
-    println!(
-        "{:<12} {:>7} {:>9} {:>8} {:>9}  description",
+    let mut text = format!(
+        "{:<12} {:>7} {:>9} {:>8} {:>9}  description\n",
         "preset", "size", "length", "bristles", "stiffness"
     );
     for l in &listed {
         let p = &l.params;
-        println!(
-            "{:<12} {:>4} mm {:>6} mm {:>8} {:>9}  {}",
+        text += &format!(
+            "{:<12} {:>4} mm {:>6} mm {:>8} {:>9}  {}\n",
             p.name, p.size_mm, p.length_mm, p.bristles, p.stiffness, l.description
         );
     }
-    println!("\nSave one as JSON to edit: bristle brushes --save round-point > my.json; use it with --brush my.json");
+    text += "\nSave one as JSON to edit: bristle brushes --save round-point > my.json; use it with --brush my.json\n";
+    print_out(text.as_bytes())?;
     Ok(0)
 }
 

@@ -7,7 +7,7 @@ use bristle::input::summary::{summarize, RecordingSummary};
 use bristle::input::{read_recording, InputFormat};
 use serde::Serialize;
 
-use super::io::{read_input_limited, write_json};
+use super::io::{print_out, read_input_limited, write_json};
 
 #[derive(clap::Args)]
 pub struct InspectArgs {
@@ -45,7 +45,7 @@ pub fn run(args: InspectArgs) -> Result<i32> {
                     summary.stroke_list.clear();
                 }
                 if !args.json {
-                    print!("{}", text_report(file, &summary));
+                    print_out(text_report(file, &summary).as_bytes())?;
                 }
                 reports.push(FileReport { file: file.clone(), summary });
             }

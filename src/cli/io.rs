@@ -47,14 +47,22 @@ pub fn read_input_limited(path: &str, max_bytes: u64) -> Result<Vec<u8>> {
 /// Writes `bytes` to `path` (standard output for `-`) through a temporary file and a rename.
 pub fn write_atomic(path: &str, bytes: &[u8]) -> Result<()> {
     if path == "-" {
-        let mut out = std::io::stdout().lock();
-        return out
-            .write_all(bytes)
-            .and_then(|_| out.flush())
-            .map_err(|e| BristleError::internal(format!("cannot write standard output: {e}")));
+        return print_out(bytes);
     }
     let staged = super::interrupt::stage(path, bytes)?;
     super::interrupt::commit(vec![staged], || {})
+}
+
+/// Writes `bytes` to standard output. A reader that closed the pipe early (`bristle inspect
+/// FILE | head`) took all it wanted: that is not an error.
+pub fn print_out(bytes: &[u8]) -> Result<()> {
+    let mut out = std::io::stdout().lock();
+    match out.write_all(bytes).and_then(|_| out.flush()) {
+        Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => {
+            Err(BristleError::internal(format!("cannot write standard output: {e}")))
+        }
+        _ => Ok(()),
+    }
 }
 
 /// Writes a serializable value as pretty JSON to `dest` (`-` for standard output).
