@@ -14,7 +14,7 @@ use crate::input::{Recording, Stroke};
 use crate::path::BrushPath;
 use crate::raster::{Canvas, PaintSettings};
 use crate::stats::Stats;
-use crate::stroke::{simulate_stroke, DriverSettings, StrokeContacts, StrokeSimulation};
+use crate::stroke::{simulate_stroke_observed, DriverSettings, StrokeContacts, StrokeSimulation};
 use crate::vector::{record_sweep_stats, sweep_stroke, Drawing, Paint, StrokeSweeps};
 
 /// Default curve-fit tolerance of the vector output, mm.
@@ -171,7 +171,8 @@ impl Stage {
 }
 
 /// How far a stage has come, counted in path length ([`stroke_lengths_mm`]): reported when
-/// the stage starts and after each stroke.
+/// the stage starts and after each stroke; the physics also within a stroke, as its bristles
+/// finish it (a stroke's length times the fraction of bristles done).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Progress {
     pub stage: Stage,
@@ -181,8 +182,9 @@ pub struct Progress {
     pub strokes: usize,
 }
 
-/// Receives [`Progress`] on the thread that runs the stage. The library never prints: a
-/// caller that wants a progress bar draws it here. Observing changes nothing of the result.
+/// Receives [`Progress`] (from any thread of the stage, one report at a time, in increasing
+/// order). The library never prints: a caller that wants a progress bar draws it here.
+/// Observing changes nothing of the result.
 pub type Observer<'a> = &'a (dyn Fn(Progress) + Sync);
 
 /// An observer that ignores everything.
@@ -208,6 +210,20 @@ impl<'a> Reporter<'a> {
     fn stroke_done(&mut self, index: usize) {
         self.done_mm += self.lengths_mm.get(index).copied().unwrap_or(0.0);
         self.report(index + 1);
+    }
+
+    /// Reports fraction `f` of stroke `index` done (the strokes before it done).
+    fn within_stroke(&self, index: usize) -> impl Fn(f64) + Sync + '_ {
+        let stroke_mm = self.lengths_mm.get(index).copied().unwrap_or(0.0);
+        move |f: f64| {
+            (self.observer)(Progress {
+                stage: self.stage,
+                done_mm: self.done_mm + stroke_mm * f.clamp(0.0, 1.0),
+                total_mm: self.total_mm,
+                strokes_done: index,
+                strokes: self.lengths_mm.len(),
+            })
+        }
     }
 
     fn report(&self, strokes_done: usize) {
@@ -248,7 +264,13 @@ pub fn simulate_recording_observed(
         .iter()
         .enumerate()
         .map(|(i, stroke)| {
-            let sim = simulate_stroke(brush, &BrushPath::new(stroke), driver, stats);
+            let bristles = brush.bristles.len().max(1);
+            let sim = {
+                let within = progress.within_stroke(i);
+                simulate_stroke_observed(brush, &BrushPath::new(stroke), driver, stats, &|done| {
+                    within(done as f64 / bristles as f64)
+                })
+            };
             progress.stroke_done(i);
             sim
         })

@@ -583,3 +583,34 @@ fn a_touch_between_two_stamps_that_touch_nowhere_gets_a_run() {
     );
     assert!(stats.half_way_contact_tests <= 48, "{}", stats.half_way_contact_tests);
 }
+
+/// The physics reports progress within a stroke as its bristles finish it, in increasing
+/// order, ending at the stroke's length; the contacts are those of the unobserved run.
+#[test]
+fn physics_progress_moves_within_a_stroke() {
+    use bristle::input::{InputFormat, Recording};
+    use bristle::pipeline::{simulate_recording, simulate_recording_observed, Progress, Stage};
+    use std::sync::Mutex;
+    let b = brush("round-point", |_| {});
+    let stroke = drag(0.6, 20.0, 40.0);
+    let length: f64 = 20.0;
+    let recording = Recording {
+        format: InputFormat::Json,
+        document_size_mm: None,
+        strokes: vec![stroke],
+        channels: Default::default(),
+    };
+    let seen: Mutex<Vec<Progress>> = Mutex::new(Vec::new());
+    let record = |p: Progress| seen.lock().unwrap().push(p);
+    let settings = DriverSettings::default();
+    let observed =
+        simulate_recording_observed(&recording, &b, &settings, &mut Stats::default(), &record);
+    let plain = simulate_recording(&recording, &b, &settings, &mut Stats::default());
+    assert_eq!(observed[0].contacts, plain[0].contacts);
+    let seen = seen.into_inner().unwrap();
+    assert!(seen.iter().all(|p| p.stage == Stage::Physics && (p.total_mm - length).abs() < 1e-9));
+    let within = seen.iter().filter(|p| p.done_mm > 0.0 && p.done_mm < length - 1e-9).count();
+    assert_eq!(within, b.bristles.len() - 1, "one report per bristle before the last");
+    assert!(seen.windows(2).all(|w| w[0].done_mm <= w[1].done_mm));
+    assert!((seen.last().unwrap().done_mm - length).abs() < 1e-9);
+}

@@ -264,6 +264,19 @@ pub fn simulate_stroke(
     settings: &DriverSettings,
     stats: &mut Stats,
 ) -> StrokeSimulation {
+    simulate_stroke_observed(brush, path, settings, stats, &|_| {})
+}
+
+/// [`simulate_stroke`], calling `bristles_done` with the number of bristles that have run the
+/// whole stroke each time one more has (from the worker threads, in increasing order). The
+/// result is the same.
+pub fn simulate_stroke_observed(
+    brush: &Brush,
+    path: &BrushPath,
+    settings: &DriverSettings,
+    stats: &mut Stats,
+    bristles_done: &(dyn Fn(usize) + Sync),
+) -> StrokeSimulation {
     let settings = sanitized(settings);
     let mut bristles: Vec<BristleState> =
         brush.bristles.iter().map(|b| BristleState::new(brush, b, &settings)).collect();
@@ -345,6 +358,7 @@ pub fn simulate_stroke(
 
     // Bristles are independent: each runs the whole plan on its own (one parallel task per
     // bristle, sequential in time), so results do not depend on the number of threads.
+    let finished = std::sync::Mutex::new(0usize);
     let run = |b: &mut BristleState| {
         for (index, planned) in plan.iter().enumerate() {
             if let Some(input) = &planned.input {
@@ -352,6 +366,11 @@ pub fn simulate_stroke(
             }
             b.record(planned, record_motion, &geometry);
             b.start_interval();
+        }
+        // Counted and reported under one lock, so reports come in increasing order.
+        if let Ok(mut done) = finished.lock() {
+            *done += 1;
+            bristles_done(*done);
         }
     };
     if bristles.len() >= settings.parallel_min_bristles {

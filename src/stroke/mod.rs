@@ -10,7 +10,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::physics::Statics;
 
-pub use driver::simulate_stroke;
+pub use driver::{simulate_stroke, simulate_stroke_observed};
 
 /// One bristle's contact with the canvas at one stamp: an ellipse in document space.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
