@@ -10,6 +10,8 @@
 //! sweep against the exact hull union of its own poses. The summary holds every accuracy
 //! knob's default to [`DEFAULT_ERROR_LIMIT_MM`].
 
+pub mod plot;
+
 use std::time::Instant;
 
 use kurbo::BezPath;
@@ -26,6 +28,8 @@ use crate::vector::ellipse::append_chain;
 use crate::vector::envelope::run_chains;
 use crate::vector::hull::{run_ellipses, REFERENCE_ACCURACY_MM};
 use crate::vector::{write_svg, StrokeSweeps};
+
+pub use plot::plot_svg;
 
 /// The most Hausdorff error the default settings may show against a knob's reference, mm
 /// (issue 7).

@@ -123,7 +123,11 @@ fn bench_cli_writes_csv_json_and_plot() {
     let tree = usvg::Tree::from_data(&svg, &usvg::Options::default()).expect("plot parses");
     assert!(tree.size().width() > 100.0);
     let text = String::from_utf8(svg).unwrap();
-    assert_eq!(text.matches("<circle").count(), 8, "6 points and the defaults' rings");
+    // Six runs (three settings of two knobs) and the two defaults' rings, plus one of each
+    // in the legend; tests/bench_plot.rs reads the plot's axes.
+    assert_eq!(text.matches("r=\"3\" opacity=\"1\" fill=\"#1F77B4\"").count(), 7, "{text}");
+    assert_eq!(text.matches("r=\"7\" opacity=\"1\" fill=\"none\"").count(), 3, "{text}");
+    assert!(text.contains("\nbristles: look knob, no order\n"), "{text}");
     // The table goes to standard output.
     let stdout = String::from_utf8_lossy(&result.stdout);
     assert!(stdout.contains("tolerance_mm") && stdout.contains("0.01*"), "{stdout}");

@@ -1,11 +1,11 @@
 //! `bristle bench`: run time against error for every knob, printed as a table and written as
-//! CSV, JSON and an SVG plot (one panel per knob, default marked, Pareto front drawn).
+//! CSV, JSON and an SVG plot (drawn by [`bristle::bench::plot_svg`]).
 
 use std::fmt::Write as _;
 
 use bristle::bench::{
-    knob_sweeps, noise_floor, pareto_front, summarize, sweep_knob_with, DefaultRun, Knob,
-    KnobSummary, NoiseFloor, Row, Settings, DEFAULT_ERROR_LIMIT_MM, NOISE_MM,
+    knob_sweeps, noise_floor, plot_svg, summarize, sweep_knob_with, DefaultRun, Knob, KnobSummary,
+    NoiseFloor, Row, Settings, DEFAULT_ERROR_LIMIT_MM, NOISE_MM,
 };
 use bristle::error::{BristleError, Result};
 use bristle::input::read_recording;
@@ -143,7 +143,7 @@ pub fn run(args: BenchArgs) -> Result<i32> {
         noise_floor: &noise,
     };
     write_json(&path("bench.json"), &report)?;
-    write_atomic(&path("bench.svg"), plot_svg(&rows).as_bytes())?;
+    write_atomic(&path("bench.svg"), plot_svg(&rows)?.as_bytes())?;
     print!("{}", table(&rows));
     for floor in &noise {
         println!("{}", noise_line(floor));
@@ -305,92 +305,4 @@ fn csv(rows: &[Row]) -> String {
         );
     }
     out
-}
-
-/// One panel per knob: wall time (log) against Hausdorff error (log), every recording's
-/// points, the default ringed, the Pareto front as a line.
-fn plot_svg(rows: &[Row]) -> String {
-    let knobs: Vec<Knob> =
-        Knob::ALL.into_iter().filter(|k| rows.iter().any(|r| r.knob == *k)).collect();
-    let (pw, ph, pad) = (360.0, 260.0, 50.0);
-    let width = pw * knobs.len().max(1) as f64;
-    let mut s = format!(
-        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{width}\" height=\"{ph}\" \
-         viewBox=\"0 0 {width} {ph}\" font-family=\"sans-serif\" font-size=\"11\">\n\
-         <rect width=\"{width}\" height=\"{ph}\" fill=\"white\"/>\n"
-    );
-    for (i, knob) in knobs.iter().enumerate() {
-        let panel: Vec<&Row> = rows.iter().filter(|r| r.knob == *knob).collect();
-        let x0 = i as f64 * pw;
-        let floor = 1e-6;
-        let ex: Vec<f64> = panel.iter().map(|r| r.region_hausdorff_mm.max(floor).log10()).collect();
-        let ty: Vec<f64> = panel.iter().map(|r| r.wall_s.max(1e-6).log10()).collect();
-        let range = |v: &[f64]| {
-            let lo = v.iter().cloned().fold(f64::INFINITY, f64::min);
-            let hi = v.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
-            if (hi - lo).abs() < 1e-9 {
-                (lo - 0.5, hi + 0.5)
-            } else {
-                (lo - 0.05 * (hi - lo), hi + 0.05 * (hi - lo))
-            }
-        };
-        let ((elo, ehi), (tlo, thi)) = (range(&ex), range(&ty));
-        let px = |e: f64| x0 + pad + (e - elo) / (ehi - elo) * (pw - 1.5 * pad);
-        let py = |t: f64| ph - pad + -(t - tlo) / (thi - tlo) * (ph - 1.6 * pad);
-        let _ = writeln!(
-            s,
-            "<text x=\"{:.1}\" y=\"18\" font-weight=\"bold\">{}</text>\n\
-             <text x=\"{:.1}\" y=\"{:.1}\">region Hausdorff error, mm (log: 1e{:.1} .. 1e{:.1})</text>\n\
-             <text x=\"{:.1}\" y=\"{:.1}\" transform=\"rotate(-90 {:.1} {:.1})\">wall time, s (log: 1e{:.1} .. 1e{:.1})</text>\n\
-             <rect x=\"{:.1}\" y=\"{:.1}\" width=\"{:.1}\" height=\"{:.1}\" fill=\"none\" stroke=\"#999\"/>",
-            x0 + pad,
-            knob.name(),
-            x0 + pad,
-            ph - 15.0,
-            elo,
-            ehi,
-            x0 + 15.0,
-            ph - pad,
-            x0 + 15.0,
-            ph - pad,
-            tlo,
-            thi,
-            x0 + pad,
-            0.6 * pad,
-            pw - 1.5 * pad,
-            ph - 1.6 * pad,
-        );
-        let front = pareto_front(&panel);
-        let mut front_pts: Vec<(f64, f64)> =
-            front.iter().map(|&j| (px(ex[j]), py(ty[j]))).collect();
-        front_pts.sort_by(|a, b| a.0.total_cmp(&b.0));
-        if front_pts.len() > 1 {
-            let pts: Vec<String> =
-                front_pts.iter().map(|(x, y)| format!("{x:.1},{y:.1}")).collect();
-            let _ = writeln!(
-                s,
-                "<polyline points=\"{}\" fill=\"none\" stroke=\"#d62728\" stroke-width=\"1.5\"/>",
-                pts.join(" ")
-            );
-        }
-        for (j, r) in panel.iter().enumerate() {
-            let (x, y) = (px(ex[j]), py(ty[j]));
-            let _ = writeln!(s, "<circle cx=\"{x:.1}\" cy=\"{y:.1}\" r=\"3\" fill=\"#1f77b4\"/>");
-            if r.is_default {
-                let _ = writeln!(
-                    s,
-                    "<circle cx=\"{x:.1}\" cy=\"{y:.1}\" r=\"7\" fill=\"none\" stroke=\"#2ca02c\" stroke-width=\"2\"/>"
-                );
-            }
-            let _ = writeln!(
-                s,
-                "<text x=\"{:.1}\" y=\"{:.1}\" fill=\"#555\">{}</text>",
-                x + 5.0,
-                y - 5.0,
-                r.setting
-            );
-        }
-    }
-    s.push_str("</svg>\n");
-    s
 }
