@@ -6,6 +6,11 @@ use std::f64::consts::{PI, TAU};
 use bristle::stroke::{BristleContacts, ContactPose};
 use bristle::vector::check::{compare, min_winding_on_grid, Comparison, Resolution};
 use bristle::vector::{hull_union_path, sweep_bristle, Sweep};
+use kurbo::{BezPath, PathEl, Point};
+use lyon_tessellation::{
+    math::point, path::Path, BuffersBuilder, FillOptions, FillRule, FillTessellator, FillVertex,
+    VertexBuffers,
+};
 
 pub const TOL: f64 = 0.01;
 
@@ -171,6 +176,21 @@ fn check_exact_at(
         sweep.curve_segments,
         sweep.fell_back
     );
+    // A second opinion on the area, from other code: lyon's nonzero tessellation gives each
+    // region's area exactly (for its flattening), and since the sweep's winding is never
+    // negative and the hulls are positively oriented, the two paths together fill the union,
+    // so the symmetric difference is 2 |S u R| - |S| - |R|.
+    let origin = Point::new(bounds.x0, bounds.y0);
+    let flatten = res.flatten_mm;
+    let (s_area, r_area) =
+        (fill_area(&[&sweep.path], origin, flatten), fill_area(&[&reference], origin, flatten));
+    let u_area = fill_area(&[&sweep.path, &reference], origin, flatten);
+    let xor_mm2 = 2.0 * u_area - s_area - r_area;
+    println!(
+        "{name}: lyon: areas {s_area:.6} / {r_area:.6} mm2, symdiff {xor_mm2:.6} mm2 against \
+         the scanlines' {:.6}",
+        c.symmetric_difference_mm2
+    );
     let failed = c.hausdorff_mm > 2.0 * tol || c.area_error_mm() > tol || c.min_winding < 0;
     if let (true, Ok(dir)) = (failed, std::env::var("VECTOR_DUMP_DIR")) {
         let json = serde_json::to_string(contacts).unwrap_or_default();
@@ -182,5 +202,74 @@ fn check_exact_at(
     assert!(c.min_winding >= 0, "{name}: winding {}", c.min_winding);
     assert!(grid_min >= 0, "{name}: grid winding {grid_min}");
     assert!(c.reference_perimeter_mm > 0.0);
+    assert!(u_area >= s_area.max(r_area) - 1e-9, "{name}: union {u_area} < {s_area}, {r_area}");
+    let lyon_error_mm = xor_mm2.max(0.0) / c.reference_perimeter_mm;
+    assert!(lyon_error_mm <= tol, "{name}: area error by lyon's tessellation {lyon_error_mm}");
+    // The two measures of the area error agree to a tenth of the tolerance (measured: within
+    // 4e-5 mm on the hard cases, 1.2 % of the straight drag's).
+    let disagreement_mm = (xor_mm2 - c.symmetric_difference_mm2).abs() / c.reference_perimeter_mm;
+    assert!(
+        disagreement_mm <= tol / 10.0,
+        "{name}: lyon and the scanlines differ by {disagreement_mm} mm"
+    );
     (sweep, c)
+}
+
+/// The area of the nonzero fill of `paths` together, mm2, by lyon's fill tessellator: the sum
+/// of its triangles. Coordinates go to lyon's f32 relative to `origin` (near the paths, so
+/// that they keep about 1e-5 mm); curves are flattened by lyon to `flatten_mm`.
+pub fn fill_area(paths: &[&BezPath], origin: Point, flatten_mm: f64) -> f64 {
+    let at = |p: Point| point((p.x - origin.x) as f32, (p.y - origin.y) as f32);
+    let mut builder = Path::builder();
+    let mut open = false;
+    for el in paths.iter().flat_map(|p| p.elements()) {
+        match *el {
+            PathEl::MoveTo(p) => {
+                if open {
+                    builder.end(true);
+                }
+                builder.begin(at(p));
+                open = true;
+            }
+            PathEl::LineTo(p) => {
+                builder.line_to(at(p));
+            }
+            PathEl::QuadTo(a, p) => {
+                builder.quadratic_bezier_to(at(a), at(p));
+            }
+            PathEl::CurveTo(a, b, p) => {
+                builder.cubic_bezier_to(at(a), at(b), at(p));
+            }
+            PathEl::ClosePath => {
+                if open {
+                    builder.end(true);
+                }
+                open = false;
+            }
+        }
+    }
+    if open {
+        builder.end(true);
+    }
+    let path = builder.build();
+    let mut buffers: VertexBuffers<[f64; 2], u32> = VertexBuffers::new();
+    let options = FillOptions::tolerance(flatten_mm as f32).with_fill_rule(FillRule::NonZero);
+    FillTessellator::new()
+        .tessellate_path(
+            &path,
+            &options,
+            &mut BuffersBuilder::new(&mut buffers, |v: FillVertex| {
+                let p = v.position();
+                [f64::from(p.x), f64::from(p.y)]
+            }),
+        )
+        .unwrap_or_else(|e| panic!("lyon cannot fill the path: {e:?}"));
+    buffers
+        .indices
+        .chunks_exact(3)
+        .map(|t| {
+            let [a, b, c] = [0, 1, 2].map(|k| buffers.vertices[t[k] as usize]);
+            0.5 * ((b[0] - a[0]) * (c[1] - a[1]) - (c[0] - a[0]) * (b[1] - a[1])).abs()
+        })
+        .sum()
 }
