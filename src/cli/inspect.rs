@@ -4,7 +4,7 @@
 
 use bristle::error::Result;
 use bristle::input::summary::{summarize, RecordingSummary};
-use bristle::input::{read_recording, InputFormat};
+use bristle::input::{read_described, InputFormat};
 use serde::Serialize;
 
 use super::io::{read_input, write_json};
@@ -17,7 +17,8 @@ pub struct InspectArgs {
     /// Print JSON (an array with one object per file) instead of text.
     #[arg(long)]
     pub json: bool,
-    /// Read every file as this format instead of sniffing it (json, inkml, mypaint, xopp, svg).
+    /// Read every file as this format instead of sniffing it (json, inkml, mypaint, xopp, svg,
+    /// rnote, uim, tldraw, excalidraw, remarkable, perfect-freehand).
     #[arg(long, value_name = "FORMAT", value_parser = InputFormat::from_name)]
     pub input_format: Option<InputFormat>,
     /// Leave out the per-stroke lines (text) or list (JSON).
@@ -36,10 +37,11 @@ pub fn run(args: InspectArgs) -> Result<i32> {
     let mut reports = Vec::new();
     let mut failed = false;
     for file in &args.files {
-        let result = read_input(file).and_then(|b| read_recording(&b, file, args.input_format));
+        let result = read_input(file).and_then(|b| read_described(&b, file, args.input_format));
         match result {
-            Ok(rec) => {
-                let mut summary = summarize(&rec);
+            Ok(described) => {
+                let mut summary = summarize(&described.recording);
+                summary.found = described.found;
                 if args.summary {
                     summary.stroke_list.clear();
                 }
@@ -91,6 +93,9 @@ fn text_report(file: &str, s: &RecordingSummary) -> String {
             s.channels.defaulted.join(", ")
         }
     );
+    for line in &s.found {
+        let _ = writeln!(out, "  found: {line}");
+    }
     for (i, st) in s.stroke_list.iter().enumerate() {
         let bounds = st.bounds_mm.map_or(String::new(), |b| {
             format!(", x {:.3}..{:.3} y {:.3}..{:.3} mm", b.min_x, b.max_x, b.min_y, b.max_y)

@@ -29,7 +29,7 @@ pub struct RenderArgs {
     /// Recordings to render (`-` for standard input).
     #[arg(required = true, value_name = "INPUT")]
     pub inputs: Vec<String>,
-    /// Output file (.svg, .pdf, .png, .tif) or `-` for standard output; with several inputs,
+    /// Output file (.svg, .svgz, .pdf, .png, .tif) or `-` for standard output; with several inputs,
     /// or a name ending in `/`, a folder (created) receiving `<input stem>.<format>`.
     #[arg(short, long, value_name = "OUT")]
     pub output: Option<String>,
@@ -52,7 +52,8 @@ pub struct RenderArgs {
     /// modulo N. Shards 1/N..N/N together render every input exactly once.
     #[arg(long, value_name = "K/N")]
     pub shard: Option<String>,
-    /// Input format instead of sniffing: json, inkml, mypaint, xopp, svg.
+    /// Input format instead of sniffing: json, inkml, mypaint, xopp, svg, rnote, uim, tldraw,
+    /// excalidraw, remarkable, perfect-freehand.
     #[arg(long, value_name = "FORMAT")]
     pub input_format: Option<String>,
     /// Curve-fit tolerance of the vector sweeps, mm, 0.001..=10.
@@ -109,6 +110,8 @@ pub struct RasterArgs {
 #[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
 pub enum OutputFormat {
     Svg,
+    /// Gzip-compressed SVG (Inkscape and Illustrator open it).
+    Svgz,
     Pdf,
     Png,
     Tiff,
@@ -118,6 +121,7 @@ impl OutputFormat {
     fn extension(self) -> &'static str {
         match self {
             OutputFormat::Svg => "svg",
+            OutputFormat::Svgz => "svgz",
             OutputFormat::Pdf => "pdf",
             OutputFormat::Png => "png",
             OutputFormat::Tiff => "tif",
@@ -128,6 +132,7 @@ impl OutputFormat {
         let ext = Path::new(path).extension()?.to_str()?.to_ascii_lowercase();
         match ext.as_str() {
             "svg" => Some(OutputFormat::Svg),
+            "svgz" => Some(OutputFormat::Svgz),
             "pdf" => Some(OutputFormat::Pdf),
             "png" => Some(OutputFormat::Png),
             "tif" | "tiff" => Some(OutputFormat::Tiff),
@@ -288,7 +293,7 @@ fn run_single(args: &RenderArgs, job: &Job, inputs: &[String]) -> Result<i32> {
                 (None, None) if path == "-" => OutputFormat::Svg,
                 (None, None) => {
                     return Err(BristleError::usage(format!(
-                        "cannot tell the output format of {path:?}: use .svg, .pdf, .png, \
+                        "cannot tell the output format of {path:?}: use .svg, .svgz, .pdf, .png, \
                          .tif or --format"
                     )))
                 }
@@ -500,6 +505,7 @@ fn render_one(input: &str, targets: &Targets, job: &Job) -> Result<(Stats, usize
         let start = Instant::now();
         let bytes = match format {
             OutputFormat::Pdf => write_pdf(&drawing),
+            OutputFormat::Svgz => gzip(write_svg(&drawing).as_bytes())?,
             _ => write_svg(&drawing).into_bytes(),
         };
         stats.output_bytes += bytes.len() as u64;
@@ -532,6 +538,15 @@ fn render_one(input: &str, targets: &Targets, job: &Job) -> Result<(Stats, usize
         }
     }
     Ok((stats, recording.strokes.len()))
+}
+
+/// Gzip of an SVG document, for `.svgz` output.
+fn gzip(bytes: &[u8]) -> Result<Vec<u8>> {
+    use std::io::Write;
+    let mut enc = flate2::write::GzEncoder::new(Vec::new(), flate2::Compression::default());
+    enc.write_all(bytes)
+        .and_then(|_| enc.finish())
+        .map_err(|e| BristleError::internal(format!("cannot compress the SVG: {e}")))
 }
 
 fn new_canvas(job: &Job, view_box: [f64; 4]) -> Result<Canvas> {

@@ -10,12 +10,20 @@
 //! length at [`SYNTHETIC_SPEED_MM_PER_S`], every value must be finite and time must not run
 //! backwards. docs/INPUT.md describes the formats, units and defaults for users.
 
+mod excalidraw;
+mod freehand;
 mod inkml;
 mod json;
+mod jsonish;
 mod mypaint;
+mod remarkable;
+mod rnote;
 mod sniff;
 pub mod summary;
 mod svg;
+mod tldraw;
+mod uim;
+mod uim_schema;
 mod xopp;
 
 use serde::{Deserialize, Serialize};
@@ -111,15 +119,28 @@ pub enum InputFormat {
     Mypaint,
     Xopp,
     Svg,
+    Rnote,
+    Uim,
+    Tldraw,
+    Excalidraw,
+    Remarkable,
+    #[serde(rename = "perfect-freehand")]
+    Freehand,
 }
 
 impl InputFormat {
-    pub const ALL: [InputFormat; 5] = [
+    pub const ALL: [InputFormat; 11] = [
         InputFormat::Json,
         InputFormat::Inkml,
         InputFormat::Mypaint,
         InputFormat::Xopp,
         InputFormat::Svg,
+        InputFormat::Rnote,
+        InputFormat::Uim,
+        InputFormat::Tldraw,
+        InputFormat::Excalidraw,
+        InputFormat::Remarkable,
+        InputFormat::Freehand,
     ];
 
     /// The name used on the command line (`--input-format`) and in JSON.
@@ -130,15 +151,28 @@ impl InputFormat {
             InputFormat::Mypaint => "mypaint",
             InputFormat::Xopp => "xopp",
             InputFormat::Svg => "svg",
+            InputFormat::Rnote => "rnote",
+            InputFormat::Uim => "uim",
+            InputFormat::Tldraw => "tldraw",
+            InputFormat::Excalidraw => "excalidraw",
+            InputFormat::Remarkable => "remarkable",
+            InputFormat::Freehand => "perfect-freehand",
         }
+    }
+
+    /// Every format name, comma separated, for messages.
+    pub fn names() -> String {
+        InputFormat::ALL.map(InputFormat::name).join(", ")
     }
 
     /// Parses a format name (case-insensitive), as given to `--input-format`.
     pub fn from_name(name: &str) -> Result<InputFormat> {
         let lower = name.to_ascii_lowercase();
+        let lower = if lower == "freehand" { "perfect-freehand".to_string() } else { lower };
         InputFormat::ALL.into_iter().find(|f| f.name() == lower).ok_or_else(|| {
             BristleError::usage(format!(
-                "unknown input format `{name}` (known: json, inkml, mypaint, xopp, svg)"
+                "unknown input format `{name}` (known: {})",
+                InputFormat::names()
             ))
         })
     }
@@ -151,6 +185,11 @@ impl InputFormat {
             "dat" | "events" => Some(InputFormat::Mypaint),
             "xopp" | "xoj" => Some(InputFormat::Xopp),
             "svg" | "svgz" => Some(InputFormat::Svg),
+            "rnote" => Some(InputFormat::Rnote),
+            "uim" => Some(InputFormat::Uim),
+            "tldr" => Some(InputFormat::Tldraw),
+            "excalidraw" | "excalidrawlib" => Some(InputFormat::Excalidraw),
+            "rm" => Some(InputFormat::Remarkable),
             _ => None,
         }
     }
@@ -189,10 +228,24 @@ impl Recording {
 /// Reads a recording from `bytes`. `name` is the file name (used to choose the format by
 /// extension when `format` is `None` and the content does not tell); errors carry it.
 pub fn read_recording(bytes: &[u8], name: &str, format: Option<InputFormat>) -> Result<Recording> {
+    read_described(bytes, name, format).map(|d| d.recording)
+}
+
+/// A recording with what its reader found on the way (shapes, elements, point encodings,
+/// units, what was skipped), for `bristle inspect`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Described {
+    pub recording: Recording,
+    /// One line each, e.g. "5 draw shapes, 0 highlight shapes".
+    pub found: Vec<String>,
+}
+
+/// [`read_recording`], keeping the reader's notes of what it found.
+pub fn read_described(bytes: &[u8], name: &str, format: Option<InputFormat>) -> Result<Described> {
     read_any(bytes, name, format).map_err(|e| e.in_file(name))
 }
 
-fn read_any(bytes: &[u8], name: &str, format: Option<InputFormat>) -> Result<Recording> {
+fn read_any(bytes: &[u8], name: &str, format: Option<InputFormat>) -> Result<Described> {
     if bytes.is_empty() {
         return Err(BristleError::input("file is empty").at("line 1"));
     }
@@ -220,15 +273,24 @@ fn read_any(bytes: &[u8], name: &str, format: Option<InputFormat>) -> Result<Rec
         Some(f) => f,
         None => sniff::choose(content, name)?,
     };
-    let raw = match format {
-        InputFormat::Json => json::read(content)?,
-        InputFormat::Inkml => inkml::read(content)?,
-        InputFormat::Mypaint => mypaint::read(content)?,
-        InputFormat::Xopp => xopp::read(content)?,
-        InputFormat::Svg => svg::read(content)?,
+    let (raw, found) = match format {
+        InputFormat::Json => (json::read(content)?, Vec::new()),
+        InputFormat::Inkml => (inkml::read(content)?, Vec::new()),
+        InputFormat::Mypaint => (mypaint::read(content)?, Vec::new()),
+        InputFormat::Xopp => (xopp::read(content)?, Vec::new()),
+        InputFormat::Svg => (svg::read(content)?, Vec::new()),
+        InputFormat::Rnote => rnote::read(content)?,
+        InputFormat::Uim => uim::read(content)?,
+        InputFormat::Tldraw => tldraw::read(content)?,
+        InputFormat::Excalidraw => excalidraw::read(content)?,
+        InputFormat::Remarkable => remarkable::read(content)?,
+        InputFormat::Freehand => freehand::read(content)?,
     };
-    finish(raw, format)
+    Ok(Described { recording: finish(raw, format)?, found })
 }
+
+/// What a reader noted about a file, one line each (see [`Described::found`]).
+pub(crate) type Found = Vec<String>;
 
 /// A stroke as a reader produced it, with the channels it really carried. Samples whose
 /// channel was absent hold the default value (time is filled in by [`finish`]).

@@ -2,7 +2,7 @@
 
 use std::io::Read;
 
-use super::{InputFormat, MAX_INFLATED_BYTES};
+use super::{jsonish, InputFormat, MAX_INFLATED_BYTES};
 use crate::error::{BristleError, Result};
 
 pub(crate) fn is_gzip(bytes: &[u8]) -> bool {
@@ -40,7 +40,13 @@ pub(crate) fn format_of_extension(name: &str) -> Option<InputFormat> {
 /// extension of `name`.
 pub(crate) fn choose(content: &[u8], name: &str) -> Result<InputFormat> {
     if let Some(f) = sniff(content) {
-        return Ok(f);
+        // JSON whose top level does not tell which app wrote it: an extension of a JSON-based
+        // format decides, and our own JSON is read otherwise.
+        let undecided = f == InputFormat::Json && jsonish::kind(strip_bom(content)).is_none();
+        match format_of_extension(name) {
+            Some(ext) if undecided && is_json_based(ext) => return Ok(ext),
+            _ => return Ok(f),
+        }
     }
     if let Some(f) = format_of_extension(name) {
         return Ok(f);
@@ -50,19 +56,41 @@ pub(crate) fn choose(content: &[u8], name: &str) -> Result<InputFormat> {
         None => "no extension".to_string(),
     };
     Err(BristleError::input(format!(
-        "{what} and content of no known format; choose one with --input-format \
-         (json, inkml, mypaint, xopp, svg)"
+        "{what} and content of no known format; choose one with --input-format ({})",
+        InputFormat::names()
     )))
+}
+
+/// Formats stored as JSON text (possibly inside gzip).
+fn is_json_based(f: InputFormat) -> bool {
+    matches!(
+        f,
+        InputFormat::Json
+            | InputFormat::Rnote
+            | InputFormat::Tldraw
+            | InputFormat::Excalidraw
+            | InputFormat::Freehand
+    )
+}
+
+fn strip_bom(content: &[u8]) -> &[u8] {
+    content.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(content)
 }
 
 /// Recognises a format from the first bytes of the content alone.
 pub(crate) fn sniff(content: &[u8]) -> Option<InputFormat> {
+    if content.len() >= 12 && content.starts_with(b"RIFF") && &content[8..12] == b"UINK" {
+        return Some(InputFormat::Uim);
+    }
+    if content.starts_with(b"reMarkable .lines file") {
+        return Some(InputFormat::Remarkable);
+    }
     let head = &content[..content.len().min(64 * 1024)];
     let head = head.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(head);
     let text = String::from_utf8_lossy(head);
     let trimmed = text.trim_start();
     match trimmed.as_bytes().first()? {
-        b'{' | b'[' => Some(InputFormat::Json),
+        b'{' | b'[' => Some(jsonish::kind(strip_bom(content)).unwrap_or(InputFormat::Json)),
         b'<' => match root_element(trimmed)?.as_str() {
             "ink" => Some(InputFormat::Inkml),
             "svg" => Some(InputFormat::Svg),

@@ -78,6 +78,9 @@ pub struct RecordingSummary {
     pub document_size_mm: Option<[f64; 2]>,
     pub pressure_range: Option<[f64; 2]>,
     pub channels: ChannelReport,
+    /// What the reader found on the way (shapes, elements, encodings, units, skipped items);
+    /// empty unless filled from [`super::Described::found`].
+    pub found: Vec<String>,
     pub stroke_list: Vec<StrokeSummary>,
 }
 
@@ -122,6 +125,7 @@ pub fn summarize(rec: &Recording) -> RecordingSummary {
         document_size_mm: rec.document_size_mm,
         pressure_range: pressure_range(&all),
         channels: ChannelReport::of(&rec.channels),
+        found: Vec::new(),
         stroke_list,
     }
 }
