@@ -3,30 +3,7 @@
 
 mod common;
 
-use std::path::PathBuf;
-
-use common::{bristle, fixture, scratch_dir};
-
-/// Writes `bytes` as `name` in a scratch folder, inspects it, and returns the stderr line
-/// with the folder stripped (so expectations read "name: place: message").
-fn inspect_bad(test: &str, name: &str, bytes: &[u8], extra: &[&str]) -> String {
-    let dir = scratch_dir(test);
-    let path: PathBuf = dir.join(name);
-    std::fs::write(&path, bytes).unwrap();
-    let path_str = path.to_str().unwrap();
-    let mut args = vec!["inspect"];
-    args.extend_from_slice(extra);
-    args.push(path_str);
-    let out = bristle(&args);
-    let stderr = String::from_utf8(out.stderr).unwrap();
-    assert_eq!(out.status.code(), Some(2), "stderr: {stderr}");
-    assert!(out.stdout.is_empty(), "no report for a failed file");
-    assert!(!stderr.contains("panicked"), "{stderr}");
-    assert_eq!(stderr.lines().count(), 1, "one line: {stderr}");
-    let prefix = format!("bristle: {path_str}: ");
-    assert!(stderr.starts_with(&prefix), "names the file: {stderr}");
-    format!("{name}: {}", stderr[prefix.len()..].trim_end())
-}
+use common::{bristle, fixture, inspect_bad, scratch_dir};
 
 const INKML_HEAD: &str = r#"<ink xmlns="http://www.w3.org/2003/InkML">
 <traceFormat><channel name="X"/><channel name="Y"/><channel name="F" max="100"/></traceFormat>
@@ -88,7 +65,8 @@ fn unknown_extension() {
     assert_eq!(
         got,
         "notes.foo: unknown extension `.foo` and content of no known format; choose one with \
-         --input-format (json, inkml, mypaint, xopp, svg)"
+         --input-format (json, inkml, mypaint, xopp, svg, rnote, uim, tldraw, excalidraw, \
+         remarkable, perfect-freehand)"
     );
 }
 

@@ -58,6 +58,12 @@ pub(crate) fn read(bytes: &[u8]) -> Result<(RawRecording, Found)> {
             doc.get("version").and_then(Value::as_f64).unwrap_or(if v1 { 1.0 } else { 2.0 });
         format!("library v{version} ({})", count(items.len(), "item"))
     } else {
+        if !kind.starts_with("excalidraw") && doc.get("elements").is_none() {
+            return Err(BristleError::input(
+                "neither `\"type\": \"excalidraw\"` nor `elements`: not an Excalidraw scene",
+            )
+            .at("top level"));
+        }
         if !kind.is_empty() && !kind.starts_with("excalidraw") {
             return Err(BristleError::input(format!(
                 "`type` is \"{kind}\", not an Excalidraw scene or library"

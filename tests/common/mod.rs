@@ -62,3 +62,24 @@ pub fn scratch_dir(test: &str) -> PathBuf {
 pub fn assert_close(a: f64, b: f64, tol: f64) {
     assert!((a - b).abs() <= tol, "{a} differs from {b} by more than {tol}");
 }
+
+/// Writes `bytes` as `name` in a scratch folder, inspects it, and returns the stderr line
+/// with the folder stripped (so expectations read "name: place: message").
+pub fn inspect_bad(test: &str, name: &str, bytes: &[u8], extra: &[&str]) -> String {
+    let dir = scratch_dir(test);
+    let path = dir.join(name);
+    std::fs::write(&path, bytes).unwrap();
+    let path_str = path.to_str().unwrap();
+    let mut args = vec!["inspect"];
+    args.extend_from_slice(extra);
+    args.push(path_str);
+    let out = bristle(&args);
+    let stderr = String::from_utf8(out.stderr).unwrap();
+    assert_eq!(out.status.code(), Some(2), "stderr: {stderr}");
+    assert!(out.stdout.is_empty(), "no report for a failed file");
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    assert_eq!(stderr.lines().count(), 1, "one line: {stderr}");
+    let prefix = format!("bristle: {path_str}: ");
+    assert!(stderr.starts_with(&prefix), "names the file: {stderr}");
+    format!("{name}: {}", stderr[prefix.len()..].trim_end())
+}
