@@ -54,6 +54,17 @@ fn seeds() -> Vec<(&'static str, Vec<u8>, bool)> {
         ("a.dat", mypaint, false),
         ("a.xopp", inflate(&f("xopp/synthetic.xopp")), true),
         ("a.svg", f("svg/centerlines.svg"), false),
+        ("a.rnote", inflate(&f("rnote/synthetic.rnote")), true),
+        ("a.uim", f("uim/special_ink.uim"), false),
+        ("a.tldr", f("tldraw/synthetic_encodings.tldr"), false),
+        ("b.tldr", f("tldraw/remarkable_abcd_strokes.tldr"), false),
+        ("a.excalidraw", f("perfect-freehand/excalidraw_edgecases.excalidraw.json"), false),
+        ("a.rm", f("remarkable/abcd.strokes.rm"), false),
+        (
+            "a.json",
+            br#"{"a": [[1, 2, 0.5, 0], [3, 4, 0.6, 8]], "b": [{"x": 1, "y": 2}]}"#.to_vec(),
+            false,
+        ),
     ]
 }
 
@@ -69,6 +80,8 @@ fn edit() -> impl Strategy<Value = Edit> {
     // Bytes that matter to our parsers, plus anything.
     let byte = prop_oneof![
         prop::sample::select(b"0123456789-+.,'\"!*? <>/=eE\n#{}[]:".to_vec()),
+        // Base64 letters and the bytes of varints and RIFF sizes.
+        prop::sample::select(b"AZaz09+/=\x00\x7f\x80\xff".to_vec()),
         any::<u8>(),
     ];
     prop_oneof![
@@ -114,7 +127,7 @@ proptest! {
     }
 
     #[test]
-    fn mutated_files_never_panic(seed in 0usize..6, edits in prop::collection::vec(edit(), 1..6)) {
+    fn mutated_files_never_panic(seed in 0usize..13, edits in prop::collection::vec(edit(), 1..6)) {
         let (name, content, zipped) = seeds().swap_remove(seed);
         let mut bytes = content;
         for e in &edits {

@@ -77,7 +77,8 @@ fn strip_bom(content: &[u8]) -> &[u8] {
     content.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(content)
 }
 
-/// Recognises a format from the first bytes of the content alone.
+/// Recognises a format from the content alone: magic bytes, the XML root, the top-level keys
+/// of JSON, a MyPaint data line.
 pub(crate) fn sniff(content: &[u8]) -> Option<InputFormat> {
     if content.len() >= 12 && content.starts_with(b"RIFF") && &content[8..12] == b"UINK" {
         return Some(InputFormat::Uim);
@@ -150,6 +151,11 @@ mod tests {
         assert_eq!(sniff(b"<!DOCTYPE svg><svg>"), Some(InputFormat::Svg));
         assert_eq!(sniff(b"<xournal creator=\"x\">"), Some(InputFormat::Xopp));
         assert_eq!(sniff(b"0.0 1.5e2 2 0.5\n"), Some(InputFormat::Mypaint));
+        assert_eq!(sniff(b"RIFF\x04\0\0\0UINK"), Some(InputFormat::Uim));
+        assert_eq!(sniff(b"RIFF\x04\0\0\0WAVE"), None);
+        assert_eq!(sniff(b"reMarkable .lines file, version=6   "), Some(InputFormat::Remarkable));
+        assert_eq!(sniff(b"\n {\"tldrawFileFormatVersion\": 1}"), Some(InputFormat::Tldraw));
+        assert_eq!(sniff(b"[[1, 2, 0.5]]"), Some(InputFormat::Freehand));
         assert_eq!(sniff(b"hello world"), None);
         assert_eq!(sniff(b"<html>"), None);
     }
@@ -158,6 +164,11 @@ mod tests {
     fn extension_decides_when_content_does_not() {
         assert_eq!(choose(b"garbage", "a/b.inkml").unwrap(), InputFormat::Inkml);
         assert_eq!(choose(b"{}", "a/b.inkml").unwrap(), InputFormat::Json);
+        // JSON whose keys do not tell: a JSON-based format's extension decides.
+        assert_eq!(choose(b"{}", "a/b.tldr").unwrap(), InputFormat::Tldraw);
+        assert_eq!(choose(b"{\"x\": 1}", "b.excalidraw").unwrap(), InputFormat::Excalidraw);
+        // Keys that tell win over the extension.
+        assert_eq!(choose(b"{\"strokes\": []}", "b.tldr").unwrap(), InputFormat::Json);
         let err = choose(b"garbage", "dir.v2/file.foo").unwrap_err();
         assert!(err.to_string().starts_with("unknown extension `.foo`"), "{err}");
         let err = choose(b"garbage", "dir.v2/file").unwrap_err();
