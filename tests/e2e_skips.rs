@@ -242,11 +242,12 @@ fn bristles_far_above_the_canvas_are_not_tested_for_contact() {
     assert!(count(&st, "contacts") > 0, "{st}");
 }
 
-/// The bundled fixtures, as path strings.
+/// The bundled fixtures of InkML, our JSON, SVG and Xournal++, as path strings.
 fn fixture_inputs() -> Vec<String> {
     let mut files: Vec<String> = Vec::new();
     for dir in std::fs::read_dir(fixtures_dir()).unwrap().flatten() {
-        if dir.path().is_dir() && !dir.path().ends_with("mypaint") {
+        let name = dir.file_name().to_string_lossy().into_owned();
+        if dir.path().is_dir() && ["inkml", "json", "svg", "xopp"].contains(&name.as_str()) {
             for e in dir.path().read_dir().unwrap().flatten() {
                 files.push(e.path().to_string_lossy().into_owned());
             }

@@ -31,11 +31,16 @@ const SMALL_FIXTURES: [&str; 6] = [
     "xopp/synthetic.xopp",
 ];
 
-/// Every bundled fixture file.
+/// Every bundled fixture file of the first five formats (the app formats of issue 17, in
+/// fixtures/{rnote,uim,tldraw,excalidraw,remarkable,perfect-freehand}, are rendered by
+/// tests/input_ink.rs).
 fn all_fixtures() -> Vec<PathBuf> {
     let mut files = Vec::new();
     for dir in std::fs::read_dir(fixtures_dir()).unwrap().flatten() {
-        if dir.path().is_dir() {
+        let name = dir.file_name().to_string_lossy().into_owned();
+        if dir.path().is_dir()
+            && ["inkml", "json", "mypaint", "svg", "xopp"].contains(&name.as_str())
+        {
             files.extend(dir.path().read_dir().unwrap().flatten().map(|e| e.path()));
         }
     }
@@ -43,9 +48,9 @@ fn all_fixtures() -> Vec<PathBuf> {
     files
 }
 
-/// Corpus recordings in the formats we read (InkML, MyPaint, Xournal++), or empty when the
-/// corpus is absent. The corpus also holds formats we do not read (rnote, Wacom UIM,
-/// perfect-freehand's own JSON): those must fail cleanly instead.
+/// Corpus recordings of InkML, MyPaint and Xournal++ (`readable`), or of the other formats
+/// (Rnote, UIM, tldraw, Excalidraw, reMarkable, perfect-freehand: tests/input_ink.rs renders
+/// those), or empty when the corpus is absent.
 fn corpus_files(readable: bool) -> Vec<PathBuf> {
     let Some(dir) = corpus_dir() else { return Vec::new() };
     let mut files = Vec::new();
@@ -405,13 +410,15 @@ fn every_corpus_file_renders_deterministically() {
     println!("{} corpus files rendered", files.len());
 }
 
-/// Corpus files in formats we do not read fail alone with a one-line message and exit code 2.
+/// Corpus files read as the wrong format (MyPaint) fail alone with a one-line message and exit
+/// code 2, leaving no output.
 #[test]
 fn unreadable_corpus_formats_fail_cleanly() {
     let dir = scratch_dir("e2e_corpus_bad");
     for f in corpus_files(false) {
         let out = dir.join("x.svg");
-        let result = bristle(&["render", f.to_str().unwrap(), "-o", out.to_str().unwrap()]);
+        let (f_str, out_str) = (f.to_str().unwrap(), out.to_str().unwrap());
+        let result = bristle(&["render", f_str, "-o", out_str, "--input-format", "mypaint"]);
         let err = String::from_utf8_lossy(&result.stderr);
         assert_eq!(result.status.code(), Some(2), "{}: {err}", f.display());
         assert_eq!(err.trim().lines().count(), 1, "{err}");

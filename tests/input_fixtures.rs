@@ -203,7 +203,10 @@ fn inspect_json_and_format_override() {
     let out = bristle(&["inspect", "--input-format", "png", path.to_str().unwrap()]);
     assert_eq!(out.status.code(), Some(2));
     let stderr = String::from_utf8(out.stderr).unwrap();
-    assert!(stderr.contains("unknown input format `png` (known: json, inkml, mypaint, xopp, svg)"));
+    assert!(stderr.contains(
+        "unknown input format `png` (known: json, inkml, mypaint, xopp, svg, rnote, uim, tldraw, \
+         excalidraw, remarkable, perfect-freehand)"
+    ));
 }
 
 #[test]

@@ -71,15 +71,8 @@ impl JsonSample {
 }
 
 pub(crate) fn read(bytes: &[u8]) -> Result<RawRecording> {
-    let file: File = serde_json::from_slice(bytes).map_err(|e| {
-        let message = e.to_string();
-        let message = message.rsplit_once(" at line ").map_or(message.as_str(), |(m, _)| m);
-        BristleError::input(format!("invalid recording JSON: {message}")).at(format!(
-            "line {}, column {}",
-            e.line(),
-            e.column()
-        ))
-    })?;
+    let file: File =
+        serde_json::from_slice(bytes).map_err(|e| super::jsonish::syntax_error(&e, "recording"))?;
     if let Some(v) = file.version {
         if v != 1 {
             return Err(BristleError::input(format!("unsupported version {v} (known: 1)")));

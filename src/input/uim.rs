@@ -527,7 +527,14 @@ fn sensor_stroke(
             metric_x = ch.metric;
         }
         let name = ch.r#type.rsplit('/').next().unwrap_or("?");
-        tally.channels.insert(format!("{name} {}/unit p{}", ch.resolution, ch.precision));
+        let unit = match ch.metric {
+            0 => "/m",
+            1 => "/s",
+            2 => "/N",
+            3 => "/rad",
+            _ => "",
+        };
+        tally.channels.insert(format!("{name} {}{unit} p{}", ch.resolution, ch.precision));
         range.insert(kind, (f64::from(ch.min), f64::from(ch.max)));
         values.insert(kind, sums.iter().map(|v| *v as f64 / divisor).collect());
     }
@@ -727,6 +734,63 @@ mod tests {
             "{:?}",
             d.found
         );
+    }
+
+    #[test]
+    fn version_3_0_and_the_spline_fallback() {
+        // 3.0.0: HEAD of 3 version bytes (padded), one DATA chunk with the InkObject; ids are
+        // strings. Stroke 1 has sensor data, stroke 2 only spline points (DIP, with phantom
+        // end points), and the tree lists stroke 2 first.
+        let dip = 96.0 / 0.0254;
+        let mut input = pb::InputData::decode(&riff_payload_of_sample()[..]).unwrap();
+        input.sensor_data[0].id = b"sd-1".to_vec();
+        let obj = pb::InkObject30 {
+            input_data: Some(input),
+            ink_data: Some(pb::InkData30 {
+                strokes: vec![
+                    pb::Stroke30 { sensor_data_id: b"sd-1".to_vec(), ..Default::default() },
+                    pb::Stroke30 {
+                        spline_x: vec![0.0, 0.0, 96.0, 96.0],
+                        spline_y: vec![0.0, 0.0, 48.0, 48.0],
+                        ..Default::default()
+                    },
+                ],
+            }),
+            ink_tree: vec![
+                pb::Node30 { depth: 0, index: 0, r#type: 0 },
+                pb::Node30 { depth: 1, index: 1, r#type: 2 },
+                pb::Node30 { depth: 1, index: 0, r#type: 2 },
+            ],
+            transform: None,
+        };
+        let payload = obj.encode_to_vec();
+        let mut body = b"UINKHEAD\x03\0\0\0\x03\0\0\0DATA".to_vec();
+        body.extend_from_slice(&(payload.len() as u32).to_le_bytes());
+        body.extend_from_slice(&payload);
+        let mut f = b"RIFF".to_vec();
+        f.extend_from_slice(&(body.len() as u32).to_le_bytes());
+        f.extend_from_slice(&body);
+        let d = read_described(&f, "old.uim", None).unwrap();
+        assert!(
+            d.found[0].starts_with(
+                "UIM 3.0.0: 2 strokes (main ink tree), 1 from sensor data, 1 from spline"
+            ),
+            "{:?}",
+            d.found
+        );
+        let rec = d.recording;
+        let s = &rec.strokes[0].samples;
+        assert_eq!(s.len(), 2, "phantom end points dropped");
+        assert!((s[1].x_mm - 25.4).abs() < 1e-9 && (s[1].y_mm - 12.7).abs() < 1e-9);
+        assert!((rec.strokes[1].samples[1].x_mm - 19200.0 / (dip * 100.0) * 1000.0).abs() < 1e-9);
+        assert!(!rec.channels.time, "the spline stroke has no time");
+    }
+
+    /// The INPT payload of [`sample_file`].
+    fn riff_payload_of_sample() -> Vec<u8> {
+        let f = sample_file();
+        let chunks = riff_chunks(&f).unwrap();
+        chunks.iter().find(|c| &c.id == b"INPT").unwrap().payload.to_vec()
     }
 
     #[test]
