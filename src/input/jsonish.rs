@@ -122,7 +122,11 @@ pub(crate) fn kind(content: &[u8]) -> Option<InputFormat> {
         Some(t) if t.starts_with("excalidraw") => return Some(InputFormat::Excalidraw),
         _ => {}
     }
-    if has("tldrawFileFormatVersion") || (has("schema") && (has("records") || has("store"))) {
+    let tldraw_v1_or_editor = has("document") && (has("session") || has("fileHandle"));
+    if has("tldrawFileFormatVersion")
+        || (has("schema") && (has("records") || has("store")))
+        || tldraw_v1_or_editor
+    {
         return Some(InputFormat::Tldraw);
     }
     if has("version") && has("data") {
@@ -275,6 +279,11 @@ mod tests {
         );
         assert_eq!(kind(br#"{"tldrawFileFormatVersion": 1, "rec"#), Some(InputFormat::Tldraw));
         assert_eq!(kind(br#"{"store": {}, "schema": {}}"#), Some(InputFormat::Tldraw));
+        assert_eq!(kind(br#"{"document": {}, "session": {}}"#), Some(InputFormat::Tldraw));
+        assert_eq!(
+            kind(br#"{"name": "", "fileHandle": null, "document": {}}"#),
+            Some(InputFormat::Tldraw)
+        );
         assert_eq!(kind(br#"{"version": "0.9.4", "data": {}}"#), Some(InputFormat::Rnote));
         assert_eq!(kind(b"[[1, 2], [3, 4]]"), Some(InputFormat::Freehand));
         assert_eq!(kind(br#"{"a": [[1, 2]], "b": []}"#), Some(InputFormat::Freehand));

@@ -118,7 +118,13 @@ pub(crate) fn read(bytes: &[u8]) -> Result<(RawRecording, Found)> {
     } else {
         let store = doc.get("store").or_else(|| doc.pointer("/document/store"));
         match store.and_then(Value::as_object) {
-            Some(m) => m.values().collect(),
+            Some(m) => {
+                // A store is keyed by id, which says nothing of order: take the fractional
+                // `index` (tldraw's z-order among siblings, ordered as plain strings).
+                let mut v: Vec<&Value> = m.values().collect();
+                v.sort_by(|a, b| jsonish::str_of(a, "index").cmp(&jsonish::str_of(b, "index")));
+                v
+            }
             None => {
                 return Err(BristleError::input(
                     "no `records` array nor `store` object: not a tldraw document",
@@ -613,6 +619,38 @@ mod tests {
             d.found
         );
         assert!(d.found.iter().any(|f| f == "1 shape inside groups or frames"));
+    }
+
+    #[test]
+    fn store_snapshots_in_index_order() {
+        let doc = r#"{"document": {"schema": {"sequences": {"com.tldraw.shape.draw": 2}},
+          "store": {
+            "shape:a": {"id": "shape:a", "typeName": "shape", "type": "draw", "index": "a2",
+              "x": 0, "y": 0, "props": {"segments": [{"type": "free", "points": [{"x": 2, "y": 0}]}]}},
+            "shape:b": {"id": "shape:b", "typeName": "shape", "type": "draw", "index": "a1",
+              "x": 0, "y": 0, "props": {"segments": [{"type": "free", "points": [{"x": 1, "y": 0}]}]}}}},
+          "session": {}}"#;
+        let rec = read_described(doc.as_bytes(), "s.tldr", None).unwrap().recording;
+        assert_eq!(rec.format, InputFormat::Tldraw);
+        assert!((rec.strokes[0].samples[0].x_mm - MM_PER_PX).abs() < 1e-12);
+        assert!((rec.strokes[1].samples[0].x_mm - 2.0 * MM_PER_PX).abs() < 1e-12);
+    }
+
+    #[test]
+    fn version_1_documents() {
+        // A v1 draw shape at (96, 0) with points relative to it, turned half a turn about the
+        // centre of its points' bounds (48, 0): (0, 0) lands on (96 + 96, 0).
+        let doc = r#"{"name": "x", "fileHandle": null, "document": {"id": "doc", "version": 15.5,
+          "pages": {"page": {"shapes": {
+            "s1": {"type": "draw", "childIndex": 1, "point": [96, 0], "rotation": 3.141592653589793,
+                   "points": [[0, 0, 0.25], [96, 0, 0.75]]},
+            "s2": {"type": "rectangle", "point": [0, 0]}}}}}}"#;
+        let d = read_described(doc.as_bytes(), "v1.tldr", None).unwrap();
+        let s = &d.recording.strokes[0].samples;
+        assert!((s[0].x_mm - 192.0 * MM_PER_PX).abs() < 1e-9 && s[0].y_mm.abs() < 1e-9);
+        assert!((s[1].x_mm - 96.0 * MM_PER_PX).abs() < 1e-9);
+        assert_eq!((s[0].pressure, s[1].pressure), (0.25, 0.75));
+        assert_eq!(d.found[0], "tldraw v1 document (version 15.5): 1 draw shape on 1 page");
     }
 
     #[test]

@@ -22,7 +22,9 @@ use prost::Message;
 
 use super::jsonish::count;
 use super::uim_schema as pb;
-use super::{default_sample, Found, RawRecording, RawStroke, Tilt, DEFAULT_DPI, MM_PER_IN};
+use super::{
+    default_sample, Found, RawRecording, RawStroke, Tilt, DEFAULT_DPI, MAX_SAMPLES, MM_PER_IN,
+};
 use crate::error::{BristleError, Result};
 
 const CHANNEL_URI: &str = "will://input/3.0/channel/";
@@ -384,6 +386,13 @@ pub(crate) fn read(bytes: &[u8]) -> Result<(RawRecording, Found)> {
     for s in &model.strokes {
         offsets.entry(s.sensor_data_id.as_slice()).or_default().push(s.offset);
     }
+    for o in offsets.values_mut() {
+        o.sort_unstable();
+        o.dedup();
+    }
+    // Each record is decoded once, however many strokes share it.
+    let mut decoded: HashMap<usize, Option<Decoded>> = HashMap::new();
+    let mut total = 0usize;
     let order: Vec<usize> =
         model.order.clone().unwrap_or_else(|| (0..model.strokes.len()).collect());
     let t0_s = first_time(&model.input, &channels);
@@ -396,12 +405,27 @@ pub(crate) fn read(bytes: &[u8]) -> Result<(RawRecording, Found)> {
             Some(&(k, record)) => {
                 let next = offsets
                     .get(s.sensor_data_id.as_slice())
-                    .and_then(|o| o.iter().copied().filter(|&o| o > s.offset).min());
-                let range = (s.offset, next);
-                sensor_stroke(record, k, &channels, range, t0_s, &place, &mut tally)?
+                    .and_then(|o| o.get(o.partition_point(|&x| x <= s.offset)).copied());
+                let d = match decoded.entry(k) {
+                    std::collections::hash_map::Entry::Occupied(e) => e.into_mut(),
+                    std::collections::hash_map::Entry::Vacant(e) => {
+                        e.insert(decode_record(record, k, &channels, t0_s, &mut tally)?)
+                    }
+                };
+                match d {
+                    Some(d) => Some(sensor_stroke(d, (s.offset, next), &place, &mut tally)?),
+                    None => None,
+                }
             }
             None => None,
         };
+        total += stroke.as_ref().map_or(s.spline.len(), |st| st.samples.len());
+        if total > MAX_SAMPLES {
+            return Err(BristleError::input(format!(
+                "more than the limit of {MAX_SAMPLES} samples"
+            ))
+            .at(place));
+        }
         match stroke {
             Some(st) => {
                 tally.from_sensor += 1;
@@ -477,15 +501,24 @@ fn first_time(input: &pb::InputData, channels: &Channels<'_>) -> f64 {
 }
 
 /// A stroke from its sensor record, or `None` when the record has no X and Y.
-fn sensor_stroke(
+/// A sensor record's channels in SI units, with what slicing it into strokes needs.
+struct Decoded {
+    values: HashMap<Kind, Vec<f64>>,
+    range: HashMap<Kind, (f64, f64)>,
+    provider: i32,
+    mm_per_unit: f64,
+    /// "sensor record N", for error places.
+    place: String,
+}
+
+/// Decodes a sensor record, or `None` when it has no X and Y.
+fn decode_record(
     record: &pb::SensorData,
     record_index: usize,
     channels: &Channels<'_>,
-    (from, to): (usize, Option<usize>),
     t0_s: f64,
-    place: &str,
     tally: &mut Tally,
-) -> Result<Option<RawStroke>> {
+) -> Result<Option<Decoded>> {
     let rp = format!("sensor record {}", record_index + 1);
     let mut values: HashMap<Kind, Vec<f64>> = HashMap::new();
     let mut provider = -1;
@@ -538,7 +571,7 @@ fn sensor_stroke(
         range.insert(kind, (f64::from(ch.min), f64::from(ch.max)));
         values.insert(kind, sums.iter().map(|v| *v as f64 / divisor).collect());
     }
-    let (Some(xs), Some(ys)) = (values.get(&Kind::X), values.get(&Kind::Y)) else {
+    let (Some(xs), Some(_)) = (values.get(&Kind::X), values.get(&Kind::Y)) else {
         return Ok(None);
     };
     let n = xs.len();
@@ -551,16 +584,32 @@ fn sensor_stroke(
             .at(rp));
         }
     }
+    // Lengths are metres; any other metric is taken as DIP (1/96 in).
+    let mm_per_unit = if metric_x == METRIC_LENGTH { 1000.0 } else { MM_PER_IN / DEFAULT_DPI };
+    Ok(Some(Decoded { values, range, provider, mm_per_unit, place: rp }))
+}
+
+/// The samples `from..to` (`to` the record's end when `None`) of a decoded record as a stroke.
+fn sensor_stroke(
+    d: &Decoded,
+    (from, to): (usize, Option<usize>),
+    place: &str,
+    tally: &mut Tally,
+) -> Result<RawStroke> {
+    let (values, range, mm_per_unit) = (&d.values, &d.range, d.mm_per_unit);
+    let (Some(xs), Some(ys)) = (values.get(&Kind::X), values.get(&Kind::Y)) else {
+        return Err(BristleError::input("no X and Y channels").at(d.place.clone()));
+    };
+    let n = xs.len();
     let to = to.unwrap_or(n).min(n);
     if from > to {
         return Err(BristleError::input(format!(
-            "sensorDataOffset {from} is past the {n} samples of {rp}"
+            "sensorDataOffset {from} is past the {n} samples of {}",
+            d.place
         ))
         .at(place.to_string()));
     }
-    // Lengths are metres; any other metric is taken as DIP (1/96 in).
-    let mm_per_unit = if metric_x == METRIC_LENGTH { 1000.0 } else { MM_PER_IN / DEFAULT_DPI };
-    *tally.providers.entry(provider_name(provider)).or_default() += 1;
+    *tally.providers.entry(provider_name(d.provider)).or_default() += 1;
     let mut stroke = RawStroke::new(place.to_string());
     let get = |k: Kind| values.get(&k);
     stroke.has_time = get(Kind::Timestamp).is_some();
@@ -595,7 +644,7 @@ fn sensor_stroke(
         }
         stroke.samples.push(s);
     }
-    Ok(Some(stroke))
+    Ok(stroke)
 }
 
 /// A stroke from its spline control points (DIP, through the ink transform).
@@ -784,6 +833,33 @@ mod tests {
         assert!((s[1].x_mm - 25.4).abs() < 1e-9 && (s[1].y_mm - 12.7).abs() < 1e-9);
         assert!((rec.strokes[1].samples[1].x_mm - 19200.0 / (dip * 100.0) * 1000.0).abs() < 1e-9);
         assert!(!rec.channels.time, "the spline stroke has no time");
+    }
+
+    #[test]
+    fn strokes_sharing_a_sensor_record_take_their_slices() {
+        // No INKS chunk: every stroke of INKD, in order. Offsets 1 and 0 into one record of 3.
+        let ink = pb::InkData31 {
+            strokes: vec![
+                pb::Stroke31 {
+                    sensor_data_id: vec![5],
+                    sensor_data_offset: 1,
+                    ..Default::default()
+                },
+                pb::Stroke31 {
+                    sensor_data_id: vec![5],
+                    sensor_data_offset: 0,
+                    ..Default::default()
+                },
+            ],
+            unit_scale_factor: 1.0,
+            transform: None,
+        };
+        let f = riff(&[(b"INPT", riff_payload_of_sample()), (b"INKD", ink.encode_to_vec())]);
+        let d = read_described(&f, "s.uim", None).unwrap();
+        let counts: Vec<usize> = d.recording.strokes.iter().map(|s| s.samples.len()).collect();
+        assert_eq!(counts, [2, 1]);
+        assert!(d.found[0].contains("(no ink tree: all of INKD)"), "{:?}", d.found);
+        assert!((d.recording.strokes[1].samples[0].x_mm - 25.4).abs() < 1e-9);
     }
 
     /// The INPT payload of [`sample_file`].
