@@ -409,6 +409,16 @@ fn remarkable_abcd() {
     // The same recording converted to tldraw holds the same four strokes and 205 points.
     let t = read_fixture("tldraw/remarkable_abcd_strokes.tldr");
     assert_eq!(t.recording.sample_count(), d.recording.sample_count());
+    // And the same shapes: rmc's converter scaled every stroke by one factor (4.709, i.e.
+    // 226/48) in x and in y alike, so our placement keeps the page's aspect.
+    let (a, b) = (summarize(&d.recording), summarize(&t.recording));
+    for (s, u) in a.stroke_list.iter().zip(&b.stroke_list) {
+        let (s, u) = (s.bounds_mm.unwrap(), u.bounds_mm.unwrap());
+        let kx = (u.max_x - u.min_x) / (s.max_x - s.min_x);
+        let ky = (u.max_y - u.min_y) / (s.max_y - s.min_y);
+        assert_close(kx, 226.0 / 48.0, 0.01);
+        assert_close(ky, 226.0 / 48.0, 0.01);
+    }
 }
 
 #[test]
