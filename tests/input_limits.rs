@@ -1,10 +1,9 @@
-//! Untrusted inputs stay bounded: a gzip bomb is refused holding little memory, inputs past
-//! the byte, stroke and sample caps are refused (and read with `--no-limits`), and nothing
-//! bundled or in the shared corpus is refused by any cap or work limit.
+//! Untrusted inputs stay bounded: inputs past the stroke cap are refused (and read with
+//! `--no-limits`), and nothing bundled or in the shared corpus is refused by any cap or work
+//! limit. The memory held while refusing is measured in `input_memory.rs`.
 
 mod common;
 
-use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use bristle::brush::{preset, Brush};
@@ -17,58 +16,6 @@ use bristle::stroke::DriverSettings;
 fn run_measured(args: &[&str]) -> (Option<i32>, String, u64) {
     let (ended, err) = common::wait_with_stderr(common::spawn_bristle(args));
     (ended.code, err, ended.max_rss_bytes)
-}
-
-/// A gzip file of `members` members, each 24 MiB of zeros: 100 members make a 2.4 MB file
-/// that inflates to 2.4 GiB (gzip readers read every member of a stream).
-fn gzip_bomb(path: &Path, members: usize) {
-    let mut encoder = flate2::write::GzEncoder::new(Vec::new(), flate2::Compression::best());
-    encoder.write_all(&vec![0u8; 24 << 20]).unwrap();
-    let member = encoder.finish().unwrap();
-    let mut file = std::fs::File::create(path).unwrap();
-    for _ in 0..members {
-        file.write_all(&member).unwrap();
-    }
-}
-
-#[test]
-fn a_gzip_bomb_is_refused_holding_under_100_mb() {
-    let dir = common::scratch_dir("input_limits_bomb");
-    let bomb = dir.join("bomb.xopp");
-    gzip_bomb(&bomb, 100);
-    let size = std::fs::metadata(&bomb).unwrap().len();
-    assert!((2_000_000..3_000_000).contains(&size), "{size} bytes");
-    let out = dir.join("bomb.svg");
-    let (code, err, rss) =
-        run_measured(&["render", bomb.to_str().unwrap(), "-o", out.to_str().unwrap()]);
-    println!("{size}-byte gzip bomb refused at a peak of {:.1} MB resident", rss as f64 / 1e6);
-    assert_eq!(code, Some(2), "{err}");
-    assert_eq!(err.trim().lines().count(), 1, "{err}");
-    assert!(err.contains("bomb.xopp: gzip stream: gzip data inflates to more than"), "{err}");
-    assert!(err.contains(&MAX_INPUT_BYTES.to_string()) && err.contains("--no-limits"), "{err}");
-    assert!(rss < 100_000_000, "peak resident {rss} bytes");
-    assert!(!out.exists());
-    let (code, err, _) = run_measured(&["inspect", bomb.to_str().unwrap()]);
-    assert_eq!(code, Some(2), "{err}");
-    assert!(err.contains("gzip data inflates to more than"), "{err}");
-}
-
-#[test]
-fn a_file_past_the_byte_cap_is_refused_before_reading() {
-    let dir = common::scratch_dir("input_limits_bytes");
-    let big = dir.join("big.json");
-    // Sparse: no disk space, no time; refused from its size alone.
-    std::fs::File::create(&big).unwrap().set_len(MAX_INPUT_BYTES + 1).unwrap();
-    let out = dir.join("big.svg");
-    let (code, err, rss) =
-        run_measured(&["render", big.to_str().unwrap(), "-o", out.to_str().unwrap()]);
-    assert_eq!(code, Some(2), "{err}");
-    let expected = format!(
-        "big.json: {} bytes, more than the limit of {MAX_INPUT_BYTES}",
-        MAX_INPUT_BYTES + 1
-    );
-    assert!(err.contains(&expected) && err.contains("--no-limits"), "{err}");
-    assert!(rss < 100_000_000, "peak resident {rss} bytes");
 }
 
 #[test]
@@ -92,27 +39,6 @@ fn strokes_past_the_cap_are_refused_unless_no_limits() {
     let (code, err, _) = run_measured(&[&args[..], &["--no-limits"]].concat());
     assert_eq!(code, Some(2), "{err}");
     assert!(err.contains("many.json: the recording holds no strokes"), "{err}");
-}
-
-#[test]
-fn samples_past_the_cap_are_refused_before_they_are_built() {
-    let dir = common::scratch_dir("input_limits_samples");
-    // One stroke of MAX_SAMPLES + 1 points: 20 MB of text, 280 MB once built as samples.
-    let file = dir.join("long.xopp");
-    let points = "0 0 ".repeat(MAX_SAMPLES + 1);
-    let xml = format!(
-        "<xournal><page width=\"100\" height=\"100\"><stroke width=\"1\">{points}</stroke>\
-         </page></xournal>"
-    );
-    std::fs::write(&file, xml).unwrap();
-    let out = dir.join("long.svg");
-    let (code, err, rss) =
-        run_measured(&["render", file.to_str().unwrap(), "-o", out.to_str().unwrap()]);
-    println!("{MAX_SAMPLES} + 1 samples refused at a peak of {:.1} MB", rss as f64 / 1e6);
-    assert_eq!(code, Some(2), "{err}");
-    let expected = format!("long.xopp: line 1, stroke 1: more than {MAX_SAMPLES} samples");
-    assert!(err.contains(&expected) && err.contains("--no-limits"), "{err}");
-    assert!(rss < 150_000_000, "peak resident {rss} bytes");
 }
 
 /// Every recording we read under `dir` (by extension), recursively.

@@ -2,7 +2,7 @@
 
 use std::io::Read;
 
-use super::InputFormat;
+use super::{jsonish, InputFormat};
 use crate::error::{BristleError, Result};
 
 pub(crate) fn is_gzip(bytes: &[u8]) -> bool {
@@ -49,7 +49,13 @@ pub(crate) fn format_of_extension(name: &str) -> Option<InputFormat> {
 /// extension of `name`.
 pub(crate) fn choose(content: &[u8], name: &str) -> Result<InputFormat> {
     if let Some(f) = sniff(content) {
-        return Ok(f);
+        // JSON whose top level does not tell which app wrote it: an extension of a JSON-based
+        // format decides, and our own JSON is read otherwise.
+        let undecided = f == InputFormat::Json && jsonish::kind(strip_bom(content)).is_none();
+        match format_of_extension(name) {
+            Some(ext) if undecided && is_json_based(ext) => return Ok(ext),
+            _ => return Ok(f),
+        }
     }
     if let Some(f) = format_of_extension(name) {
         return Ok(f);
@@ -59,19 +65,42 @@ pub(crate) fn choose(content: &[u8], name: &str) -> Result<InputFormat> {
         None => "no extension".to_string(),
     };
     Err(BristleError::input(format!(
-        "{what} and content of no known format; choose one with --input-format \
-         (json, inkml, mypaint, xopp, svg)"
+        "{what} and content of no known format; choose one with --input-format ({})",
+        InputFormat::names()
     )))
 }
 
-/// Recognises a format from the first bytes of the content alone.
+/// Formats stored as JSON text (possibly inside gzip).
+fn is_json_based(f: InputFormat) -> bool {
+    matches!(
+        f,
+        InputFormat::Json
+            | InputFormat::Rnote
+            | InputFormat::Tldraw
+            | InputFormat::Excalidraw
+            | InputFormat::Freehand
+    )
+}
+
+fn strip_bom(content: &[u8]) -> &[u8] {
+    content.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(content)
+}
+
+/// Recognises a format from the content alone: magic bytes, the XML root, the top-level keys
+/// of JSON, a MyPaint data line.
 pub(crate) fn sniff(content: &[u8]) -> Option<InputFormat> {
+    if content.len() >= 12 && content.starts_with(b"RIFF") && &content[8..12] == b"UINK" {
+        return Some(InputFormat::Uim);
+    }
+    if content.starts_with(b"reMarkable .lines file") {
+        return Some(InputFormat::Remarkable);
+    }
     let head = &content[..content.len().min(64 * 1024)];
     let head = head.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(head);
     let text = String::from_utf8_lossy(head);
     let trimmed = text.trim_start();
     match trimmed.as_bytes().first()? {
-        b'{' | b'[' => Some(InputFormat::Json),
+        b'{' | b'[' => Some(jsonish::kind(strip_bom(content)).unwrap_or(InputFormat::Json)),
         b'<' => match root_element(trimmed)?.as_str() {
             "ink" => Some(InputFormat::Inkml),
             "svg" => Some(InputFormat::Svg),
@@ -131,6 +160,11 @@ mod tests {
         assert_eq!(sniff(b"<!DOCTYPE svg><svg>"), Some(InputFormat::Svg));
         assert_eq!(sniff(b"<xournal creator=\"x\">"), Some(InputFormat::Xopp));
         assert_eq!(sniff(b"0.0 1.5e2 2 0.5\n"), Some(InputFormat::Mypaint));
+        assert_eq!(sniff(b"RIFF\x04\0\0\0UINK"), Some(InputFormat::Uim));
+        assert_eq!(sniff(b"RIFF\x04\0\0\0WAVE"), None);
+        assert_eq!(sniff(b"reMarkable .lines file, version=6   "), Some(InputFormat::Remarkable));
+        assert_eq!(sniff(b"\n {\"tldrawFileFormatVersion\": 1}"), Some(InputFormat::Tldraw));
+        assert_eq!(sniff(b"[[1, 2, 0.5]]"), Some(InputFormat::Freehand));
         assert_eq!(sniff(b"hello world"), None);
         assert_eq!(sniff(b"<html>"), None);
     }
@@ -139,6 +173,11 @@ mod tests {
     fn extension_decides_when_content_does_not() {
         assert_eq!(choose(b"garbage", "a/b.inkml").unwrap(), InputFormat::Inkml);
         assert_eq!(choose(b"{}", "a/b.inkml").unwrap(), InputFormat::Json);
+        // JSON whose keys do not tell: a JSON-based format's extension decides.
+        assert_eq!(choose(b"{}", "a/b.tldr").unwrap(), InputFormat::Tldraw);
+        assert_eq!(choose(b"{\"x\": 1}", "b.excalidraw").unwrap(), InputFormat::Excalidraw);
+        // Keys that tell win over the extension.
+        assert_eq!(choose(b"{\"strokes\": []}", "b.tldr").unwrap(), InputFormat::Json);
         let err = choose(b"garbage", "dir.v2/file.foo").unwrap_err();
         assert!(err.to_string().starts_with("unknown extension `.foo`"), "{err}");
         let err = choose(b"garbage", "dir.v2/file").unwrap_err();
