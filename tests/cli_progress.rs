@@ -27,7 +27,9 @@ fn render(input: &Path, svg: &Path, png: &Path, threads: &str, terminal: bool) -
     let mut command = Command::new(env!("CARGO_BIN_EXE_bristle"));
     command
         .args(["render", input.to_str().unwrap(), "-o", svg.to_str().unwrap()])
-        .args(["--preview", png.to_str().unwrap(), "--dpi", "150"])
+        // 600 dpi: a raster stage long enough to be drawn (the bar redraws at most 20 times a
+        // second, so a stage over within 50 ms may never show).
+        .args(["--preview", png.to_str().unwrap(), "--dpi", "600"])
         .env("RAYON_NUM_THREADS", threads)
         .stdout(Stdio::null());
     if !terminal {
