@@ -97,3 +97,36 @@ fn samples_past_the_cap_are_refused_before_they_are_built() {
     assert!(err.contains(&expected) && err.contains("--no-limits"), "{err}");
     assert!(rss < 150_000_000, "peak resident {rss} bytes");
 }
+
+#[test]
+fn json_trees_past_the_value_cap_are_refused_before_they_are_built() {
+    use bristle::input::JSON_VALUES_PER_SAMPLE;
+    let dir = common::scratch_dir("input_memory_json_values");
+    // A perfect-freehand point array of MAX_SAMPLES + 1 points, four JSON values each: 75 MB of
+    // text that would be 5 GB as a tree.
+    let file = dir.join("points.json");
+    let mut json = std::io::BufWriter::new(std::fs::File::create(&file).unwrap());
+    json.write_all(b"[[1.5,2.5,0.5]").unwrap();
+    for _ in 0..MAX_SAMPLES {
+        json.write_all(b",[1.5,2.5,0.5]").unwrap();
+    }
+    json.write_all(b"]").unwrap();
+    json.flush().unwrap();
+    drop(json);
+    let out = dir.join("points.svg");
+    let (code, err, rss) =
+        run_measured(&["render", file.to_str().unwrap(), "-o", out.to_str().unwrap()]);
+    println!(
+        "a JSON tree of {MAX_SAMPLES} + 1 points refused at a peak of {:.1} MB",
+        rss as f64 / 1e6
+    );
+    assert_eq!(code, Some(2), "{err}");
+    let values = 4 * (MAX_SAMPLES + 1);
+    let expected = format!(
+        "points.json: {values} JSON values, more than the limit of {}",
+        JSON_VALUES_PER_SAMPLE * MAX_SAMPLES
+    );
+    assert!(err.contains(&expected) && err.contains("--no-limits"), "{err}");
+    assert!(rss < 200_000_000, "peak resident {rss} bytes");
+    assert!(!out.exists());
+}

@@ -76,6 +76,11 @@ impl Default for ReadLimits {
     }
 }
 
+/// JSON values a file of a format read as a JSON tree may hold per sample of the sample cap
+/// (a point is an array or object of 3 or 4 values): at most 20 M values, about 1.4 GB as a
+/// tree, at the default caps.
+pub const JSON_VALUES_PER_SAMPLE: usize = 4;
+
 /// Counts the samples and strokes a reader makes against the [`ReadLimits`], so that a file is
 /// refused as soon as it passes a cap, before the rest of it is turned into samples (a 512 MiB
 /// file of four-byte InkML points would otherwise become 134 million samples, 25 GB, before
@@ -221,6 +226,17 @@ pub enum InputFormat {
 }
 
 impl InputFormat {
+    /// Formats whose reader parses the whole file into a JSON tree first.
+    fn is_json_tree(self) -> bool {
+        matches!(
+            self,
+            InputFormat::Rnote
+                | InputFormat::Tldraw
+                | InputFormat::Excalidraw
+                | InputFormat::Freehand
+        )
+    }
+
     pub const ALL: [InputFormat; 11] = [
         InputFormat::Json,
         InputFormat::Inkml,
@@ -396,7 +412,21 @@ fn read_any(
     };
     let budget = &mut Budget::new(limits);
     // The readers of the five older formats stop at the first stroke or sample past a cap;
-    // the others are capped by `finish` once read (their input is capped in bytes first).
+    // the others are capped by `finish` once read. Those that parse JSON into a tree are
+    // bounded before it is built: the tree costs about 70 bytes a value (a 112 MB array of
+    // 8 M points took 2.3 GB), and every value but the file's is preceded by a comma or opens
+    // a container, so those bytes bound the values.
+    if format.is_json_tree() {
+        let values = content.iter().filter(|&&b| matches!(b, b',' | b'[' | b'{')).count();
+        let allowed = limits.max_samples.saturating_mul(JSON_VALUES_PER_SAMPLE);
+        if values > allowed {
+            return Err(over_limit(
+                values,
+                "JSON values",
+                format!("{allowed} ({JSON_VALUES_PER_SAMPLE} per sample of the sample limit)"),
+            ));
+        }
+    }
     let (raw, found) = match format {
         InputFormat::Json => (json::read(content, budget)?, Vec::new()),
         InputFormat::Inkml => (inkml::read(content, budget)?, Vec::new()),
