@@ -15,7 +15,7 @@ use crate::path::BrushPath;
 use crate::raster::{Canvas, PaintSettings};
 use crate::stats::Stats;
 use crate::stroke::{simulate_stroke_observed, DriverSettings, StrokeContacts, StrokeSimulation};
-use crate::vector::{record_sweep_stats, sweep_stroke, Drawing, Paint, StrokeSweeps};
+use crate::vector::{record_sweep_stats, sweep_stroke_observed, Drawing, Paint, StrokeSweeps};
 
 /// Default curve-fit tolerance of the vector output, mm.
 pub const DEFAULT_TOLERANCE_MM: f64 = 0.01;
@@ -171,8 +171,8 @@ impl Stage {
 }
 
 /// How far a stage has come, counted in path length ([`stroke_lengths_mm`]): reported when
-/// the stage starts and after each stroke; the physics also within a stroke, as its bristles
-/// finish it (a stroke's length times the fraction of bristles done).
+/// the stage starts and after each stroke; the physics and the sweeps also within a stroke,
+/// as its bristles finish it (a stroke's length times the fraction of bristles done).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Progress {
     pub stage: Stage,
@@ -312,7 +312,13 @@ pub fn sweep_strokes_observed(
         .iter()
         .enumerate()
         .map(|(i, stroke)| {
-            let sweeps = sweep_stroke(stroke, tolerance_mm);
+            let bristles = stroke.bristles.len().max(1);
+            let sweeps = {
+                let within = progress.within_stroke(i);
+                sweep_stroke_observed(stroke, tolerance_mm, &|done| {
+                    within(done as f64 / bristles as f64)
+                })
+            };
             record_sweep_stats(stats, stroke, &sweeps);
             progress.stroke_done(i);
             StrokeSweeps { sweeps, paint }

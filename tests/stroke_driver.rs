@@ -584,10 +584,11 @@ fn a_touch_between_two_stamps_that_touch_nowhere_gets_a_run() {
     assert!(stats.half_way_contact_tests <= 48, "{}", stats.half_way_contact_tests);
 }
 
-/// The physics reports progress within a stroke as its bristles finish it, in increasing
-/// order, ending at the stroke's length; the contacts are those of the unobserved run.
+/// The physics and the sweeps report progress within a stroke as its bristles finish it, in
+/// increasing order, ending at the stroke's length; the results are those of the unobserved
+/// runs.
 #[test]
-fn physics_progress_moves_within_a_stroke() {
+fn physics_and_sweep_progress_move_within_a_stroke() {
     use bristle::input::{InputFormat, Recording};
     use bristle::pipeline::{simulate_recording, simulate_recording_observed, Progress, Stage};
     use std::sync::Mutex;
@@ -613,4 +614,19 @@ fn physics_progress_moves_within_a_stroke() {
     assert_eq!(within, b.bristles.len() - 1, "one report per bristle before the last");
     assert!(seen.windows(2).all(|w| w[0].done_mm <= w[1].done_mm));
     assert!((seen.last().unwrap().done_mm - length).abs() < 1e-9);
+    // The sweeps likewise, with the sweeps of the unobserved call.
+    use bristle::pipeline::{sweep_strokes, sweep_strokes_observed};
+    use bristle::vector::Paint;
+    let paint = Paint { color: [0, 0, 0], opacity: 0.5 };
+    let strokes = [&observed[0].contacts];
+    let swept: Mutex<Vec<Progress>> = Mutex::new(Vec::new());
+    let record = |p: Progress| swept.lock().unwrap().push(p);
+    let (tol, stats) = (0.01, &mut Stats::default());
+    let sweeps = sweep_strokes_observed(&strokes, &[length], tol, paint, stats, &record);
+    assert_eq!(sweeps, sweep_strokes(&strokes, tol, paint, &mut Stats::default()));
+    let swept = swept.into_inner().unwrap();
+    assert!(swept.iter().all(|p| p.stage == Stage::Sweep));
+    let within = swept.iter().filter(|p| p.done_mm > 0.0 && p.done_mm < length - 1e-9).count();
+    assert_eq!(within, b.bristles.len() - 1, "one report per bristle before the last");
+    assert!(swept.windows(2).all(|w| w[0].done_mm <= w[1].done_mm));
 }

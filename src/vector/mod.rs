@@ -133,11 +133,30 @@ mod tests {
 /// Sweeps of every bristle of a stroke that touched, in bristle order (bristles in parallel
 /// with rayon; the result does not depend on the number of threads).
 pub fn sweep_stroke(stroke: &StrokeContacts, tolerance_mm: f64) -> Vec<Sweep> {
+    sweep_stroke_observed(stroke, tolerance_mm, &|_| {})
+}
+
+/// [`sweep_stroke`], calling `bristles_done` with the number of bristles swept each time one
+/// more is (from the worker threads, in increasing order). The result is the same.
+pub fn sweep_stroke_observed(
+    stroke: &StrokeContacts,
+    tolerance_mm: f64,
+    bristles_done: &(dyn Fn(usize) + Sync),
+) -> Vec<Sweep> {
     use rayon::prelude::*;
+    let finished = std::sync::Mutex::new(0usize);
     stroke
         .bristles
         .par_iter()
-        .map(|b| sweep_bristle(b, tolerance_mm))
+        .map(|b| {
+            let sweep = sweep_bristle(b, tolerance_mm);
+            // Counted and reported under one lock, so reports come in increasing order.
+            if let Ok(mut done) = finished.lock() {
+                *done += 1;
+                bristles_done(*done);
+            }
+            sweep
+        })
         .collect::<Vec<_>>()
         .into_iter()
         .flatten()
