@@ -215,21 +215,17 @@ impl<'a> Reporter<'a> {
     /// Reports fraction `f` of stroke `index` done (the strokes before it done).
     fn within_stroke(&self, index: usize) -> impl Fn(f64) + Sync + '_ {
         let stroke_mm = self.lengths_mm.get(index).copied().unwrap_or(0.0);
-        move |f: f64| {
-            (self.observer)(Progress {
-                stage: self.stage,
-                done_mm: self.done_mm + stroke_mm * f.clamp(0.0, 1.0),
-                total_mm: self.total_mm,
-                strokes_done: index,
-                strokes: self.lengths_mm.len(),
-            })
-        }
+        move |f: f64| self.send(self.done_mm + stroke_mm * f.clamp(0.0, 1.0), index)
     }
 
     fn report(&self, strokes_done: usize) {
+        self.send(self.done_mm, strokes_done);
+    }
+
+    fn send(&self, done_mm: f64, strokes_done: usize) {
         (self.observer)(Progress {
             stage: self.stage,
-            done_mm: self.done_mm,
+            done_mm,
             total_mm: self.total_mm,
             strokes_done,
             strokes: self.lengths_mm.len(),

@@ -387,16 +387,19 @@ fn read_any(
         return Err(over_limit(bytes.len(), "bytes", limits.max_bytes));
     }
     let inflated;
+    let mut sniffed = None;
     let content: &[u8] = if sniff::is_gzip(bytes) {
         inflated = sniff::gunzip(bytes, limits.max_bytes)?;
         &inflated
     } else {
         // Xournal++ always writes gzip; uncompressed Xournal XML is accepted too. Content of
         // another known format in a file named .xopp is read as that format.
-        let sniffed = sniff::sniff(bytes);
-        let forced_xopp = format == Some(InputFormat::Xopp) && sniffed != Some(InputFormat::Xopp);
+        let found = sniff::sniff(bytes);
+        sniffed = Some(found);
+        let found = found.map(|s| s.format);
+        let forced_xopp = format == Some(InputFormat::Xopp) && found != Some(InputFormat::Xopp);
         let named_xopp = format.is_none()
-            && sniffed.is_none()
+            && found.is_none()
             && sniff::format_of_extension(name) == Some(InputFormat::Xopp);
         if forced_xopp || named_xopp {
             return Err(BristleError::input(
@@ -408,7 +411,7 @@ fn read_any(
     };
     let format = match format {
         Some(f) => f,
-        None => sniff::choose(content, name)?,
+        None => sniff::choose(sniffed.unwrap_or_else(|| sniff::sniff(content)), name)?,
     };
     let budget = &mut Budget::new(limits);
     // The readers of the five older formats stop at the first stroke or sample past a cap;

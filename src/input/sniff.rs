@@ -45,16 +45,22 @@ pub(crate) fn format_of_extension(name: &str) -> Option<InputFormat> {
     extension(name).and_then(InputFormat::from_extension)
 }
 
-/// Picks the reader for (already inflated) `content`: what the content shows first, then the
+/// What the content alone shows of its format.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) struct Sniffed {
+    pub format: InputFormat,
+    /// False for JSON whose top level does not tell which app wrote it (read as our JSON
+    /// unless the extension names another JSON-based format).
+    pub decided: bool,
+}
+
+/// Picks the reader for (already inflated) content from what [`sniff`] found in it, then the
 /// extension of `name`.
-pub(crate) fn choose(content: &[u8], name: &str) -> Result<InputFormat> {
-    if let Some(f) = sniff(content) {
-        // JSON whose top level does not tell which app wrote it: an extension of a JSON-based
-        // format decides, and our own JSON is read otherwise.
-        let undecided = f == InputFormat::Json && jsonish::kind(strip_bom(content)).is_none();
+pub(crate) fn choose(sniffed: Option<Sniffed>, name: &str) -> Result<InputFormat> {
+    if let Some(s) = sniffed {
         match format_of_extension(name) {
-            Some(ext) if undecided && is_json_based(ext) => return Ok(ext),
-            _ => return Ok(f),
+            Some(ext) if !s.decided && is_json_based(ext) => return Ok(ext),
+            _ => return Ok(s.format),
         }
     }
     if let Some(f) = format_of_extension(name) {
@@ -88,26 +94,31 @@ fn strip_bom(content: &[u8]) -> &[u8] {
 
 /// Recognises a format from the content alone: magic bytes, the XML root, the top-level keys
 /// of JSON, a MyPaint data line.
-pub(crate) fn sniff(content: &[u8]) -> Option<InputFormat> {
+/// The top-level keys of JSON are read once, by a scan of the whole text.
+pub(crate) fn sniff(content: &[u8]) -> Option<Sniffed> {
+    let decided = |format| Sniffed { format, decided: true };
     if content.len() >= 12 && content.starts_with(b"RIFF") && &content[8..12] == b"UINK" {
-        return Some(InputFormat::Uim);
+        return Some(decided(InputFormat::Uim));
     }
     if content.starts_with(b"reMarkable .lines file") {
-        return Some(InputFormat::Remarkable);
+        return Some(decided(InputFormat::Remarkable));
     }
     let head = &content[..content.len().min(64 * 1024)];
     let head = head.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(head);
     let text = String::from_utf8_lossy(head);
     let trimmed = text.trim_start();
     match trimmed.as_bytes().first()? {
-        b'{' | b'[' => Some(jsonish::kind(strip_bom(content)).unwrap_or(InputFormat::Json)),
+        b'{' | b'[' => Some(match jsonish::kind(strip_bom(content)) {
+            Some(format) => decided(format),
+            None => Sniffed { format: InputFormat::Json, decided: false },
+        }),
         b'<' => match root_element(trimmed)?.as_str() {
-            "ink" => Some(InputFormat::Inkml),
-            "svg" => Some(InputFormat::Svg),
-            "xournal" => Some(InputFormat::Xopp),
+            "ink" => Some(decided(InputFormat::Inkml)),
+            "svg" => Some(decided(InputFormat::Svg)),
+            "xournal" => Some(decided(InputFormat::Xopp)),
             _ => None,
         },
-        _ => looks_like_mypaint(trimmed).then_some(InputFormat::Mypaint),
+        _ => looks_like_mypaint(trimmed).then(|| decided(InputFormat::Mypaint)),
     }
 }
 
@@ -146,41 +157,45 @@ fn looks_like_mypaint(text: &str) -> bool {
 mod tests {
     use super::*;
 
+    fn sniffed(content: &[u8]) -> Option<InputFormat> {
+        sniff(content).map(|s| s.format)
+    }
+
     #[test]
     fn sniffs_by_content() {
-        assert_eq!(sniff(b"  {\"strokes\": []}"), Some(InputFormat::Json));
+        assert_eq!(sniffed(b"  {\"strokes\": []}"), Some(InputFormat::Json));
         assert_eq!(
-            sniff(b"<?xml version=\"1.0\"?>\n<!-- c --><inkml:ink xmlns:inkml=\"x\">"),
+            sniffed(b"<?xml version=\"1.0\"?>\n<!-- c --><inkml:ink xmlns:inkml=\"x\">"),
             Some(InputFormat::Inkml)
         );
         assert_eq!(
-            sniff(b"<ink xmlns=\"http://www.w3.org/2003/InkML\">"),
+            sniffed(b"<ink xmlns=\"http://www.w3.org/2003/InkML\">"),
             Some(InputFormat::Inkml)
         );
-        assert_eq!(sniff(b"<!DOCTYPE svg><svg>"), Some(InputFormat::Svg));
-        assert_eq!(sniff(b"<xournal creator=\"x\">"), Some(InputFormat::Xopp));
-        assert_eq!(sniff(b"0.0 1.5e2 2 0.5\n"), Some(InputFormat::Mypaint));
-        assert_eq!(sniff(b"RIFF\x04\0\0\0UINK"), Some(InputFormat::Uim));
-        assert_eq!(sniff(b"RIFF\x04\0\0\0WAVE"), None);
-        assert_eq!(sniff(b"reMarkable .lines file, version=6   "), Some(InputFormat::Remarkable));
-        assert_eq!(sniff(b"\n {\"tldrawFileFormatVersion\": 1}"), Some(InputFormat::Tldraw));
-        assert_eq!(sniff(b"[[1, 2, 0.5]]"), Some(InputFormat::Freehand));
-        assert_eq!(sniff(b"hello world"), None);
-        assert_eq!(sniff(b"<html>"), None);
+        assert_eq!(sniffed(b"<!DOCTYPE svg><svg>"), Some(InputFormat::Svg));
+        assert_eq!(sniffed(b"<xournal creator=\"x\">"), Some(InputFormat::Xopp));
+        assert_eq!(sniffed(b"0.0 1.5e2 2 0.5\n"), Some(InputFormat::Mypaint));
+        assert_eq!(sniffed(b"RIFF\x04\0\0\0UINK"), Some(InputFormat::Uim));
+        assert_eq!(sniffed(b"RIFF\x04\0\0\0WAVE"), None);
+        assert_eq!(sniffed(b"reMarkable .lines file, version=6   "), Some(InputFormat::Remarkable));
+        assert_eq!(sniffed(b"\n {\"tldrawFileFormatVersion\": 1}"), Some(InputFormat::Tldraw));
+        assert_eq!(sniffed(b"[[1, 2, 0.5]]"), Some(InputFormat::Freehand));
+        assert_eq!(sniffed(b"hello world"), None);
+        assert_eq!(sniffed(b"<html>"), None);
     }
 
     #[test]
     fn extension_decides_when_content_does_not() {
-        assert_eq!(choose(b"garbage", "a/b.inkml").unwrap(), InputFormat::Inkml);
-        assert_eq!(choose(b"{}", "a/b.inkml").unwrap(), InputFormat::Json);
+        assert_eq!(choose(sniff(b"garbage"), "a/b.inkml").unwrap(), InputFormat::Inkml);
+        assert_eq!(choose(sniff(b"{}"), "a/b.inkml").unwrap(), InputFormat::Json);
         // JSON whose keys do not tell: a JSON-based format's extension decides.
-        assert_eq!(choose(b"{}", "a/b.tldr").unwrap(), InputFormat::Tldraw);
-        assert_eq!(choose(b"{\"x\": 1}", "b.excalidraw").unwrap(), InputFormat::Excalidraw);
+        assert_eq!(choose(sniff(b"{}"), "a/b.tldr").unwrap(), InputFormat::Tldraw);
+        assert_eq!(choose(sniff(b"{\"x\": 1}"), "b.excalidraw").unwrap(), InputFormat::Excalidraw);
         // Keys that tell win over the extension.
-        assert_eq!(choose(b"{\"strokes\": []}", "b.tldr").unwrap(), InputFormat::Json);
-        let err = choose(b"garbage", "dir.v2/file.foo").unwrap_err();
+        assert_eq!(choose(sniff(b"{\"strokes\": []}"), "b.tldr").unwrap(), InputFormat::Json);
+        let err = choose(sniff(b"garbage"), "dir.v2/file.foo").unwrap_err();
         assert!(err.to_string().starts_with("unknown extension `.foo`"), "{err}");
-        let err = choose(b"garbage", "dir.v2/file").unwrap_err();
+        let err = choose(sniff(b"garbage"), "dir.v2/file").unwrap_err();
         assert!(err.to_string().starts_with("no extension"), "{err}");
     }
 }
