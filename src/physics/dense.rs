@@ -1,7 +1,10 @@
 //! Dense symmetric positive definite solves for the quasi-static Newton step: Cholesky in
 //! place (row-major, lower triangle), with a diagonal shift when the matrix is not positive
-//! definite. The systems are small (two unknowns per free edge: 8 for the default bristle), so
-//! a dense factorisation is cheaper than any sparse bookkeeping.
+//! definite (the [`NewtonSystem`] of small models: a 6-vertex bristle's 8 unknowns factor
+//! faster dense than in any structured form), and the general solve of the lagged forces'
+//! Newton update.
+
+use super::newton::NewtonSystem;
 
 /// Factors the `n x n` symmetric matrix `a` (row-major; only the lower triangle is read) as
 /// `L L^T` in place (L in the lower triangle). False if a pivot is not positive (the matrix is
@@ -65,29 +68,44 @@ fn cholesky_solve_in(l: &[f64], n: usize, b: &mut [f64]) {
     }
 }
 
-/// Solves `(A + shift I) x = b` for the symmetric `a`, with the smallest shift of the series
-/// 0, 1e-12, 1e-10, ... times the largest diagonal entry that makes the matrix positive
-/// definite (a Levenberg-Marquardt damping that vanishes near a stable equilibrium, where the
-/// Hessian is positive definite). `work` is scratch of `n * n`; `b` becomes x. Returns the
-/// shift used, or `None` if no shift helps (non-finite entries).
-pub fn solve_shifted(a: &[f64], n: usize, b: &mut [f64], work: &mut [f64]) -> Option<f64> {
-    let scale = (0..n).map(|i| a[i * n + i].abs()).fold(0.0, f64::max);
-    if !(scale.is_finite() && scale > 0.0) {
-        return None;
+/// A dense symmetric Newton matrix (row-major; the lower triangle is what the factor reads)
+/// and its Cholesky factor.
+#[derive(Debug, Clone, Default)]
+pub struct DenseHessian {
+    n: usize,
+    matrix: Vec<f64>,
+    factor: Vec<f64>,
+}
+
+impl DenseHessian {
+    pub fn new(n: usize) -> Self {
+        DenseHessian { n, matrix: vec![0.0; n * n], factor: vec![0.0; n * n] }
     }
-    let mut shift = 0.0;
-    for _ in 0..12 {
-        work[..n * n].copy_from_slice(&a[..n * n]);
+
+    /// The matrix, `n * n` row-major, for assembly.
+    pub fn matrix_mut(&mut self) -> &mut [f64] {
+        &mut self.matrix
+    }
+}
+
+impl NewtonSystem for DenseHessian {
+    fn largest_diagonal(&self) -> f64 {
+        let n = self.n;
+        (0..n).map(|i| self.matrix[i * n + i].abs()).fold(0.0, f64::max)
+    }
+
+    fn factor(&mut self, shift: f64) -> bool {
+        let n = self.n;
+        self.factor.copy_from_slice(&self.matrix);
         for i in 0..n {
-            work[i * n + i] += shift;
+            self.factor[i * n + i] += shift;
         }
-        if cholesky(work, n) {
-            cholesky_solve(work, n, b);
-            return b[..n].iter().all(|v| v.is_finite()).then_some(shift);
-        }
-        shift = if shift == 0.0 { 1e-12 * scale } else { shift * 100.0 };
+        cholesky(&mut self.factor, n)
     }
-    None
+
+    fn solve(&self, b: &mut [f64]) {
+        cholesky_solve(&self.factor, self.n, b);
+    }
 }
 
 /// Solves the general `n x n` system `a x = b` (row-major) in place by Gaussian elimination
@@ -149,16 +167,20 @@ mod tests {
         let x_true: Vec<f64> = (0..n).map(|i| (i as f64 * 0.7).cos()).collect();
         let mut rhs: Vec<f64> =
             (0..n).map(|i| (0..n).map(|j| a[i * n + j] * x_true[j]).sum()).collect();
-        let mut work = vec![0.0; n * n];
-        assert_eq!(solve_shifted(&a, n, &mut rhs, &mut work), Some(0.0));
+        let mut system = DenseHessian::new(n);
+        system.matrix_mut().copy_from_slice(&a);
+        assert_eq!(system.factor_shifted(), Some(0.0));
+        system.solve(&mut rhs);
         for i in 0..n {
             assert!((rhs[i] - x_true[i]).abs() < 1e-12, "{i}: {} vs {}", rhs[i], x_true[i]);
         }
         // diag(1, -1): not positive definite; the shifted solve still returns a finite
         // descent direction (positive along the positive-curvature axis).
-        let indefinite = [1.0, 0.0, 0.0, -1.0];
+        let mut indefinite = DenseHessian::new(2);
+        indefinite.matrix_mut().copy_from_slice(&[1.0, 0.0, 0.0, -1.0]);
         let mut g = [1.0, 1.0];
-        assert!(solve_shifted(&indefinite, 2, &mut g, &mut work).is_some_and(|s| s > 1.0));
+        assert!(indefinite.factor_shifted().is_some_and(|s| s > 1.0));
+        indefinite.solve(&mut g);
         assert!(g[0] > 0.0 && g[1] > 0.0 && g.iter().all(|v| v.is_finite()), "{g:?}");
         // A general (non-symmetric) system, and a singular one.
         let mut m = [0.0, 2.0, 1.0, 1.0, 1.0, 0.0, 3.0, 0.0, 1.0];

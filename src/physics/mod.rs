@@ -11,6 +11,7 @@
 //! and velocity filtering), [`scenario`] (the `bristle rod` command's model).
 
 mod bending;
+mod chain;
 pub mod contact;
 mod dense;
 pub mod newton;

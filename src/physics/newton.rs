@@ -1,19 +1,64 @@
 //! The incremental minimization of one quasi-static step (SPEC.md 6): Newton's method with a
 //! backtracking line search on a smooth objective, inside a fixed-point loop on the lagged
-//! normal forces of friction. Models implement [`Incremental`]; the rod (`statics`) is the one
-//! the renderer uses.
+//! normal forces of friction. Models implement [`Incremental`] and give their Hessian as a
+//! [`NewtonSystem`] (dense, or structured where the model has structure); the rod (`statics`)
+//! is the one the renderer uses.
 
-use super::dense::{cholesky_solve, solve_general, solve_shifted};
+use super::dense::solve_general;
+
+/// Series of diagonal shifts tried, as fractions of the largest diagonal entry: the first
+/// (none) and then a factor of 100 more each time, until the matrix factors.
+const SHIFT_START: f64 = 1e-12;
+const SHIFT_GROWTH: f64 = 100.0;
+const SHIFT_TRIES: usize = 12;
+
+/// A symmetric Newton matrix the minimization factors once per iteration and solves against
+/// several right-hand sides (the step, then one per contact for the lagged forces' update).
+pub trait NewtonSystem {
+    /// Largest absolute diagonal entry (the scale of the shifts).
+    fn largest_diagonal(&self) -> f64;
+    /// Factors the matrix plus `shift` times the identity; false if that is not (numerically)
+    /// positive definite. The factor replaces any earlier one.
+    fn factor(&mut self, shift: f64) -> bool;
+    /// Solves (matrix + shift I) x = b in place with the last successful factor.
+    fn solve(&self, b: &mut [f64]);
+
+    /// Factors the matrix with the smallest shift of the series 0, 1e-12, 1e-10, ... times the
+    /// largest diagonal entry that makes it positive definite (a Levenberg-Marquardt damping
+    /// that vanishes near a stable equilibrium, where the Hessian is positive definite).
+    /// Returns the shift used, or `None` if no shift helps (non-finite entries).
+    fn factor_shifted(&mut self) -> Option<f64> {
+        // A matrix that factors unshifted has a positive finite diagonal: the scale is needed
+        // only when it does not.
+        if self.factor(0.0) {
+            return Some(0.0);
+        }
+        let scale = self.largest_diagonal();
+        if !(scale.is_finite() && scale > 0.0) {
+            return None;
+        }
+        let mut shift = SHIFT_START * scale;
+        for _ in 1..SHIFT_TRIES {
+            if self.factor(shift) {
+                return Some(shift);
+            }
+            shift *= SHIFT_GROWTH;
+        }
+        None
+    }
+}
 
 /// What the minimization needs of a model: an objective over a few unknowns (a step from the
 /// current iterate), with its gradient and Hessian, and the normal forces friction lags.
 pub trait Incremental {
+    /// The Hessian's representation.
+    type Hessian: NewtonSystem + Default;
     /// Number of unknowns.
     fn unknowns(&self) -> usize;
     /// Objective at the current iterate, J.
     fn value_j(&self) -> f64;
-    /// Gradient and dense Hessian (row-major) of the objective at the current iterate.
-    fn assemble(&mut self, gradient: &mut [f64], hessian: &mut [f64]);
+    /// Gradient and Hessian of the objective at the current iterate.
+    fn assemble(&mut self, gradient: &mut [f64], hessian: &mut Self::Hessian);
     /// Largest displacement of any point of the model that `step` causes to first order, m.
     fn displacement_m(&self, step: &[f64]) -> f64;
     /// Objective at the iterate moved by `step` (remembered as the trial), or `None` where
@@ -63,12 +108,12 @@ pub struct Solve {
 
 /// Scratch of the minimization (sized once per model).
 #[derive(Debug, Clone, Default)]
-pub struct NewtonScratch {
+pub struct NewtonScratch<H> {
     gradient: Vec<f64>,
-    hessian: Vec<f64>,
+    /// The Hessian, and after each iteration its (shifted) factor.
+    hessian: H,
     step: Vec<f64>,
     trial: Vec<f64>,
-    work: Vec<f64>,
     /// Lagged normal forces and the forces at the minimizer they led to; the contact points
     /// in play and the Newton update of the lagged forces (sensitivities, Jacobian, step).
     lagged: Vec<f64>,
@@ -81,16 +126,17 @@ pub struct NewtonScratch {
     delta: Vec<f64>,
 }
 
-impl NewtonScratch {
-    pub fn new(unknowns: usize, contact_points: usize) -> Self {
+impl<H> NewtonScratch<H> {
+    /// Scratch for a model of `unknowns` unknowns and `contact_points` lagged forces, with
+    /// `hessian` sized for it.
+    pub fn new(unknowns: usize, contact_points: usize, hessian: H) -> Self {
         let n = unknowns;
         let c = contact_points;
         NewtonScratch {
             gradient: vec![0.0; n],
-            hessian: vec![0.0; n * n],
+            hessian,
             step: vec![0.0; n],
             trial: vec![0.0; n],
-            work: vec![0.0; n * n],
             lagged: vec![0.0; c],
             result: vec![0.0; c],
             active: Vec::with_capacity(c),
@@ -113,7 +159,7 @@ const LINE_SEARCH_HALVINGS: u32 = 40;
 pub fn minimize<P: Incremental>(
     model: &mut P,
     settings: &NewtonSettings,
-    scratch: &mut NewtonScratch,
+    scratch: &mut NewtonScratch<P::Hessian>,
 ) -> (u32, bool) {
     let n = model.unknowns();
     if n == 0 {
@@ -122,11 +168,15 @@ pub fn minimize<P: Incremental>(
     let s = scratch;
     let mut value = model.value_j();
     for iteration in 1..=settings.max_iterations {
-        model.assemble(&mut s.gradient[..n], &mut s.hessian[..n * n]);
+        model.assemble(&mut s.gradient[..n], &mut s.hessian);
         for (p, g) in s.step[..n].iter_mut().zip(&s.gradient[..n]) {
             *p = -g;
         }
-        if solve_shifted(&s.hessian[..n * n], n, &mut s.step[..n], &mut s.work[..n * n]).is_none() {
+        if s.hessian.factor_shifted().is_none() {
+            return (iteration, false);
+        }
+        s.hessian.solve(&mut s.step[..n]);
+        if !s.step[..n].iter().all(|v| v.is_finite()) {
             return (iteration, false);
         }
         let moved = model.displacement_m(&s.step[..n]);
@@ -192,7 +242,7 @@ const LAG_GROWTH: f64 = 4.0;
 pub fn solve_lagged<P: Incremental>(
     model: &mut P,
     settings: &NewtonSettings,
-    scratch: &mut NewtonScratch,
+    scratch: &mut NewtonScratch<P::Hessian>,
 ) -> Solve {
     let mut report = Solve::default();
     let c = model.contact_points();
@@ -228,7 +278,7 @@ pub fn solve_lagged<P: Incremental>(
             // Jacobian of the residual r = Lambda(lambda) - lambda: M - I, M = -C H^-1 B.
             for b in 0..m {
                 s.column[..n].copy_from_slice(&s.d_gradient[b * n..(b + 1) * n]);
-                cholesky_solve(&s.work[..n * n], n, &mut s.column[..n]);
+                s.hessian.solve(&mut s.column[..n]);
                 for a in 0..m {
                     let f = &s.d_force[a * n..(a + 1) * n];
                     let dm: f64 = f.iter().zip(&s.column[..n]).map(|(x, y)| x * y).sum();
@@ -262,6 +312,7 @@ pub fn solve_lagged<P: Incremental>(
 mod tests {
     use super::*;
     use crate::physics::contact::ContactLaw;
+    use crate::physics::dense::DenseHessian;
     use glam::{DMat3, DVec3};
 
     /// One point on the canvas z = 0, on a linear spring (in the plane) to an anchor dragged
@@ -287,13 +338,14 @@ mod tests {
     }
 
     impl Incremental for PointOnSpring {
+        type Hessian = DenseHessian;
         fn unknowns(&self) -> usize {
             3
         }
         fn value_j(&self) -> f64 {
             self.energy(self.q).unwrap_or(f64::INFINITY)
         }
-        fn assemble(&mut self, gradient: &mut [f64], hessian: &mut [f64]) {
+        fn assemble(&mut self, gradient: &mut [f64], hessian: &mut DenseHessian) {
             let d = self.q - self.spring_anchor;
             let k = self.stiffness_n_m;
             let mut g = DVec3::new(k * d.x, k * d.y, self.load_n);
@@ -302,7 +354,7 @@ mod tests {
             gradient.copy_from_slice(&g.to_array());
             for r in 0..3 {
                 for c in 0..3 {
-                    hessian[r * 3 + c] = h.col(c)[r];
+                    hessian.matrix_mut()[r * 3 + c] = h.col(c)[r];
                 }
             }
         }
@@ -366,7 +418,7 @@ mod tests {
             lag_tolerance: 1e-12,
             max_lag_iterations: 20,
         };
-        let mut scratch = NewtonScratch::new(3, 1);
+        let mut scratch = NewtonScratch::new(3, 1, DenseHessian::new(3));
         let steps = (6e-3 / step_m).round() as usize;
         let mut out = Vec::new();
         for k in 0..3 * steps {

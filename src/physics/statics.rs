@@ -8,16 +8,75 @@
 //! tangent-plane coordinates each, retracted by normalisation; vertex positions are the
 //! running sums `x_i+1 = x_i + l_i d_i`, so no edge can stretch and no projection is needed.
 //! Bending couples neighbouring edges only; a point term at vertex i couples every edge
-//! before it, so the Hessian is dense (8 x 8 for the default 6-vertex bristle) and is solved
-//! by Cholesky. The Hessian is the exact one (bending's second derivatives, the retraction's
+//! before it, so the Hessian is dense in these coordinates. Up to [`DENSE_MAX_VERTICES`] it is
+//! assembled and factored dense (8 x 8 for the default 6-vertex bristle); longer rods keep it
+//! by its generators and factor it from the tip inward in time linear in the vertex count
+//! (`chain`). The Hessian is the exact one (bending's second derivatives, the retraction's
 //! geometric term), so Newton converges quadratically near a stable equilibrium; where it is
 //! not positive definite a diagonal shift makes the step a descent direction.
 
-use glam::{DMat3, DVec3};
+use glam::{DMat2, DMat3, DVec2, DVec3};
 
 use super::bending::FOLD_GUARD;
+use super::chain::ChainHessian;
 use super::contact::ContactLaw;
-use super::newton::{minimize, solve_lagged, Incremental, NewtonScratch, NewtonSettings, Solve};
+use super::dense::DenseHessian;
+use super::newton::{
+    minimize, solve_lagged, Incremental, NewtonScratch, NewtonSettings, NewtonSystem, Solve,
+};
+
+/// Rods of up to this many vertices (roots included) solve their Newton system dense: at 6
+/// vertices (8 unknowns) the dense assembly and Cholesky are cheaper than the chain factor's
+/// per-edge 3 x 3 updates; beyond, the chain factor's linear cost wins.
+pub const DENSE_MAX_VERTICES: usize = 6;
+
+/// The rod's Newton matrix: dense for short rods, by its chain structure for long ones.
+#[derive(Debug, Clone)]
+pub(super) enum RodHessian {
+    Dense(DenseHessian),
+    Chain(ChainHessian),
+}
+
+impl RodHessian {
+    /// The representation for a rod of `vertices` vertices.
+    fn for_vertices(vertices: usize) -> Self {
+        let free_edges = vertices - 2;
+        if vertices <= DENSE_MAX_VERTICES {
+            RodHessian::Dense(DenseHessian::new(2 * free_edges))
+        } else {
+            RodHessian::Chain(ChainHessian::new(free_edges))
+        }
+    }
+}
+
+impl Default for RodHessian {
+    fn default() -> Self {
+        RodHessian::Dense(DenseHessian::default())
+    }
+}
+
+impl NewtonSystem for RodHessian {
+    fn largest_diagonal(&self) -> f64 {
+        match self {
+            RodHessian::Dense(h) => h.largest_diagonal(),
+            RodHessian::Chain(h) => h.largest_diagonal(),
+        }
+    }
+
+    fn factor(&mut self, shift: f64) -> bool {
+        match self {
+            RodHessian::Dense(h) => h.factor(shift),
+            RodHessian::Chain(h) => h.factor(shift),
+        }
+    }
+
+    fn solve(&self, b: &mut [f64]) {
+        match self {
+            RodHessian::Dense(h) => h.solve(b),
+            RodHessian::Chain(h) => h.solve(b),
+        }
+    }
+}
 
 /// How the canvas moved in the rod's frame during a quasi-static step: the canvas point at
 /// `y` (m) when the step began is at `rotation * y + translation_m` when it ends.
@@ -160,7 +219,7 @@ pub(super) struct StaticsState {
     point_hessian: Vec<DMat3>,
     beyond_gradient: Vec<DVec3>,
     beyond_hessian: Vec<DMat3>,
-    newton: NewtonScratch,
+    newton: NewtonScratch<RodHessian>,
 }
 
 impl StaticsState {
@@ -188,7 +247,7 @@ impl StaticsState {
             point_hessian: vec![DMat3::ZERO; n],
             beyond_gradient: vec![DVec3::ZERO; n],
             beyond_hessian: vec![DMat3::ZERO; n],
-            newton: NewtonScratch::new(2 * (n - 2), n),
+            newton: NewtonScratch::new(2 * (n - 2), n, RodHessian::for_vertices(n)),
         }
     }
 }
@@ -333,6 +392,8 @@ impl RodProblem<'_> {
 }
 
 impl Incremental for RodProblem<'_> {
+    type Hessian = RodHessian;
+
     fn unknowns(&self) -> usize {
         2 * self.free_edges()
     }
@@ -341,14 +402,17 @@ impl Incremental for RodProblem<'_> {
         self.st.value
     }
 
-    fn assemble(&mut self, gradient: &mut [f64], hessian: &mut [f64]) {
+    fn assemble(&mut self, gradient: &mut [f64], hessian: &mut RodHessian) {
         let (shape, loads) = (self.shape, self.loads);
         let st = &mut *self.st;
         let n = st.x.len();
         let m = n - 2;
         let dim = 2 * m;
         gradient.fill(0.0);
-        hessian.fill(0.0);
+        match hessian {
+            RodHessian::Dense(h) => h.matrix_mut().fill(0.0),
+            RodHessian::Chain(h) => h.clear(),
+        }
         // Point terms per free vertex, then summed over the vertices beyond each edge: what
         // turning edge j moves.
         for i in 2..n {
@@ -381,28 +445,42 @@ impl Incremental for RodProblem<'_> {
             gradient[b] += l * t[0].dot(gs);
             gradient[b + 1] += l * t[1].dot(gs);
             let geometric = -l * d.dot(gs);
-            hessian[b * dim + b] += geometric;
-            hessian[(b + 1) * dim + b + 1] += geometric;
-        }
-        // Block (j, j2), j <= j2: l_j l_j2 T_j^T K_j2 T_j2, with K_j2 the point Hessians summed
-        // beyond edge j2 (zero beyond the last contact: the sums only shrink outward).
-        for j2 in 1..=m {
-            let k = st.beyond_hessian[j2];
-            if k == DMat3::ZERO {
-                break;
+            match hessian {
+                RodHessian::Dense(h) => {
+                    let h = h.matrix_mut();
+                    h[b * dim + b] += geometric;
+                    h[(b + 1) * dim + b + 1] += geometric;
+                }
+                RodHessian::Chain(h) => {
+                    h.diagonal[j - 1] += DMat2::from_diagonal(DVec2::splat(geometric));
+                    h.lever[j - 1] = [t[0] * l, t[1] * l];
+                    h.point[j - 1] = st.point_hessian[j + 1];
+                }
             }
-            let (l2, t2) = (shape.rest_len[j2], st.basis[j2]);
-            let b2 = 2 * (j2 - 1);
-            let kt = [k * t2[0] * l2, k * t2[1] * l2];
-            for j in 1..=j2 {
-                let (l, t) = (shape.rest_len[j], st.basis[j]);
-                let b = 2 * (j - 1);
-                for a in 0..2 {
-                    for c in 0..2 {
-                        let v = l * t[a].dot(kt[c]);
-                        hessian[(b + a) * dim + b2 + c] += v;
-                        if j2 != j {
-                            hessian[(b2 + c) * dim + b + a] += v;
+        }
+        if let RodHessian::Dense(h) = hessian {
+            // Block (j, j2), j <= j2: l_j l_j2 T_j^T K_j2 T_j2, with K_j2 the point Hessians
+            // summed beyond edge j2 (zero beyond the last contact: the sums only shrink
+            // outward).
+            let hessian = h.matrix_mut();
+            for j2 in 1..=m {
+                let k = st.beyond_hessian[j2];
+                if k == DMat3::ZERO {
+                    break;
+                }
+                let (l2, t2) = (shape.rest_len[j2], st.basis[j2]);
+                let b2 = 2 * (j2 - 1);
+                let kt = [k * t2[0] * l2, k * t2[1] * l2];
+                for j in 1..=j2 {
+                    let (l, t) = (shape.rest_len[j], st.basis[j]);
+                    let b = 2 * (j - 1);
+                    for a in 0..2 {
+                        for c in 0..2 {
+                            let v = l * t[a].dot(kt[c]);
+                            hessian[(b + a) * dim + b2 + c] += v;
+                            if j2 != j {
+                                hessian[(b2 + c) * dim + b + a] += v;
+                            }
                         }
                     }
                 }
@@ -420,13 +498,37 @@ impl Incremental for RodProblem<'_> {
                 let edge = t + local / 2;
                 (edge >= 1).then(|| 2 * (edge - 1) + local % 2)
             };
-            for a in 0..4 {
-                let Some(ia) = index(a) else { continue };
-                gradient[ia] += g[a];
-                for (c, value) in h[a].iter().enumerate() {
-                    if let Some(ic) = index(c) {
-                        hessian[ia * dim + ic] += value;
+            for (a, value) in g.iter().enumerate() {
+                if let Some(ia) = index(a) {
+                    gradient[ia] += value;
+                }
+            }
+            match hessian {
+                RodHessian::Dense(dense) => {
+                    let dense = dense.matrix_mut();
+                    for (a, row) in h.iter().enumerate() {
+                        let Some(ia) = index(a) else { continue };
+                        for (c, value) in row.iter().enumerate() {
+                            if let Some(ic) = index(c) {
+                                dense[ia * dim + ic] += value;
+                            }
+                        }
                     }
+                }
+                RodHessian::Chain(chain) => {
+                    let block = |r: usize, c: usize| {
+                        DMat2::from_cols_array(&[
+                            h[r][c],
+                            h[r + 1][c],
+                            h[r][c + 1],
+                            h[r + 1][c + 1],
+                        ])
+                    };
+                    if t >= 1 {
+                        chain.diagonal[t - 1] += block(0, 0);
+                        chain.upper[t - 1] += block(0, 2);
+                    }
+                    chain.diagonal[t] += block(2, 2);
                 }
             }
         }
@@ -712,6 +814,204 @@ pub(super) fn settle_rod(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A 14 mm nylon bristle of `vertices` vertices leaning 30 degrees, with its solver state,
+    /// the loads of its steps and the step length.
+    struct Bristle {
+        constants: Constants,
+        x: Vec<DVec3>,
+        st: StaticsState,
+        loads: Loads,
+        step_m: f64,
+    }
+
+    /// What [`RodShape`] borrows.
+    struct Constants {
+        rest_len: Vec<f64>,
+        mass: Vec<f64>,
+        stiffness: Vec<f64>,
+        kb_rest: Vec<DVec3>,
+    }
+
+    impl Constants {
+        fn shape(&self) -> RodShape<'_> {
+            let ei = 3e9 * std::f64::consts::PI * RADIUS_M.powi(4) / 4.0;
+            let weight: f64 = self.mass.iter().sum::<f64>() * 9.81;
+            RodShape {
+                rest_len: &self.rest_len,
+                mass: &self.mass,
+                stiffness: &self.stiffness,
+                kb_rest: &self.kb_rest,
+                radius_m: RADIUS_M,
+                force_scale_n: ei / (LENGTH_M * LENGTH_M) + weight,
+            }
+        }
+    }
+
+    const RADIUS_M: f64 = 1e-4;
+    const LENGTH_M: f64 = 0.014;
+
+    impl Bristle {
+        fn new(vertices: usize) -> Self {
+            let n = vertices;
+            let seg = LENGTH_M / (n - 2) as f64;
+            let lean = DVec3::new(-0.5, 0.0, -0.75f64.sqrt());
+            let area = std::f64::consts::PI * RADIUS_M * RADIUS_M;
+            let ei = 3e9 * std::f64::consts::PI * RADIUS_M.powi(4) / 4.0;
+            let line_density = 1150.0 * area;
+            let mut mass = vec![0.0; n];
+            for (i, m) in mass.iter_mut().enumerate().skip(2) {
+                *m = line_density * seg * if i + 1 < n { 1.0 } else { 0.5 };
+            }
+            let stiffness = (1..n - 1).map(|i| ei / if i == 1 { 0.5 * seg } else { seg }).collect();
+            let canvas = ContactLaw {
+                point_m: DVec3::new(0.0, 0.0, -0.6 * LENGTH_M - 4e-3),
+                normal: DVec3::Z,
+                friction: 0.2,
+                gap_m: 0.0,
+                stiffness_n_m: 0.0,
+                smoothing_m: 0.0,
+            };
+            Bristle {
+                constants: Constants {
+                    rest_len: vec![seg; n - 1],
+                    mass,
+                    stiffness,
+                    kb_rest: vec![DVec3::ZERO; n - 2],
+                },
+                x: (0..n).map(|i| lean * seg * (i as f64 - 1.0)).collect(),
+                st: StaticsState::new(n),
+                loads: Loads {
+                    gravity_m_s2: DVec3::new(0.0, 0.0, -9.81),
+                    tip_force_n: DVec3::ZERO,
+                    canvas: Some(canvas),
+                },
+                step_m: 2.5e-4,
+            }
+        }
+
+        /// One quasi-static step, the canvas moving by `motion_m` under the rod.
+        fn step(&mut self, motion_m: DVec3) -> Solve {
+            let start = self.x.clone();
+            if let Some(law) = &mut self.loads.canvas {
+                law.point_m += motion_m;
+            }
+            self.step_m = motion_m.length();
+            let shape = self.constants.shape();
+            let motion = CanvasMotion::slide(motion_m);
+            let settings = Statics::default();
+            let (solve, _) = settle_rod(
+                &shape,
+                &self.loads,
+                &start,
+                &motion,
+                &settings,
+                false,
+                &mut self.x,
+                &mut self.st,
+            );
+            solve
+        }
+
+        /// Pressed `press_mm` into the canvas (from 4 mm below the point 0.6 bristle lengths
+        /// below the clamp) and dragged `drag_mm` along +y, 0.25 mm a step.
+        fn pressed_and_dragged(vertices: usize, press_mm: f64, drag_mm: f64) -> Self {
+            let mut bristle = Bristle::new(vertices);
+            for _ in 0..(press_mm / 0.25).round() as usize {
+                assert!(bristle.step(DVec3::new(0.0, 0.0, 2.5e-4)).converged);
+            }
+            for _ in 0..(drag_mm / 0.25).round() as usize {
+                assert!(bristle.step(DVec3::new(0.0, -2.5e-4, 0.0)).converged);
+            }
+            bristle
+        }
+
+        /// The canvas as the last step saw it (barrier and smoothing set as `settle_rod`
+        /// sets them, without the BDF2 scaling of the smoothing).
+        fn stepped_loads(&self) -> Loads {
+            let mut loads = self.loads;
+            if let Some(law) = &mut loads.canvas {
+                let settings = Statics::default();
+                law.gap_m = settings.barrier_gap * RADIUS_M;
+                law.stiffness_n_m = self.constants.shape().force_scale_n / law.gap_m;
+                law.smoothing_m = settings.friction_smoothing * self.step_m;
+            }
+            loads
+        }
+    }
+
+    /// Newton's step (`H p = -g`) and the lagged forces' back-substitutions (`H x = B_c`)
+    /// at the bristle's state, through `hessian`; and the shift the factor took.
+    fn newton_solves(bristle: &mut Bristle, hessian: &mut RodHessian) -> (Vec<f64>, Option<f64>) {
+        let loads = bristle.stepped_loads();
+        let shape = bristle.constants.shape();
+        let mut problem = RodProblem { shape: &shape, loads: &loads, st: &mut bristle.st };
+        problem.refresh_basis();
+        let (n, c) = (problem.unknowns(), problem.contact_points());
+        let mut gradient = vec![0.0; n];
+        problem.assemble(&mut gradient, hessian);
+        let shift = hessian.factor_shifted();
+        let mut out: Vec<f64> = gradient.iter().map(|g| -g).collect();
+        hessian.solve(&mut out);
+        let (mut d_gradient, mut d_force) = (vec![0.0; n], vec![0.0; n]);
+        for k in 2..c {
+            problem.force_sensitivities(k, &mut d_gradient, &mut d_force);
+            hessian.solve(&mut d_gradient);
+            out.extend_from_slice(&d_gradient);
+        }
+        (out, shift)
+    }
+
+    /// The chain factor against the dense Cholesky on the Newton systems of real steps: a
+    /// bristle pressed onto the canvas (its tip, or with a deeper press its outer part, in
+    /// contact) and dragged (sticking, then sliding), at 6, 12 and 24 vertices; at the
+    /// equilibrium a step ends in, and with its edges turned off it (where the Hessian may
+    /// need its shift).
+    #[test]
+    fn the_chain_factor_agrees_with_the_dense_one_on_rod_steps() {
+        let cases = [(4.0, 0.0), (4.0, 1.0), (4.0, 3.0), (9.0, 0.0), (9.0, 3.0)];
+        for vertices in [6, 12, 24] {
+            for (press_mm, drag_mm) in cases {
+                for turned in [false, true] {
+                    let mut bristle = Bristle::pressed_and_dragged(vertices, press_mm, drag_mm);
+                    if turned {
+                        let st = &mut bristle.st;
+                        for (j, d) in st.dirs.iter_mut().enumerate().skip(1) {
+                            let angle = 0.1 * j as f64;
+                            *d =
+                                (*d + DVec3::new(angle.cos(), angle.sin(), 0.3) * 0.05).normalize();
+                        }
+                        RodProblem::place(&bristle.constants.rest_len, &st.dirs, &mut st.x);
+                    }
+                    compare_solves(&mut bristle, format!("{vertices} vertices, pressed {press_mm} mm, dragged {drag_mm} mm, turned {turned}"));
+                }
+            }
+        }
+    }
+
+    fn compare_solves(bristle: &mut Bristle, case: String) {
+        let edges = bristle.x.len() - 2;
+        let mut dense = RodHessian::Dense(DenseHessian::new(2 * edges));
+        let mut chain = RodHessian::Chain(ChainHessian::new(edges));
+        let (x_dense, shift_dense) = newton_solves(bristle, &mut dense);
+        let (x_chain, shift_chain) = newton_solves(bristle, &mut chain);
+        assert_eq!(shift_dense, shift_chain, "{case}");
+        // Each solve against its own scale (the Newton step is tiny at equilibrium).
+        let mut worst: f64 = 0.0;
+        for (a, b) in x_dense.chunks(2 * edges).zip(x_chain.chunks(2 * edges)) {
+            let scale = a.iter().fold(0.0f64, |s, v| s.max(v.abs()));
+            let difference = a.iter().zip(b).fold(0.0f64, |s, (x, y)| s.max((x - y).abs()));
+            if scale > 0.0 {
+                worst = worst.max(difference / scale);
+            }
+        }
+        let touching = bristle.st.normal_force_n.iter().filter(|f| **f > 0.0).count();
+        println!(
+                    "{case}: {touching} touching, shift {shift_dense:?}, worst relative difference {worst:.1e}"
+                );
+        assert!(touching > 0);
+        assert!(worst < 1e-11, "{case}: {worst:e}");
+    }
 
     /// The bending term's gradient and Hessian against central differences of its energy
     /// along the retraction, bent, with and without a rest curvature, and past the fold
