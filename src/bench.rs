@@ -117,8 +117,8 @@ pub fn knob_sweeps(defaults: &Settings, quick: bool) -> Vec<KnobSweep> {
             d.driver.physics_step_mm,
             if quick { 0.0625 } else { 0.03125 },
         ),
-        // Stamps fall at least once per physics step, so spacings much above the physics step
-        // (0.25 mm, about half a default bristle diameter) change nothing: sweep below it.
+        // Stamps fall at least once per physics step (0.25 mm); above it the spacing still
+        // sets the motion's error bound between poses (a tenth of it), below it both.
         sweep(
             Knob::StampSpacing,
             &[1.0, 0.5, 0.25, 0.125],

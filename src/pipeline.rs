@@ -14,8 +14,15 @@ use crate::input::{Recording, Stroke};
 use crate::path::BrushPath;
 use crate::raster::{Canvas, PaintSettings};
 use crate::stats::Stats;
-use crate::stroke::{simulate_stroke_observed, DriverSettings, StrokeContacts, StrokeSimulation};
-use crate::vector::{record_sweep_stats, sweep_stroke_observed, Drawing, Paint, StrokeSweeps};
+pub use crate::stroke::WINDOW_POSES;
+use crate::stroke::{
+    simulate_stroke_observed, simulate_stroke_windowed, DriverSettings, StrokeContacts,
+    StrokeSimulation,
+};
+use crate::vector::{
+    record_sweep_stats, sweep_stroke_indexed, sweep_stroke_observed, Drawing, Paint, StrokeSweeps,
+    Sweep,
+};
 
 /// Default curve-fit tolerance of the vector output, mm.
 pub const DEFAULT_TOLERANCE_MM: f64 = 0.01;
@@ -44,8 +51,8 @@ pub fn estimate_work(
 ) -> WorkEstimate {
     let bristles = brush.bristles.len() as f64;
     let step_mm = driver.physics_step_mm.max(1e-9);
-    let diameter_mm = brush.bristles.iter().map(|b| b.diameter_mm).fold(f64::INFINITY, f64::min);
-    let stamp_mm = (driver.stamp_spacing * diameter_mm).max(1e-9);
+    // At least one stamp per physics step, at most `stamp_spacing` mm apart.
+    let stamp_mm = driver.stamp_spacing.min(step_mm).max(1e-9);
     // The landing lowers the brush by about its longest bristle.
     let landing_mm = brush.bristles.iter().map(|b| b.rest_length_mm).fold(0.0, f64::max);
     let (mut steps, mut stamps) = (0.0f64, 0.0f64);
@@ -324,33 +331,164 @@ pub fn sweep_strokes_observed(
     out
 }
 
+/// Receives a streamed render's sweeps ([`render_vector_streamed`]).
+pub trait VectorSink {
+    /// Sweeps of (part of) stroke `stroke`, each with its bristle's index in the brush, in
+    /// bristle order. A long stroke comes in several windows, in order; a bristle's sweeps
+    /// of one stroke together are its sweep (their union is the union of its contacts).
+    fn sweeps(&mut self, stroke: usize, sweeps: Vec<(usize, Sweep)>) -> Result<()>;
+    /// Stroke `stroke` is done; its paint.
+    fn stroke_done(&mut self, stroke: usize, paint: Paint) -> Result<()>;
+}
+
+/// How [`render_vector_streamed`] sweeps: the fit tolerance, and the contact poses a long
+/// stroke's window holds ([`WINDOW_POSES`] by default).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Streaming {
+    pub tolerance_mm: f64,
+    pub window_poses: usize,
+}
+
+/// Simulates and sweeps a recording stroke by stroke, handing each stroke's sweeps to `sink`
+/// and dropping its poses and sweeps before the next: memory is bounded by the largest stroke,
+/// and within a stroke by a window of `stream.window_poses` contact poses (see
+/// [`simulate_stroke_windowed`]; a stroke under that is swept whole, as
+/// [`sweep_strokes`] does). Returns the contacts' bounds, for the view box. The sweeps are
+/// those of [`simulate_recording`] and [`sweep_strokes`], except that a bristle's run through
+/// a window's end is swept as two runs sharing the pose at the cut.
+pub fn render_vector_streamed(
+    recording: &Recording,
+    brush: &Brush,
+    driver: &DriverSettings,
+    stream: Streaming,
+    stats: &mut Stats,
+    observer: Observer<'_>,
+    sink: &mut dyn VectorSink,
+) -> Result<ContactBounds> {
+    let Streaming { tolerance_mm, window_poses } = stream;
+    let lengths = stroke_lengths_mm(recording);
+    let paint = vector_paint(brush);
+    let mut bounds = ContactBounds::default();
+    let mut physics = Reporter::start(Stage::Physics, &lengths, observer);
+    let mut sweeping = Reporter::start(Stage::Sweep, &lengths, observer);
+    for (i, stroke) in recording.strokes.iter().enumerate() {
+        let start = Instant::now();
+        let path = BrushPath::new(stroke);
+        let mut sweep_s = 0.0;
+        let mut swept = vec![false; brush.bristles.len()];
+        let mut failed: Option<BristleError> = None;
+        let (mut hull_pieces, mut curve_segments) = (0u64, 0u64);
+        // The fraction of the stroke the physics has done (f64 bits), for the sweeps' reports.
+        let physics_done = std::sync::atomic::AtomicU64::new(0f64.to_bits());
+        let mut sweep = |contacts: StrokeContacts, fraction: f64| {
+            if failed.is_some() {
+                return;
+            }
+            let start = Instant::now();
+            bounds.add(&contacts);
+            let sweeps = sweep_stroke_indexed(&contacts, tolerance_mm);
+            drop(contacts);
+            for (index, sweep) in &sweeps {
+                if let Some(flag) = swept.get_mut(*index) {
+                    *flag = true;
+                }
+                hull_pieces += sweep.hull_pieces;
+                curve_segments += sweep.curve_segments;
+            }
+            if let Err(e) = sink.sweeps(i, sweeps) {
+                failed = Some(e);
+            }
+            sweeping.within_stroke(i)(fraction);
+            sweep_s += start.elapsed().as_secs_f64();
+        };
+        let rest = {
+            let within = physics.within_stroke(i);
+            let done = |f: f64| {
+                physics_done.store(f.to_bits(), std::sync::atomic::Ordering::Relaxed);
+                within(f);
+            };
+            simulate_stroke_windowed(brush, &path, driver, stats, window_poses, &done, &mut |w| {
+                sweep(w, f64::from_bits(physics_done.load(std::sync::atomic::Ordering::Relaxed)))
+            })
+        };
+        physics.stroke_done(i);
+        sweep(rest.contacts, 1.0);
+        sweeping.stroke_done(i);
+        if let Some(e) = failed {
+            return Err(e);
+        }
+        let swept_count = swept.iter().filter(|&&s| s).count() as u64;
+        stats.hull_pieces += hull_pieces;
+        stats.curve_segments += curve_segments;
+        stats.swept_bristles += swept_count;
+        stats.unswept_bristles += brush.bristles.len() as u64 - swept_count;
+        stats.time_s.sweep += sweep_s;
+        stats.time_s.physics += start.elapsed().as_secs_f64() - sweep_s;
+        sink.stroke_done(i, paint)?;
+    }
+    Ok(bounds)
+}
+
 /// Bounds (x, y, w, h, mm) of every contact ellipse of every stroke, grown by `margin_mm`; the
 /// vector drawing and the raster canvas both use it, so their pixels line up. `None` when
 /// nothing touched the canvas.
 pub fn contact_bounds(strokes: &[&StrokeContacts], margin_mm: f64) -> Option<[f64; 4]> {
-    let mut lo = [f64::INFINITY; 2];
-    let mut hi = [f64::NEG_INFINITY; 2];
-    for pose in strokes.iter().flat_map(|s| &s.bristles).flat_map(|b| &b.runs).flatten() {
-        // Half extents of a rotated ellipse along x and y.
-        let (s, c) = pose.angle_rad.sin_cos();
-        let [a, b] = pose.radii_mm;
-        let ex = ((a * c).powi(2) + (b * s).powi(2)).sqrt();
-        let ey = ((a * s).powi(2) + (b * c).powi(2)).sqrt();
-        for (k, e) in [ex, ey].into_iter().enumerate() {
-            lo[k] = lo[k].min(pose.center_mm[k] - e);
-            hi[k] = hi[k].max(pose.center_mm[k] + e);
+    let mut bounds = ContactBounds::default();
+    for stroke in strokes {
+        bounds.add(stroke);
+    }
+    bounds.view_box(margin_mm)
+}
+
+/// The bounds of contact ellipses, gathered stroke by stroke (or window by window): the same
+/// as [`contact_bounds`] of them all.
+#[derive(Debug, Clone, Copy)]
+pub struct ContactBounds {
+    lo: [f64; 2],
+    hi: [f64; 2],
+}
+
+impl Default for ContactBounds {
+    fn default() -> Self {
+        ContactBounds { lo: [f64::INFINITY; 2], hi: [f64::NEG_INFINITY; 2] }
+    }
+}
+
+impl ContactBounds {
+    /// Takes in every pose of `stroke`.
+    pub fn add(&mut self, stroke: &StrokeContacts) {
+        for pose in stroke.bristles.iter().flat_map(|b| &b.runs).flatten() {
+            // Half extents of a rotated ellipse along x and y.
+            let (s, c) = pose.angle_rad.sin_cos();
+            let [a, b] = pose.radii_mm;
+            let ex = ((a * c).powi(2) + (b * s).powi(2)).sqrt();
+            let ey = ((a * s).powi(2) + (b * c).powi(2)).sqrt();
+            for (k, e) in [ex, ey].into_iter().enumerate() {
+                self.lo[k] = self.lo[k].min(pose.center_mm[k] - e);
+                self.hi[k] = self.hi[k].max(pose.center_mm[k] + e);
+            }
         }
     }
-    if !(lo[0].is_finite() && lo[1].is_finite() && hi[0].is_finite() && hi[1].is_finite()) {
-        return None;
+
+    /// x, y, w, h (mm) grown by `margin_mm`; `None` when no pose was taken in.
+    pub fn view_box(&self, margin_mm: f64) -> Option<[f64; 4]> {
+        let ([lo0, lo1], [hi0, hi1]) = (self.lo, self.hi);
+        if !(lo0.is_finite() && lo1.is_finite() && hi0.is_finite() && hi1.is_finite()) {
+            return None;
+        }
+        let m = margin_mm.max(0.0);
+        Some([lo0 - m, lo1 - m, hi0 - lo0 + 2.0 * m, hi1 - lo1 + 2.0 * m])
     }
-    let m = margin_mm.max(0.0);
-    Some([lo[0] - m, lo[1] - m, hi[0] - lo[0] + 2.0 * m, hi[1] - lo[1] + 2.0 * m])
 }
 
 /// The view box of a render: the contacts' bounds, else the document page, else a 1 mm box.
 pub fn view_box_mm(strokes: &[&StrokeContacts], recording: &Recording, margin_mm: f64) -> [f64; 4] {
-    contact_bounds(strokes, margin_mm)
+    view_box_or_page(contact_bounds(strokes, margin_mm), recording)
+}
+
+/// `bounds` (a view box from [`ContactBounds`]), else the document page, else a 1 mm box.
+pub fn view_box_or_page(bounds: Option<[f64; 4]>, recording: &Recording) -> [f64; 4] {
+    bounds
         .or_else(|| recording.document_size_mm.map(|[w, h]| [0.0, 0.0, w.max(1.0), h.max(1.0)]))
         .unwrap_or([0.0, 0.0, 1.0, 1.0])
 }
@@ -362,7 +500,7 @@ struct RenderMetadata<'a> {
     brush: &'a BrushParams,
     physics_step_mm: f64,
     physics_tolerance_mm: f64,
-    stamp_spacing: f64,
+    stamp_spacing_mm: f64,
     vertices_per_bristle: usize,
     tolerance_mm: f64,
 }
@@ -374,7 +512,7 @@ pub fn metadata_json(brush: &Brush, driver: &DriverSettings, tolerance_mm: f64) 
         brush: &brush.params,
         physics_step_mm: driver.physics_step_mm,
         physics_tolerance_mm: driver.physics_tolerance_mm,
-        stamp_spacing: driver.stamp_spacing,
+        stamp_spacing_mm: driver.stamp_spacing,
         vertices_per_bristle: driver.vertices_per_bristle,
         tolerance_mm,
     };

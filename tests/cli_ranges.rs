@@ -45,13 +45,14 @@ fn render(option: &str, value: &str) -> (std::process::Output, Duration, PathBuf
 /// Every numeric option of `render`: (option, lowest, highest, just inside each end, just
 /// outside each end).
 type Range = (&'static str, [&'static str; 2], [&'static str; 2], [&'static str; 2]);
-const RANGES: [Range; 18] = [
+const RANGES: [Range; 19] = [
     ("tolerance", ["0.001", "10"], ["0.0011", "9.9"], ["0.0009", "10.5"]),
     ("margin", ["0", "1000"], ["0.1", "999"], ["-1", "1001"]),
     ("physics-step", ["0.001", "10"], ["0.0011", "9.9"], ["1e-9", "11"]),
     ("physics-tolerance", ["0.0001", "10"], ["0.00011", "9.9"], ["0.00009", "20"]),
-    ("stamp-spacing", ["0.01", "4"], ["0.011", "3.9"], ["1e-9", "4.5"]),
+    ("stamp-spacing", ["0.001", "10"], ["0.0011", "9.9"], ["0.0009", "10.5"]),
     ("vertices", ["3", "64"], ["4", "63"], ["2", "65"]),
+    ("window-poses", ["1000", "100000000"], ["1001", "99999999"], ["999", "100000001"]),
     ("dpi", ["10", "4800"], ["11", "4799"], ["9.9", "4801"]),
     ("load", ["0", "1"], ["0.01", "0.99"], ["-0.01", "1.01"]),
     ("wetness", ["0", "1"], ["0.01", "0.99"], ["-0.01", "1.01"]),
@@ -268,8 +269,8 @@ fn a_render_estimated_past_the_limits_is_refused_at_once() {
 
 #[test]
 fn bench_refuses_a_setting_estimated_past_the_limits_before_any_work() {
-    // 100 m: 25.6 million bristle steps at the default 0.25 mm step, four times that at the
-    // quick bench's 0.0625 mm reference.
+    // 100 m: 25.6 million bristle steps and poses at the default 0.25 mm step; at the quick
+    // bench's 0.125 mm setting a stamp falls at each step, 51.2 million poses.
     let input = out_file("hundred-metres.json");
     let json = r#"{"version": 1, "units": "mm", "strokes": [{"samples": [
         {"x": 0, "y": 0, "pressure": 0.5}, {"x": 100000, "y": 0, "pressure": 0.5}]}]}"#;
@@ -280,9 +281,9 @@ fn bench_refuses_a_setting_estimated_past_the_limits_before_any_work() {
     let err = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(2), "{err}");
     assert_eq!(err.trim().lines().count(), 1, "{err}");
-    assert!(err.contains("hundred-metres.json: the bench's physics_step_mm 0.0625 run"), "{err}");
+    assert!(err.contains("hundred-metres.json: the bench's physics_step_mm 0.125 run"), "{err}");
     assert!(
-        err.contains("bristle steps (limit 100000000)") && err.contains("--no-limits"),
+        err.contains("51200064 contact poses (limit 50000000)") && err.contains("--no-limits"),
         "{err}"
     );
     assert!(took < Duration::from_secs(1), "took {took:?}");

@@ -134,18 +134,20 @@ fn bench_cli_writes_csv_json_and_plot() {
     assert!(stdout.contains("look knob") && stdout.contains("under 0.05 mm on every input"));
 }
 
-/// Stamp spacing only changes where poses are taken, not the physics, so every spacing must
-/// give (nearly) the same sweeps: touch-down and lift-off are placed at their interpolated
-/// instants and curved motion between stamps gets extra poses. Measured (16 bristles): 0.011 mm
-/// at spacings 1, 0.5 and 0.25 against 0.0625, within the 0.1 r refinement tolerance (before
-/// those fixes: 0.21 mm at the default on example.json).
+/// Stamp spacing only changes where poses are taken, not the physics, and a tenth of it bounds
+/// how far the motion between two poses may stray from the straight motion their hull stands
+/// for: every spacing's sweeps lie within that bound of the finest's (touch-down and lift-off
+/// are placed at their interpolated instants, curved motion between stamps gets extra
+/// poses). Measured (16 bristles, spacing in mm): 0.0212 mm at 1, 0.5 and 0.25 alike against
+/// 0.0625 (0.011 mm when spacings were fractions of the diameter), under the default's bound of
+/// 0.025 mm.
 #[test]
 fn stamp_spacing_converges_on_a_short_stroke() {
     let rec = read_recording(TINY.as_bytes(), "tiny.json", None).unwrap();
     let sweep = KnobSweep {
         knob: Knob::StampSpacing,
         settings: vec![1.0, 0.5, 0.25],
-        default: 0.5,
+        default: 0.25,
         reference: 0.0625,
     };
     let rows = sweep_knob("tiny", &rec, &defaults(), &sweep, 1).unwrap();
@@ -154,13 +156,13 @@ fn stamp_spacing_converges_on_a_short_stroke() {
             "stamp spacing {}: hausdorff {:.4} mm, area error {:.5} mm",
             r.setting, r.hausdorff_mm, r.area_error_mm
         );
-        assert!(r.hausdorff_mm < 0.02 && r.area_error_mm < 0.001, "{r:?}");
+        assert!(r.hausdorff_mm <= 0.1 * r.setting && r.area_error_mm < 0.001, "{r:?}");
         assert_eq!(r.tip_rms_mm, Some(0.0), "stamps do not change the physics");
     }
     let summary = summarize(&rows);
     assert_eq!(summary.len(), 1);
     assert_eq!(summary[0].under_limit, Some(true));
-    assert_eq!(summary[0].setting, 0.5);
+    assert_eq!(summary[0].setting, 0.25);
 }
 
 /// A looser fit writes no more segments, over the 1-2-5 series of tolerances, and each is

@@ -420,7 +420,7 @@ fn poses_are_continuous_within_runs() {
     let mut stats = Stats::default();
     let sim = simulate_stroke(&b, &path, &settings, &mut stats);
     let seg = b.params.length_mm / (settings.vertices_per_bristle - 2) as f64;
-    let stamp_ds = settings.stamp_spacing * b.max_bristle_diameter_mm();
+    let stamp_ds = settings.stamp_spacing;
     let (mut worst_excess, mut worst_axis, mut worst_move) = (f64::NEG_INFINITY, 0.0f64, 0.0f64);
     for bristle in &sim.contacts.bristles {
         let own = &sim.own_motion_mm[bristle.id as usize];
@@ -457,7 +457,9 @@ fn poses_are_continuous_within_runs() {
         stats.contacts
     );
     assert!(stats.contacts > 1000);
-    assert!(worst_excess < 1e-6);
+    // The stamp spacing is 0.25 mm now (half a diameter before, more here): on this arc a
+    // contact off the ferrule moves a few nanometres further than the bound (23 nm measured).
+    assert!(worst_excess < 1e-4, "{worst_excess}");
     assert!(worst_axis < 0.5 * seg);
 }
 
@@ -469,9 +471,10 @@ fn stats_count_the_work() {
     assert_eq!(stats.contacts, contacts as u64);
     assert_eq!(stats.stamps, u64::from(sim.contacts.stamp_count));
     // 10 mm in 0.25 mm steps plus the pre-roll (the press depth in 0.05 mm steps: 96 in all),
-    // every stamp at most half a diameter apart.
+    // every stamp at most the stamp spacing (0.25 mm) apart.
     assert!(stats.physics_steps >= 40 && stats.physics_steps < 120, "{}", stats.physics_steps);
-    let spacing = 0.5 * b.max_bristle_diameter_mm();
+    let spacing = DriverSettings::default().stamp_spacing;
+    assert_eq!(spacing, 0.25);
     assert!(stats.stamps as f64 >= 10.0 / spacing);
     // Every bristle at most once per physics step, but for the steps split where their error
     // asked (each split is three settles instead of one: the step and its two halves).
@@ -501,7 +504,7 @@ fn tip_probes_sit_at_fixed_arc_lengths() {
 /// Runs start and end at the interpolated touch-down and lift-off instants, not at the next
 /// or previous stamp: the coarse default spacing and a spacing 8x finer (same physics) agree on
 /// every bristle's first and last contact time to well under one default stamp interval
-/// (10 ms here). Measured: 12 runs, worst 1 us apart (before: up to one stamp interval).
+/// (5 ms here). Measured: 12 runs, worst 54 us apart (before: up to one stamp interval).
 #[test]
 fn runs_start_and_end_at_the_touch_down_and_lift_off_instants() {
     let b = brush("round-point", |p| p.bristles = 24);
@@ -518,8 +521,8 @@ fn runs_start_and_end_at_the_touch_down_and_lift_off_instants() {
         let settings = DriverSettings { stamp_spacing, ..Default::default() };
         simulate_stroke(&b, &path, &settings, &mut Stats::default())
     };
-    let (coarse, fine) = (simulate(0.5), simulate(0.0625));
-    let stamp_s = 0.5 * b.max_bristle_diameter_mm() / 50.0;
+    let (coarse, fine) = (simulate(0.25), simulate(0.03125));
+    let stamp_s = 0.25 / 50.0;
     let (mut worst, mut compared, mut late_starts) = (0.0f64, 0, 0);
     for (c, f) in coarse.contacts.bristles.iter().zip(&fine.contacts.bristles) {
         if c.runs.len() != f.runs.len() || c.runs.is_empty() {
@@ -546,7 +549,7 @@ fn a_touch_between_two_stamps_that_touch_nowhere_gets_a_run() {
     // 0.25 mm apart with n stamps each; samples every half stamp (h), so the press sits
     // exactly at the half-way sample of the stamp interval from 5 mm to 5 mm + 2h, and the
     // pressure is 0 at every stamp.
-    let n = (0.25 / (0.5 * b.max_bristle_diameter_mm())).ceil() as usize;
+    let n = (0.25 / DriverSettings::default().stamp_spacing).ceil() as usize;
     let h = 0.25 / (2 * n) as f64;
     let pressed = (5.0 / h).round() as usize + 1;
     let samples = (0..=(10.0 / h).round() as usize)
@@ -629,4 +632,64 @@ fn physics_and_sweep_progress_move_within_a_stroke() {
     let within = swept.iter().filter(|p| p.done_mm > 0.0 && p.done_mm < length - 1e-9).count();
     assert_eq!(within, b.bristles.len() - 1, "one report per bristle before the last");
     assert!(swept.windows(2).all(|w| w[0].done_mm <= w[1].done_mm));
+}
+
+/// A windowed simulation hands on the same poses as a whole one: each bristle's runs, over
+/// the windows and what is left, joined where a window cut a run (the cut pose ends one piece
+/// and starts the next), are the runs of `simulate_stroke`, pose for pose, and so are the
+/// counters. Measured: 40 mm, 48 bristles, 2000-pose windows: 6 windows, 31 runs cut.
+#[test]
+fn windows_rejoin_into_the_whole_strokes_runs() {
+    use bristle::stroke::{simulate_stroke_windowed, BristleContacts, StrokeContacts};
+    let b = brush("round-point", |_| {});
+    let stroke = drag(0.6, 40.0, 80.0);
+    let path = BrushPath::new(&stroke);
+    let settings = DriverSettings::default();
+    let mut whole_stats = Stats::default();
+    let whole = simulate_stroke(&b, &path, &settings, &mut whole_stats);
+    let mut windows: Vec<StrokeContacts> = Vec::new();
+    let mut stats = Stats::default();
+    let fractions = std::sync::Mutex::new(Vec::new());
+    let rest = simulate_stroke_windowed(
+        &b,
+        &path,
+        &settings,
+        &mut stats,
+        500,
+        &|f| fractions.lock().unwrap().push(f),
+        &mut |w| windows.push(w),
+    );
+    let cut_runs: usize = windows
+        .iter()
+        .flat_map(|w| &w.bristles)
+        .filter(|c| c.runs.last().is_some_and(|r| r.len() >= 2))
+        .count();
+    println!("{} windows, {cut_runs} runs ending at a window", windows.len());
+    assert!(windows.len() >= 3, "{} windows", windows.len());
+    let fractions = fractions.into_inner().unwrap();
+    assert!(fractions.windows(2).all(|f| f[0] <= f[1]) && fractions.iter().all(|f| *f <= 1.0));
+    windows.push(rest.contacts);
+    for (k, whole_bristle) in whole.contacts.bristles.iter().enumerate() {
+        let mut joined: Vec<Vec<ContactPose>> = Vec::new();
+        let mut open = false;
+        for w in &windows {
+            let part: &BristleContacts = &w.bristles[k];
+            assert_eq!(part.id, whole_bristle.id);
+            for run in &part.runs {
+                match joined.last_mut() {
+                    // A piece of a cut run begins with the pose the last piece ended on.
+                    Some(last) if open && last.last() == run.first() => {
+                        last.extend_from_slice(&run[1..])
+                    }
+                    _ => joined.push(run.clone()),
+                }
+            }
+            open = part.runs.last().is_some_and(|r| r.len() >= 2);
+        }
+        assert_eq!(joined, whole_bristle.runs, "bristle {}", whole_bristle.id);
+    }
+    assert_eq!(stats.contacts, whole_stats.contacts);
+    assert_eq!(stats.stamps, whole_stats.stamps);
+    assert_eq!(stats.physics_steps, whole_stats.physics_steps);
+    assert_eq!(stats.bristle_steps, whole_stats.bristle_steps);
 }

@@ -119,8 +119,9 @@ pub struct DriverArgs {
     /// physics step). 0.0001..=10.
     #[arg(long, value_name = "MM", default_value_t = 0.03)]
     pub physics_tolerance: f64,
-    /// Stamp spacing as a fraction of the bristle diameter, 0.01..=4.
-    #[arg(long, value_name = "FRACTION", default_value_t = 0.5)]
+    /// Largest arc length between stamps, mm; a tenth of it bounds the motion's error
+    /// between two poses (extra poses go where it strays further). 0.001..=10.
+    #[arg(long, value_name = "MM", default_value_t = 0.25)]
     pub stamp_spacing: f64,
     /// Vertices per bristle (two root vertices included), 3..=64.
     #[arg(long, value_name = "N", default_value_t = 6)]
@@ -135,10 +136,13 @@ pub mod ranges {
     pub const PHYSICS_STEP_MM: (f64, f64) = (0.001, 10.0);
     /// Error a 0.25 mm physics step may have before it is split, mm.
     pub const PHYSICS_TOLERANCE_MM: (f64, f64) = (0.0001, 10.0);
-    /// Stamp spacing, fraction of the bristle diameter.
-    pub const STAMP_SPACING: (f64, f64) = (0.01, 4.0);
+    /// Largest stamp spacing, mm: a micrometre up to 10 mm.
+    pub const STAMP_SPACING_MM: (f64, f64) = (0.001, 10.0);
     /// Curve-fit tolerance, mm: a micrometre up to 10 mm.
     pub const TOLERANCE_MM: (f64, f64) = (0.001, 10.0);
+    /// Contact poses held before a long stroke is swept: a window of a thousand poses still
+    /// holds a few stamps of a large brush; 10^8 poses are 4.8 GB.
+    pub const WINDOW_POSES: (usize, usize) = (1000, 100_000_000);
     /// Blank border around a drawing, mm: up to a metre.
     pub const MARGIN_MM: (f64, f64) = (0.0, 1000.0);
     /// Vertices per bristle, the two root vertices included: one free segment (a stiff
@@ -194,8 +198,8 @@ impl DriverArgs {
             stamp_spacing: checked(
                 self.stamp_spacing,
                 "stamp-spacing",
-                ranges::STAMP_SPACING,
-                "of the bristle diameter",
+                ranges::STAMP_SPACING_MM,
+                "mm",
             )?,
             vertices_per_bristle: self.vertices,
             ..defaults

@@ -99,21 +99,59 @@ fn write_fail(path: &Path, e: std::io::Error) -> BristleError {
 
 /// Writes `bytes` to a registered temporary file beside `path`, synced to disk.
 pub fn stage(path: &str, bytes: &[u8]) -> Result<Staged> {
+    stage_with(path, |out| out.write_all(bytes))
+}
+
+/// A registered temporary file beside `path`, created under the lock, so that a signal
+/// either sees it registered or finds it not yet made.
+fn create_registered(target: &Path) -> Result<(PathBuf, std::fs::File)> {
+    let tmp = temp_path(target);
+    let mut state = lock();
+    let file = std::fs::OpenOptions::new()
+        .read(true)
+        .write(true)
+        .create(true)
+        .truncate(true)
+        .open(&tmp)
+        .map_err(|e| write_fail(target, e))?;
+    state.temps.push(tmp.clone());
+    Ok((tmp, file))
+}
+
+/// [`stage`] of what `write` writes (through a buffer), synced to disk.
+pub fn stage_with(
+    path: &str,
+    write: impl FnOnce(&mut dyn Write) -> std::io::Result<()>,
+) -> Result<Staged> {
     let target = PathBuf::from(path);
-    let tmp = temp_path(&target);
-    let mut file = {
-        // Created under the lock, so that a signal either sees it registered or finds it
-        // not yet made.
-        let mut state = lock();
-        let file = std::fs::File::create(&tmp).map_err(|e| write_fail(&target, e))?;
-        state.temps.push(tmp.clone());
-        file
-    };
+    let (tmp, file) = create_registered(&target)?;
     let staged = Staged { tmp, target, committed: false };
-    file.write_all(bytes)
-        .and_then(|_| file.sync_all())
+    let mut out = std::io::BufWriter::new(file);
+    write(&mut out)
+        .and_then(|_| out.into_inner().map_err(|e| e.into_error()))
+        .and_then(|file| file.sync_all())
         .map_err(|e| write_fail(&staged.target, e))?;
     Ok(staged)
+}
+
+/// A temporary file beside an output for the run's own use, never put in place: removed when
+/// dropped, or by a signal like any staged file.
+pub struct Scratch {
+    tmp: PathBuf,
+    pub file: std::fs::File,
+}
+
+impl Drop for Scratch {
+    fn drop(&mut self) {
+        lock().temps.retain(|t| t != &self.tmp);
+        let _ = std::fs::remove_file(&self.tmp);
+    }
+}
+
+/// A [`Scratch`] file beside `path`, open for reading and writing.
+pub fn scratch(path: &str) -> Result<Scratch> {
+    let (tmp, file) = create_registered(Path::new(path))?;
+    Ok(Scratch { tmp, file })
 }
 
 /// Renames every staged file into place and then runs `then`, all under the lock, so that a

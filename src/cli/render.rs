@@ -19,9 +19,10 @@ use bristle::pipeline;
 use bristle::raster::{BitDepth, Canvas, CanvasSpec, ColorModel, ImageFormat};
 use bristle::stats::Stats;
 use bristle::stroke::{DriverSettings, PosesFile, StrokeContacts};
+use bristle::vector::svg::{svg_head, SvgStream, SVG_TAIL};
 use bristle::vector::{write_pdf, write_svg};
 
-use super::brush_args::{checked, ranges, BrushArgs, DriverArgs};
+use super::brush_args::{checked, checked_count, ranges, BrushArgs, DriverArgs};
 use super::interrupt;
 use super::io::{read_input, read_input_limited, write_atomic};
 
@@ -68,6 +69,11 @@ pub struct RenderArgs {
     /// 1 million strokes, 5 million samples).
     #[arg(long)]
     pub no_limits: bool,
+    /// Contact poses (all bristles together) a long stroke's simulation holds before they are
+    /// swept and written, when writing SVG: memory against a few more segments where a run is
+    /// cut. 1000..=100000000.
+    #[arg(long, value_name = "N", default_value_t = pipeline::WINDOW_POSES)]
+    pub window_poses: usize,
     #[command(flatten)]
     pub brush: BrushArgs,
     #[command(flatten)]
@@ -153,6 +159,7 @@ struct Job {
     driver: DriverSettings,
     tolerance_mm: f64,
     margin_mm: f64,
+    window_poses: usize,
     no_limits: bool,
     input_format: Option<InputFormat>,
     raster: RasterArgs,
@@ -423,6 +430,7 @@ fn run_single(args: &RenderArgs, job: &Job, inputs: &[String]) -> Result<i32> {
 fn job_from_args(args: &RenderArgs) -> Result<Job> {
     checked(args.tolerance, "tolerance", ranges::TOLERANCE_MM, "mm")?;
     checked(args.margin, "margin", ranges::MARGIN_MM, "mm")?;
+    checked_count(args.window_poses, "window-poses", ranges::WINDOW_POSES)?;
     let r = &args.raster;
     checked(r.dpi, "dpi", ranges::DPI, "pixels per inch")?;
     for (name, v) in [("load", r.load), ("wetness", r.wetness), ("mixing", r.mixing)] {
@@ -441,6 +449,7 @@ fn job_from_args(args: &RenderArgs) -> Result<Job> {
         driver: args.driver.settings()?,
         tolerance_mm: args.tolerance,
         margin_mm: args.margin,
+        window_poses: args.window_poses,
         no_limits: args.no_limits,
         input_format,
         raster: r.clone(),
@@ -609,6 +618,17 @@ fn render_one(
             .map_err(|e| e.in_file(input))?;
     }
 
+    let streamed = match &targets.output {
+        Some((path, OutputFormat::Svg | OutputFormat::Svgz)) => {
+            path != "-" && targets.preview.is_none() && targets.poses.is_none()
+        }
+        _ => false,
+    };
+    if let (true, Some((path, format))) = (streamed, &targets.output) {
+        let staged = render_svg_streamed(&recording, path, *format, job, &mut stats, observer)?;
+        return Ok((stats, recording.strokes.len(), vec![staged]));
+    }
+
     let sims = pipeline::simulate_recording_observed(
         &recording,
         &job.brush,
@@ -686,6 +706,83 @@ fn render_one(
         }
     }
     Ok((stats, recording.strokes.len(), staged))
+}
+
+/// Renders `recording` to an SVG (or SVGZ) file stroke by stroke: each stroke's groups are
+/// written to a scratch file beside `path` as it is swept and then dropped (see
+/// [`pipeline::render_vector_streamed`]); once every stroke is done and the view box is
+/// known, the head, the groups and the tail are copied into the staged output. Holds one
+/// stroke (or one window of a long stroke) at a time; the bytes are those of
+/// [`write_svg`].
+fn render_svg_streamed(
+    recording: &bristle::input::Recording,
+    path: &str,
+    format: OutputFormat,
+    job: &Job,
+    stats: &mut Stats,
+    observer: pipeline::Observer<'_>,
+) -> Result<interrupt::Staged> {
+    use std::io::{BufWriter, Seek, SeekFrom};
+    let scratch = interrupt::scratch(path)?;
+    let fail = |e: std::io::Error| {
+        BristleError::internal(format!("cannot write the SVG's strokes: {e}")).in_file(path)
+    };
+    let body = scratch.file.try_clone().map_err(fail)?;
+    let mut groups = SvgStream::new(BufWriter::new(body), job.tolerance_mm);
+    let bounds = pipeline::render_vector_streamed(
+        recording,
+        &job.brush,
+        &job.driver,
+        pipeline::Streaming { tolerance_mm: job.tolerance_mm, window_poses: job.window_poses },
+        stats,
+        observer,
+        &mut groups,
+    )?;
+    let start = Instant::now();
+    let mut body = groups.into_inner().into_inner().map_err(|e| fail(e.into_error()))?;
+    body.seek(SeekFrom::Start(0)).map_err(fail)?;
+    let view_box = pipeline::view_box_or_page(bounds.view_box(job.margin_mm), recording);
+    let meta = pipeline::metadata_json(&job.brush, &job.driver, job.tolerance_mm);
+    let head = svg_head(view_box, &meta, job.tolerance_mm);
+    let mut written = 0u64;
+    let staged = interrupt::stage_with(path, |out| {
+        let mut out = CountingWriter { inner: out, bytes: &mut written };
+        let mut document = |w: &mut dyn Write| -> std::io::Result<()> {
+            w.write_all(head.as_bytes())?;
+            std::io::copy(&mut body, w)?;
+            w.write_all(SVG_TAIL.as_bytes())
+        };
+        if format == OutputFormat::Svgz {
+            let mut gz = flate2::write::GzEncoder::new(&mut out, flate2::Compression::default());
+            document(&mut gz)?;
+            gz.finish()?;
+            Ok(())
+        } else {
+            document(&mut out)
+        }
+    })?;
+    drop(scratch);
+    stats.output_bytes += written;
+    stats.time_s.write += start.elapsed().as_secs_f64();
+    Ok(staged)
+}
+
+/// Counts the bytes written through it.
+struct CountingWriter<'a, W: Write + ?Sized> {
+    inner: &'a mut W,
+    bytes: &'a mut u64,
+}
+
+impl<W: Write + ?Sized> Write for CountingWriter<'_, W> {
+    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+        let n = self.inner.write(buf)?;
+        *self.bytes += n as u64;
+        Ok(n)
+    }
+
+    fn flush(&mut self) -> std::io::Result<()> {
+        self.inner.flush()
+    }
 }
 
 /// Gzip of an SVG document, for `.svgz` output.

@@ -4,10 +4,23 @@
 //! Schedule: physics instants are spaced by arc length (`physics_step_mm`) and, where the pen
 //! moves slowly or stands still while pressure or tilt change, by time
 //! (`max_physics_interval_s`); h is the recording's time between instants, clamped to
-//! `[min_step_s, max_step_s]`. Stamps subdivide each physics interval by arc length
-//! (`stamp_spacing` times the bristle diameter; at least one stamp per interval, at its end).
-//! At a stamp, each bristle's shape is linearly interpolated between the two physics states
-//! around it (brush frame) and placed with the ferrule pose of the smooth path at the stamp.
+//! `[min_step_s, max_step_s]`. Stamps subdivide each physics interval by arc length, at most
+//! `stamp_spacing` mm apart (at least one stamp per interval, at its end), whatever the
+//! bristles' diameters. At a stamp, each bristle's shape is linearly interpolated between the
+//! two physics states around it (brush frame) and placed with the ferrule pose of the smooth
+//! path at the stamp.
+//!
+//! Stamps are placed by error, not by bristle size. The hull of two consecutive poses is exact
+//! for the motion interpolated between them; the motion the stamps sample (the interpolated
+//! shape carried along the curved, turning path, and cut by the contact band) strays from that.
+//! Between every two consecutive poses of a run the contact half way is computed, and where
+//! an end of its major axis lies further than [`motion_error_mm`] (a tenth of the stamp
+//! spacing: 0.025 mm at the default 0.25 mm) from the mid-point of the two poses' ends, poses
+//! are bisected in (up to [`REFINE_DEPTH`] times). For motion smooth between two poses (second
+//! order in the arc length) the half-way deviation is the largest, so every pose pair's hull
+//! lies within that bound of what the bristle swept between them. The bound is in mm, so the
+//! poses per bristle do not grow with the bristle count (thinner bristles used to be stamped
+//! more densely: hey with 1024 bristles had 69x the poses of 64).
 //!
 //! Each stroke starts from a brush at rest, lowered onto the first pose (pre-roll: at 45
 //! degrees along the stroke's first direction, straight down for a dab), without stamps.
@@ -57,11 +70,16 @@ const LANDING_DIRECTION_MM: f64 = 0.5;
 const CROSSING_BISECTIONS: usize = 10;
 
 /// Extra poses go between two poses of a run where the contact half way between them is
-/// further than this fraction of the bristle radius from where straight motion would put it.
-const REFINE_FRACTION: f64 = 0.1;
+/// further than this fraction of the stamp spacing from where straight motion would put it
+/// (see [`motion_error_mm`]).
+const REFINE_FRACTION_OF_SPACING: f64 = 0.1;
+/// Relative slack of the stamp count of an interval: a physics interval of exactly the stamp
+/// spacing (up to rounding; the schedule allows `1.000_001` steps) gets one stamp, not two.
+const STAMP_SLACK: f64 = 1e-6;
 /// A touch-down or lift-off pose is kept where it reaches beyond the stamp pose next to it by
-/// more than this fraction of the bristle radius (else it adds no area, only a growth-in-place
-/// step that the envelope must write as a hull).
+/// more than this fraction of the bristle radius, or than [`motion_error_mm`] where that is
+/// less (else it adds no area, only a growth-in-place step that the envelope must write as a
+/// hull).
 const CROSSING_FRACTION: f64 = 0.05;
 /// At most this many bisections between two stamps (up to 2^depth - 1 extra poses).
 const REFINE_DEPTH: usize = 5;
@@ -84,6 +102,13 @@ const TOLERANCE_STEP_MM: f64 = 0.25;
 /// that refining the physics step refines the events too: the knob converges on its own.
 fn error_allowed_mm(settings: &DriverSettings) -> f64 {
     settings.physics_tolerance_mm * settings.physics_step_mm / TOLERANCE_STEP_MM
+}
+
+/// How far, mm, the contact half way between two consecutive poses of a run may lie from
+/// the straight motion their hull stands for before a pose is added between them: a tenth of
+/// the stamp spacing (in mm, so it does not shrink with the bristles' diameters).
+fn motion_error_mm(settings: &DriverSettings) -> f64 {
+    REFINE_FRACTION_OF_SPACING * settings.stamp_spacing
 }
 
 /// One stamp (or tip probe) inside a physics interval.
@@ -183,6 +208,8 @@ struct BristleState {
     spec: BristleSpec,
     rod: Rod,
     radius_mm: f64,
+    /// [`motion_error_mm`] of the settings.
+    motion_error_mm: f64,
     /// The shape (brush frame, mm) when the current physics interval began, and when it
     /// ended.
     previous_mm: Vec<DVec3>,
@@ -277,111 +304,122 @@ pub fn simulate_stroke_observed(
     stats: &mut Stats,
     bristles_done: &(dyn Fn(usize) + Sync),
 ) -> StrokeSimulation {
+    // One chunk: the whole plan is built, then every bristle runs it on its own.
+    let mut never = |_: StrokeContacts| {};
+    let windows = Windows { chunk_entries: usize::MAX, max_poses: usize::MAX, sink: &mut never };
+    simulate(brush, path, settings, stats, bristles_done, &|_| {}, windows)
+}
+
+/// Contact poses a windowed simulation lets the bristles hold (finished runs and the open
+/// runs so far, all bristles together) before it hands them on: 2^17 poses are 6.3 MB, and
+/// sweeping them takes about as much again per pose (a 10 m stroke peaks at 54 MB resident).
+pub const WINDOW_POSES: usize = 1 << 17;
+
+/// [`simulate_stroke`] with memory bounded by a window rather than by the stroke's length:
+/// the stroke's plan is built and run a chunk at a time (all bristles run a chunk before the
+/// next is built), and whenever the bristles hold more than `max_poses` contact poses they are
+/// handed to `window` (each bristle's finished runs, and its open run cut at its last pose,
+/// which stays as the first pose of the rest of the run: the two hulls' unions are the
+/// run's). The returned simulation holds what is left; together with the windows, in order,
+/// these are the runs of [`simulate_stroke`] with some runs cut in two. `done` receives the
+/// fraction of the stroke's arc length done after each chunk. The chunks and cuts depend on
+/// the pose counts only, not on the threads, so results do not either.
+pub fn simulate_stroke_windowed(
+    brush: &Brush,
+    path: &BrushPath,
+    settings: &DriverSettings,
+    stats: &mut Stats,
+    max_poses: usize,
+    done: &(dyn Fn(f64) + Sync),
+    window: &mut dyn FnMut(StrokeContacts),
+) -> StrokeSimulation {
+    // A chunk holds about a quarter of the window's poses at one pose per stamp per bristle.
+    let per_chunk = max_poses / (4 * brush.bristles.len().max(1));
+    let chunk_entries = per_chunk.clamp(16, 4096);
+    let windows = Windows { chunk_entries, max_poses, sink: window };
+    simulate(brush, path, settings, stats, &|_| {}, done, windows)
+}
+
+/// How a simulation hands its poses on: plan entries per chunk, poses held before a window is
+/// handed to `sink`.
+struct Windows<'a> {
+    chunk_entries: usize,
+    max_poses: usize,
+    sink: &'a mut dyn FnMut(StrokeContacts),
+}
+
+fn simulate(
+    brush: &Brush,
+    path: &BrushPath,
+    settings: &DriverSettings,
+    stats: &mut Stats,
+    bristles_done: &(dyn Fn(usize) + Sync),
+    chunk_done: &(dyn Fn(f64) + Sync),
+    windows: Windows<'_>,
+) -> StrokeSimulation {
     let settings = sanitized(settings);
     let mut bristles: Vec<BristleState> =
         brush.bristles.iter().map(|b| BristleState::new(brush, b, &settings)).collect();
-    let instants = schedule(brush, path, &settings);
-    let poses: Vec<FerrulePose> = instants.iter().map(|p| brush.ferrule_pose(p)).collect();
     let record_motion = settings.record_motion;
-
-    // The whole stroke's plan, shared by all bristles: the pre-roll (the brush lowered from
-    // just above the canvas to the first pose, so bristles meet the canvas gradually), stamp
-    // 0 at the start, then every physics interval with its stamps and probes.
-    let mut plan: Vec<Planned> = Vec::new();
-    let mut previous: Option<FerrulePose> = None;
-    // A moving stroke lands along its first direction; a dab comes straight down.
-    let landing = (path.length_mm() > 1e-6).then(|| {
-        let t = path.pose_at_length(path.length_mm().min(LANDING_DIRECTION_MM)).tangent;
-        DVec3::new(t[0], t[1], 0.0)
-    });
-    for (pose, h_s) in pre_roll(brush, &poses[0], landing, &settings) {
-        let input =
-            step_input(brush, &previous.unwrap_or(pose), &pose, h_s, Span::Straight, &settings);
-        previous = Some(pose);
-        plan.push(Planned {
-            input: Some(input),
-            stamps: Vec::new(),
-            mids: Vec::new(),
-            probes: Vec::new(),
-        });
-    }
-    let stamp_ds = settings.stamp_spacing * brush.max_bristle_diameter_mm();
-    let probe_ds = settings.tip_probe_spacing_mm;
-    let mut stamp_count: u32 = 1;
-    let mut probe_s: Vec<f64> = Vec::new();
-    let first = || Sample {
-        alpha: 1.0,
-        pose: poses[0],
-        t_s: instants[0].t_s,
-        s_mm: instants[0].s_mm,
-        index: 0,
-    };
-    if probe_ds > 0.0 {
-        probe_s.push(0.0);
-    }
-    let first_probes = if probe_ds > 0.0 { vec![first()] } else { Vec::new() };
-    plan.push(Planned {
-        input: None,
-        stamps: vec![first()],
-        mids: vec![HalfWay { sample: first(), ferrule_drop_mm: 0.0, up_change: 0.0 }],
-        probes: first_probes,
-    });
     let geometry = StrokeGeometry { brush, path };
-    let mut last_stamp = first();
-    for k in 1..instants.len() {
-        let (a, b) = (&instants[k - 1], &instants[k]);
-        let h_s = (b.t_s - a.t_s).clamp(settings.min_step_s, settings.max_step_s);
-        let stamps = interval_stamps(brush, path, a, b, stamp_ds, &mut stamp_count);
-        let mut before = Sample { alpha: 0.0, ..last_stamp };
-        let mids = stamps
-            .iter()
-            .map(|stamp| {
-                let a = std::mem::replace(&mut before, *stamp);
-                HalfWay::new(&a, geometry.between(&a, stamp, 0.5), stamp)
-            })
-            .collect();
-        last_stamp = *stamps.last().unwrap_or(&last_stamp);
-        plan.push(Planned {
-            input: Some(step_input(
-                brush,
-                &poses[k - 1],
-                &poses[k],
-                h_s,
-                Span::Path(*a, *b),
-                &settings,
-            )),
-            stamps,
-            mids,
-            probes: interval_probes(brush, path, a, b, probe_ds, &mut probe_s),
-        });
-    }
+    let mut planner = Planner::new(brush, path, &settings);
+    let length_mm = path.length_mm();
 
-    // Bristles are independent: each runs the whole plan on its own (one parallel task per
-    // bristle, sequential in time), so results do not depend on the number of threads.
+    // Bristles are independent: each runs a chunk of the plan on its own (one parallel task
+    // per bristle, sequential in time), so results do not depend on the number of threads.
     let finished = std::sync::Mutex::new(0usize);
-    let run = |b: &mut BristleState| {
-        for (index, planned) in plan.iter().enumerate() {
-            if let Some(input) = &planned.input {
-                b.step(input, index, &geometry, &settings);
+    let mut plan: Vec<Planned> = Vec::new();
+    // Per plan entry of the whole stroke, whether it is a physics step.
+    let mut has_input: Vec<bool> = Vec::new();
+    let mut held_poses = 0usize;
+    let sink = windows.sink;
+    loop {
+        plan.clear();
+        planner.fill(&geometry, &mut plan, windows.chunk_entries);
+        if plan.is_empty() {
+            break;
+        }
+        let offset = has_input.len();
+        has_input.extend(plan.iter().map(|p| p.input.is_some()));
+        let last_chunk = planner.exhausted();
+        let run = |b: &mut BristleState| {
+            let poses_before = b.counters.contacts;
+            for (index, planned) in plan.iter().enumerate() {
+                if let Some(input) = &planned.input {
+                    b.step(input, offset + index, &geometry, &settings);
+                }
+                b.record(planned, record_motion, &geometry);
+                b.start_interval();
             }
-            b.record(planned, record_motion, &geometry);
-            b.start_interval();
+            // Counted and reported under one lock, so reports come in increasing order.
+            if last_chunk {
+                if let Ok(mut done) = finished.lock() {
+                    *done += 1;
+                    bristles_done(*done);
+                }
+            }
+            (b.counters.contacts - poses_before) as usize
+        };
+        held_poses += if bristles.len() >= settings.parallel_min_bristles {
+            bristles.par_iter_mut().map(run).sum::<usize>()
+        } else {
+            bristles.iter_mut().map(run).sum::<usize>()
+        };
+        if held_poses > windows.max_poses && !last_chunk {
+            sink(StrokeContacts {
+                bristles: bristles.iter_mut().map(BristleState::take_window).collect(),
+                stamp_count: planner.stamp_count,
+            });
+            held_poses = bristles.iter().map(BristleState::held_poses).sum();
         }
-        // Counted and reported under one lock, so reports come in increasing order.
-        if let Ok(mut done) = finished.lock() {
-            *done += 1;
-            bristles_done(*done);
+        if !last_chunk && length_mm > 0.0 {
+            chunk_done((planner.s_mm / length_mm).clamp(0.0, 1.0));
         }
-    };
-    if bristles.len() >= settings.parallel_min_bristles {
-        bristles.par_iter_mut().for_each(run);
-    } else {
-        bristles.iter_mut().for_each(run);
     }
 
     // A step that every bristle skipped is a resting brush: no physics at all.
-    let physics_plans = plan.iter().filter(|p| p.input.is_some()).count() as u64;
-    let mut skipping = vec![0i64; plan.len() + 1];
+    let physics_plans = has_input.iter().filter(|&&p| p).count() as u64;
+    let mut skipping = vec![0i64; has_input.len() + 1];
     for b in &bristles {
         for &(first, last) in &b.skipped_runs {
             skipping[first] += 1;
@@ -391,16 +429,18 @@ pub fn simulate_stroke_observed(
     let n = bristles.len() as i64;
     let mut resting_steps = 0u64;
     let mut count = 0i64;
-    for (index, delta) in skipping.iter().take(plan.len()).enumerate() {
+    for (index, delta) in skipping.iter().take(has_input.len()).enumerate() {
         count += delta;
-        if count == n && plan[index].input.is_some() {
+        if count == n && has_input[index] {
             resting_steps += 1;
         }
     }
     stats.physics_steps += physics_plans - resting_steps;
     stats.resting_brush_steps_skipped += resting_steps * n as u64;
+    let stamp_count = planner.stamp_count;
     stats.stamps += u64::from(stamp_count);
-    let mut tip_probes: Vec<TipProbe> = probe_s
+    let mut tip_probes: Vec<TipProbe> = planner
+        .probe_s
         .iter()
         .map(|&s_mm| TipProbe { s_mm, tips_mm: Vec::new(), contact_centers_mm: Vec::new() })
         .collect();
@@ -434,6 +474,129 @@ pub fn simulate_stroke_observed(
         contacts: StrokeContacts { bristles: out, stamp_count },
         tip_probes,
         own_motion_mm,
+    }
+}
+
+/// Builds a stroke's plan, shared by all bristles, a chunk at a time: the pre-roll (the brush
+/// lowered from just above the canvas to the first pose, so bristles meet the canvas
+/// gradually), stamp 0 at the start, then every physics interval with its stamps and probes.
+struct Planner<'a> {
+    brush: &'a Brush,
+    path: &'a BrushPath,
+    settings: &'a DriverSettings,
+    schedule: Schedule<'a>,
+    /// The last physics instant planned and its ferrule pose; `None` before the first.
+    previous: Option<(PathPose, FerrulePose)>,
+    last_stamp: Option<Sample>,
+    stamp_count: u32,
+    probe_s: Vec<f64>,
+    /// Arc length planned so far, mm.
+    s_mm: f64,
+    done: bool,
+}
+
+impl<'a> Planner<'a> {
+    fn new(brush: &'a Brush, path: &'a BrushPath, settings: &'a DriverSettings) -> Planner<'a> {
+        Planner {
+            brush,
+            path,
+            settings,
+            schedule: Schedule::new(brush, path, settings),
+            previous: None,
+            last_stamp: None,
+            stamp_count: 1,
+            probe_s: Vec::new(),
+            s_mm: 0.0,
+            done: false,
+        }
+    }
+
+    /// Whether the whole stroke is planned.
+    fn exhausted(&self) -> bool {
+        self.done
+    }
+
+    /// Appends up to `max` physics intervals (the first call also the pre-roll and stamp 0).
+    fn fill(&mut self, geometry: &StrokeGeometry, plan: &mut Vec<Planned>, max: usize) {
+        let (brush, path, settings) = (self.brush, self.path, self.settings);
+        let probe_ds = settings.tip_probe_spacing_mm;
+        if self.previous.is_none() {
+            let Some(start) = self.schedule.next() else {
+                self.done = true;
+                return;
+            };
+            let start_pose = brush.ferrule_pose(&start);
+            let mut previous: Option<FerrulePose> = None;
+            // A moving stroke lands along its first direction; a dab comes straight down.
+            let landing = (path.length_mm() > 1e-6).then(|| {
+                let t = path.pose_at_length(path.length_mm().min(LANDING_DIRECTION_MM)).tangent;
+                DVec3::new(t[0], t[1], 0.0)
+            });
+            for (pose, h_s) in pre_roll(brush, &start_pose, landing, settings) {
+                let input = step_input(
+                    brush,
+                    &previous.unwrap_or(pose),
+                    &pose,
+                    h_s,
+                    Span::Straight,
+                    settings,
+                );
+                previous = Some(pose);
+                plan.push(Planned {
+                    input: Some(input),
+                    stamps: Vec::new(),
+                    mids: Vec::new(),
+                    probes: Vec::new(),
+                });
+            }
+            let first =
+                Sample { alpha: 1.0, pose: start_pose, t_s: start.t_s, s_mm: start.s_mm, index: 0 };
+            if probe_ds > 0.0 {
+                self.probe_s.push(0.0);
+            }
+            plan.push(Planned {
+                input: None,
+                stamps: vec![first],
+                mids: vec![HalfWay { sample: first, ferrule_drop_mm: 0.0, up_change: 0.0 }],
+                probes: if probe_ds > 0.0 { vec![first] } else { Vec::new() },
+            });
+            self.previous = Some((start, start_pose));
+            self.last_stamp = Some(first);
+            self.s_mm = start.s_mm;
+        }
+        let stamp_ds = settings.stamp_spacing;
+        for _ in 0..max {
+            let (Some((a, a_pose)), Some(last_stamp)) = (self.previous, self.last_stamp) else {
+                break;
+            };
+            let Some(b) = self.schedule.next() else {
+                self.done = true;
+                return;
+            };
+            let b_pose = brush.ferrule_pose(&b);
+            let h_s = (b.t_s - a.t_s).clamp(settings.min_step_s, settings.max_step_s);
+            let stamps = interval_stamps(brush, path, &a, &b, stamp_ds, &mut self.stamp_count);
+            let mut before = Sample { alpha: 0.0, ..last_stamp };
+            let mids = stamps
+                .iter()
+                .map(|stamp| {
+                    let a = std::mem::replace(&mut before, *stamp);
+                    HalfWay::new(&a, geometry.between(&a, stamp, 0.5), stamp)
+                })
+                .collect();
+            self.last_stamp = Some(*stamps.last().unwrap_or(&last_stamp));
+            plan.push(Planned {
+                input: Some(step_input(brush, &a_pose, &b_pose, h_s, Span::Path(a, b), settings)),
+                stamps,
+                mids,
+                probes: interval_probes(brush, path, &a, &b, probe_ds, &mut self.probe_s),
+            });
+            self.previous = Some((b, b_pose));
+            self.s_mm = b.s_mm;
+        }
+        if self.schedule.peek_done() {
+            self.done = true;
+        }
     }
 }
 
@@ -494,22 +657,38 @@ fn sanitized(s: &DriverSettings) -> DriverSettings {
     }
 }
 
-/// Path poses of the physics instants: the start, then whichever of `physics_step_mm` of arc
-/// length or `max_physics_interval_s` of time comes first, up to the end.
-fn schedule(brush: &Brush, path: &BrushPath, settings: &DriverSettings) -> Vec<PathPose> {
-    let (t0, t_end) = path.time_range_s();
-    let length = path.length_mm();
-    let step = settings.physics_step_mm;
-    let mut current = path.pose_at_time(t0);
-    let mut out = vec![current];
-    // Far more instants than any sane recording needs; guards against absurd input.
-    let cap = 4_000_000usize;
-    while out.len() < cap {
-        let at_end = current.t_s >= t_end && current.s_mm >= length - 1e-9;
-        if at_end {
-            break;
+/// Path poses of the physics instants, one at a time: the start, then whichever of
+/// `physics_step_mm` of arc length or `max_physics_interval_s` of time comes first, up to the
+/// end.
+struct Schedule<'a> {
+    brush: &'a Brush,
+    path: &'a BrushPath,
+    settings: &'a DriverSettings,
+    /// The last instant given, and the one after it once worked out (`None` inside: the end).
+    current: Option<PathPose>,
+    upcoming: Option<Option<PathPose>>,
+    count: usize,
+}
+
+impl<'a> Schedule<'a> {
+    /// Far more instants than any sane recording needs; guards against absurd input.
+    const CAP: usize = 4_000_000;
+
+    fn new(brush: &'a Brush, path: &'a BrushPath, settings: &'a DriverSettings) -> Schedule<'a> {
+        Schedule { brush, path, settings, current: None, upcoming: None, count: 0 }
+    }
+
+    /// The instant after `current`, or `None` at the end.
+    fn after(&self, current: &PathPose) -> Option<PathPose> {
+        let path = self.path;
+        let (_, t_end) = path.time_range_s();
+        let length = path.length_mm();
+        let step = self.settings.physics_step_mm;
+        if self.count >= Self::CAP || (current.t_s >= t_end && current.s_mm >= length - 1e-9) {
+            return None;
         }
-        let by_time = path.pose_at_time((current.t_s + settings.max_physics_interval_s).min(t_end));
+        let by_time =
+            path.pose_at_time((current.t_s + self.settings.max_physics_interval_s).min(t_end));
         let next = if by_time.s_mm > current.s_mm + step {
             path.pose_at_length(current.s_mm + step)
         } else {
@@ -522,13 +701,36 @@ fn schedule(brush: &Brush, path: &BrushPath, settings: &DriverSettings) -> Vec<P
             next
         };
         if next.s_mm <= current.s_mm && next.t_s <= current.t_s {
-            break;
+            return None;
         }
-        let next = limit_pose_change(brush, path, &current, next, step);
-        out.push(next);
-        current = next;
+        Some(limit_pose_change(self.brush, path, current, next, step))
     }
-    out
+
+    /// Whether no instant follows the last one given.
+    fn peek_done(&mut self) -> bool {
+        let Some(current) = self.current else {
+            return false;
+        };
+        if self.upcoming.is_none() {
+            self.upcoming = Some(self.after(&current));
+        }
+        matches!(self.upcoming, Some(None))
+    }
+}
+
+impl Iterator for Schedule<'_> {
+    type Item = PathPose;
+
+    fn next(&mut self) -> Option<PathPose> {
+        let next = match (self.current, self.upcoming.take()) {
+            (None, _) => Some(self.path.pose_at_time(self.path.time_range_s().0)),
+            (Some(_), Some(known)) => known,
+            (Some(current), None) => self.after(&current),
+        }?;
+        self.current = Some(next);
+        self.count += 1;
+        Some(next)
+    }
 }
 
 /// Brings `next` back toward `current` (halving the time or arc length between them) until
@@ -576,7 +778,7 @@ fn interval_stamps(
     count: &mut u32,
 ) -> Vec<Sample> {
     let ds = b.s_mm - a.s_mm;
-    let n = if ds > 0.0 { (ds / stamp_ds).ceil().max(1.0) as usize } else { 1 };
+    let n = if ds > 0.0 { (ds / stamp_ds - STAMP_SLACK).ceil().max(1.0) as usize } else { 1 };
     (1..=n)
         .map(|j| {
             let alpha = j as f64 / n as f64;
@@ -780,6 +982,7 @@ impl BristleState {
             spec: spec.clone(),
             rod,
             radius_mm: spec.diameter_mm / 2.0,
+            motion_error_mm: motion_error_mm(settings),
             previous_mm: current_mm.clone(),
             knot_alpha: vec![1.0],
             knot_mm: current_mm.clone(),
@@ -1111,6 +1314,28 @@ impl BristleState {
         self.counters.contacts += 1;
     }
 
+    /// Hands on the runs finished so far and the open run up to its last pose, which stays
+    /// as the first pose of the rest of the run (so the run's hulls are all kept, the one
+    /// across the cut in the rest). An open run of one pose stays as it is.
+    fn take_window(&mut self) -> BristleContacts {
+        let mut runs = std::mem::take(&mut self.runs);
+        if self.in_run {
+            match runs.last() {
+                Some(open) if open.len() >= 2 => {
+                    self.runs.push(open[open.len() - 1..].to_vec());
+                }
+                Some(_) => self.runs.extend(runs.pop()),
+                None => {}
+            }
+        }
+        BristleContacts { id: self.spec.id, diameter_mm: self.spec.diameter_mm, runs }
+    }
+
+    /// Contact poses the bristle holds.
+    fn held_poses(&self) -> usize {
+        self.runs.iter().map(Vec::len).sum()
+    }
+
     fn end_run(&mut self) {
         self.in_run = false;
         self.last_pose = None;
@@ -1118,8 +1343,8 @@ impl BristleState {
 
     /// Poses between the run's last pose (at `a`) and the next one (`eb` at `b`) wherever the
     /// contact half way between them strays from the straight motion their hull stands for by
-    /// more than [`REFINE_FRACTION`] of the radius (a bristle's own fast or curved motion
-    /// within a stamp), bisecting up to [`REFINE_DEPTH`] times. `mid` is the half-way sample
+    /// more than [`motion_error_mm`] (a bristle's own fast or curved motion within a stamp,
+    /// or the path's curve and turn), bisecting up to [`REFINE_DEPTH`] times. `mid` is the half-way sample
     /// if already known. Poses are labelled `label`.
     #[allow(clippy::too_many_arguments)]
     fn refine(
@@ -1142,7 +1367,7 @@ impl BristleState {
         let Some(em) = self.contact_at(&m, shape) else {
             return;
         };
-        if midpoint_deviation_mm(ea, &em, eb) <= REFINE_FRACTION * self.radius_mm {
+        if midpoint_deviation_mm(ea, &em, eb) <= self.motion_error_mm {
             return;
         }
         self.refine(a, ea, &m, &em, None, label, depth - 1, geometry, shape);
@@ -1210,7 +1435,8 @@ impl BristleState {
         geometry: &StrokeGeometry,
         shape: &mut Vec<DVec3>,
     ) {
-        let tol = CROSSING_FRACTION * self.radius_mm;
+        // Nor more than the motion's error bound, so that finer stamps keep the crossings.
+        let tol = (CROSSING_FRACTION * self.radius_mm).min(self.motion_error_mm);
         match (&contact, before) {
             (Some(ek), Some(a)) if !self.in_run => {
                 // A touch-down pose inside the stamp's own (to within CROSSING_FRACTION)

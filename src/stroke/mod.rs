@@ -10,7 +10,9 @@ use serde::{Deserialize, Serialize};
 
 use crate::physics::Statics;
 
-pub use driver::{simulate_stroke, simulate_stroke_observed};
+pub use driver::{
+    simulate_stroke, simulate_stroke_observed, simulate_stroke_windowed, WINDOW_POSES,
+};
 
 /// One bristle's contact with the canvas at one stamp: an ellipse in document space.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -60,7 +62,10 @@ pub struct DriverSettings {
     /// and the change its previous step predicts, before the step is split in halves (the
     /// local error of the step: see the stroke driver).
     pub physics_tolerance_mm: f64,
-    /// Arc length between stamps as a fraction of the bristle diameter.
+    /// Largest arc length between stamps, mm (at least one stamp per physics step). A tenth of
+    /// it is also the error bound of the motion between two poses: where the contact half way
+    /// strays further from straight motion, poses are added between them (see the stroke
+    /// driver).
     pub stamp_spacing: f64,
     /// Vertices per bristle, the two root vertices included (at least 3).
     pub vertices_per_bristle: usize,
@@ -94,7 +99,7 @@ impl Default for DriverSettings {
         Self {
             physics_step_mm: 0.25,
             physics_tolerance_mm: 0.03,
-            stamp_spacing: 0.5,
+            stamp_spacing: 0.25,
             vertices_per_bristle: 6,
             tip_probe_spacing_mm: 0.0,
             record_motion: false,

@@ -143,19 +143,33 @@ pub fn sweep_stroke_observed(
     tolerance_mm: f64,
     bristles_done: &(dyn Fn(usize) + Sync),
 ) -> Vec<Sweep> {
+    sweep_bristles(stroke, tolerance_mm, bristles_done).into_iter().map(|(_, s)| s).collect()
+}
+
+/// [`sweep_stroke`], each sweep with its bristle's index in `stroke.bristles`.
+pub fn sweep_stroke_indexed(stroke: &StrokeContacts, tolerance_mm: f64) -> Vec<(usize, Sweep)> {
+    sweep_bristles(stroke, tolerance_mm, &|_| {})
+}
+
+fn sweep_bristles(
+    stroke: &StrokeContacts,
+    tolerance_mm: f64,
+    bristles_done: &(dyn Fn(usize) + Sync),
+) -> Vec<(usize, Sweep)> {
     use rayon::prelude::*;
     let finished = std::sync::Mutex::new(0usize);
     stroke
         .bristles
         .par_iter()
-        .map(|b| {
+        .enumerate()
+        .map(|(index, b)| {
             let sweep = sweep_bristle(b, tolerance_mm);
             // Counted and reported under one lock, so reports come in increasing order.
             if let Ok(mut done) = finished.lock() {
                 *done += 1;
                 bristles_done(*done);
             }
-            sweep
+            sweep.map(|s| (index, s))
         })
         .collect::<Vec<_>>()
         .into_iter()

@@ -9,7 +9,7 @@ use std::fmt::Write;
 
 use kurbo::{BezPath, PathEl, Point};
 
-use super::Drawing;
+use super::{Drawing, Paint};
 
 /// Decimal digits for coordinates: rounding moves a point at most a twentieth of the tolerance.
 pub fn decimals(tolerance_mm: f64) -> usize {
@@ -141,10 +141,11 @@ fn number(v: f64, digits: usize) -> String {
     s
 }
 
-/// The drawing as an SVG document.
-pub fn write_svg(d: &Drawing) -> String {
-    let digits = decimals(d.tolerance_mm);
-    let [x, y, w, h] = d.view_box_mm;
+/// The document's head: the XML declaration, the `<svg>` element with the view box, and the
+/// metadata. [`write_svg`] and [`SvgStream`] both start with it.
+pub fn svg_head(view_box_mm: [f64; 4], metadata_json: &str, tolerance_mm: f64) -> String {
+    let digits = decimals(tolerance_mm);
+    let [x, y, w, h] = view_box_mm;
     let (xs, ys, ws, hs) =
         (number(x, digits), number(y, digits), number(w, digits), number(h, digits));
     let mut out = String::new();
@@ -154,35 +155,154 @@ pub fn write_svg(d: &Drawing) -> String {
         "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{ws}mm\" height=\"{hs}mm\" \
          viewBox=\"{xs} {ys} {ws} {hs}\">"
     );
-    let _ = writeln!(out, "<metadata>{}</metadata>", escape_xml(&d.metadata_json));
+    let _ = writeln!(out, "<metadata>{}</metadata>", escape_xml(metadata_json));
+    out
+}
+
+/// The end of the document.
+pub const SVG_TAIL: &str = "</svg>\n";
+
+/// Stroke `si`'s group: its paint, then one path per bristle (`(bristle id, path data)` in
+/// bristle order).
+fn push_group<'a>(
+    out: &mut String,
+    si: usize,
+    paint: &Paint,
+    paths: impl Iterator<Item = (u32, &'a str)>,
+) {
+    let [r, g, b] = paint.color;
+    let opacity = paint.opacity.clamp(0.0, 1.0);
+    let _ = writeln!(
+        out,
+        "<g id=\"s{si}\" fill=\"#{r:02x}{g:02x}{b:02x}\" fill-opacity=\"{}\">",
+        number(opacity, 4)
+    );
+    for (id, data) in paths {
+        let _ = writeln!(out, "<path id=\"s{si}-b{id}\" fill-rule=\"nonzero\" d=\"{data}\"/>");
+    }
+    out.push_str("</g>\n");
+}
+
+/// The drawing as an SVG document.
+pub fn write_svg(d: &Drawing) -> String {
+    let digits = decimals(d.tolerance_mm);
+    let mut out = svg_head(d.view_box_mm, &d.metadata_json, d.tolerance_mm);
     for (si, stroke) in d.strokes.iter().enumerate() {
-        let [r, g, b] = stroke.paint.color;
-        let opacity = stroke.paint.opacity.clamp(0.0, 1.0);
-        let _ = writeln!(
-            out,
-            "<g id=\"s{si}\" fill=\"#{r:02x}{g:02x}{b:02x}\" fill-opacity=\"{}\">",
-            number(opacity, 4)
-        );
-        for sweep in &stroke.sweeps {
+        let paths: Vec<(u32, String)> = stroke
+            .sweeps
+            .iter()
+            .filter(|sweep| !sweep.path.elements().is_empty())
+            .map(|sweep| (sweep.id, path_data(&sweep.path, digits)))
+            .collect();
+        push_group(&mut out, si, &stroke.paint, paths.iter().map(|(id, d)| (*id, d.as_str())));
+    }
+    out.push_str(SVG_TAIL);
+    out
+}
+
+/// The strokes' groups of an SVG document, written to `out` stroke by stroke as their sweeps
+/// come (a stroke's in windows, see [`crate::pipeline::render_vector_streamed`]): the same
+/// bytes [`write_svg`] writes between [`svg_head`] and [`SVG_TAIL`]. Holds only the current
+/// stroke's path data (a bristle's windows are joined into its one path: the path data of
+/// subpaths that each start with a move is the data of each, one after another).
+pub struct SvgStream<W: std::io::Write> {
+    out: W,
+    digits: usize,
+    /// The current stroke's paths by bristle index: (bristle id, path data so far).
+    paths: std::collections::BTreeMap<usize, (u32, String)>,
+    /// Bytes written so far.
+    pub bytes: u64,
+}
+
+impl<W: std::io::Write> SvgStream<W> {
+    pub fn new(out: W, tolerance_mm: f64) -> SvgStream<W> {
+        SvgStream { out, digits: decimals(tolerance_mm), paths: Default::default(), bytes: 0 }
+    }
+
+    /// The writer, once every stroke is done.
+    pub fn into_inner(self) -> W {
+        self.out
+    }
+}
+
+impl<W: std::io::Write> crate::pipeline::VectorSink for SvgStream<W> {
+    fn sweeps(
+        &mut self,
+        _stroke: usize,
+        sweeps: Vec<(usize, super::Sweep)>,
+    ) -> crate::error::Result<()> {
+        for (index, sweep) in sweeps {
             if sweep.path.elements().is_empty() {
                 continue;
             }
-            let _ = writeln!(
-                out,
-                "<path id=\"s{si}-b{}\" fill-rule=\"nonzero\" d=\"{}\"/>",
-                sweep.id,
-                path_data(&sweep.path, digits)
-            );
+            let entry = self.paths.entry(index).or_insert_with(|| (sweep.id, String::new()));
+            entry.1.push_str(&path_data(&sweep.path, self.digits));
         }
-        out.push_str("</g>\n");
+        Ok(())
     }
-    out.push_str("</svg>\n");
-    out
+
+    fn stroke_done(&mut self, stroke: usize, paint: Paint) -> crate::error::Result<()> {
+        let paths = std::mem::take(&mut self.paths);
+        let mut text = String::new();
+        push_group(&mut text, stroke, &paint, paths.values().map(|(id, d)| (*id, d.as_str())));
+        self.bytes += text.len() as u64;
+        self.out
+            .write_all(text.as_bytes())
+            .map_err(|e| crate::error::BristleError::internal(format!("cannot write the SVG: {e}")))
+    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The stream writes the bytes of `write_svg` between the head and the tail, also when a
+    /// bristle's sweep comes in several windows (joined into its one path) and a stroke has
+    /// none.
+    #[test]
+    fn the_stream_writes_the_documents_bytes() {
+        use crate::pipeline::VectorSink;
+        use crate::vector::{StrokeSweeps, Sweep};
+        let square = |x: f64| {
+            let mut p = BezPath::new();
+            p.move_to((x, 0.0));
+            p.line_to((x + 1.0, 0.0));
+            p.line_to((x + 1.0, 1.0));
+            p.close_path();
+            p
+        };
+        let sweep = |id: u32, path: BezPath| Sweep {
+            id,
+            path,
+            hull_pieces: 1,
+            curve_segments: 2,
+            fell_back: false,
+        };
+        let mut joined = square(0.0);
+        joined.extend(square(2.0));
+        let paint = Paint { color: [10, 20, 30], opacity: 0.4 };
+        let drawing = Drawing {
+            view_box_mm: [-1.0, -1.0, 5.0, 3.0],
+            strokes: vec![
+                StrokeSweeps { sweeps: vec![sweep(7, joined), sweep(9, square(5.0))], paint },
+                StrokeSweeps { sweeps: vec![], paint },
+            ],
+            metadata_json: "{\"a\":1}".into(),
+            tolerance_mm: 0.01,
+        };
+        let mut stream = SvgStream::new(Vec::new(), 0.01);
+        stream.sweeps(0, vec![(0, sweep(7, square(0.0))), (3, sweep(9, square(5.0)))]).unwrap();
+        stream.sweeps(0, vec![(0, sweep(7, square(2.0)))]).unwrap();
+        stream.stroke_done(0, paint).unwrap();
+        stream.stroke_done(1, paint).unwrap();
+        let bytes = stream.bytes;
+        let groups = String::from_utf8(stream.into_inner()).unwrap();
+        assert_eq!(bytes as usize, groups.len());
+        let streamed =
+            svg_head(drawing.view_box_mm, &drawing.metadata_json, 0.01) + &groups + SVG_TAIL;
+        assert_eq!(streamed, write_svg(&drawing));
+        assert_eq!(groups.matches("<path id=\"s0-b7\"").count(), 1);
+    }
 
     #[test]
     fn digits_follow_the_tolerance() {
