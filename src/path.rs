@@ -47,19 +47,25 @@ struct Piece {
     s1_mm: f64,
     t0_s: f64,
     t1_s: f64,
-    /// Attribute values and Hermite slopes (per unit of the piece parameter) at both ends.
-    a0: [f64; ATTRS],
-    a1: [f64; ATTRS],
-    m0: [f64; ATTRS],
-    m1: [f64; ATTRS],
     /// Tangent to report where the curve itself has no direction (stationary pen).
     fallback_tangent: [f64; 2],
+}
+
+/// Attribute values and their Hermite slopes (per unit of the piece parameter) at a sample:
+/// piece `i` runs from sample `i` to sample `i + 1` (the last sample, for a one-sample path).
+/// Kept per sample rather than at both ends of every piece: a long stroke's path is most of
+/// what a streamed render holds besides its window.
+#[derive(Debug, Clone)]
+struct Knot {
+    attrs: [f64; ATTRS],
+    slopes: [f64; ATTRS],
 }
 
 /// A smooth path through one stroke.
 #[derive(Debug, Clone)]
 pub struct BrushPath {
     pieces: Vec<Piece>,
+    knots: Vec<Knot>,
 }
 
 impl BrushPath {
@@ -83,16 +89,21 @@ impl BrushPath {
                 s1_mm: s_mm + len,
                 t0_s: samples[i].t_s,
                 t1_s: samples[j].t_s,
-                a0: attrs[i],
-                a1: attrs[j],
-                m0: slopes[i],
-                m1: slopes[j],
                 fallback_tangent: [1.0, 0.0],
             });
             s_mm += len;
         }
         fill_fallback_tangents(&mut pieces);
-        BrushPath { pieces }
+        let knots =
+            attrs.into_iter().zip(slopes).map(|(attrs, slopes)| Knot { attrs, slopes }).collect();
+        BrushPath { pieces, knots }
+    }
+
+    /// The pose at parameter `u` of piece `idx`, at arc length `s_mm`.
+    fn pose_on(&self, idx: usize, u: f64, s_mm: f64) -> PathPose {
+        let last = self.knots.len().saturating_sub(1);
+        let (a, b) = (&self.knots[idx.min(last)], &self.knots[(idx + 1).min(last)]);
+        self.pieces[idx].pose(u, s_mm, a, b)
     }
 
     /// Total arc length, mm.
@@ -128,7 +139,7 @@ impl BrushPath {
         } else {
             0.0
         };
-        piece.pose(u, s)
+        self.pose_on(idx, u, s)
     }
 
     /// Pose at time `t_s` (clamped to the path's time range). Where several samples share
@@ -152,7 +163,7 @@ impl BrushPath {
         } else {
             piece.s0_mm
         };
-        piece.pose(u, s)
+        self.pose_on(idx, u, s)
     }
 
     /// The spline's pieces as kurbo cubics (one per pair of consecutive samples; zero-length
@@ -163,7 +174,8 @@ impl BrushPath {
 }
 
 impl Piece {
-    fn pose(&self, u: f64, s_mm: f64) -> PathPose {
+    /// The pose at parameter `u`, with the attributes of the knots at its ends.
+    fn pose(&self, u: f64, s_mm: f64, start: &Knot, end: &Knot) -> PathPose {
         let p = self.curve.eval(u);
         let d = self.curve.deriv().eval(u).to_vec2();
         let len = d.hypot();
@@ -171,7 +183,7 @@ impl Piece {
         let t_s = self.t0_s + (self.t1_s - self.t0_s) * u;
         let mut a = [0.0; ATTRS];
         for (k, value) in a.iter_mut().enumerate() {
-            *value = hermite(self.a0[k], self.a1[k], self.m0[k], self.m1[k], u);
+            *value = hermite(start.attrs[k], end.attrs[k], start.slopes[k], end.slopes[k], u);
         }
         PathPose {
             s_mm,

@@ -355,9 +355,10 @@ pub struct Streaming {
 /// [`simulate_stroke_windowed`]; a stroke under that is swept whole, as
 /// [`sweep_strokes`] does). Returns the contacts' bounds, for the view box. The sweeps are
 /// those of [`simulate_recording`] and [`sweep_strokes`], except that a bristle's run through
-/// a window's end is swept as two runs sharing the pose at the cut.
+/// a window's end is swept as two runs sharing the pose at the cut. Takes the strokes, and
+/// drops each one's samples once its path is built.
 pub fn render_vector_streamed(
-    recording: &Recording,
+    strokes: Vec<Stroke>,
     brush: &Brush,
     driver: &DriverSettings,
     stream: Streaming,
@@ -366,14 +367,15 @@ pub fn render_vector_streamed(
     sink: &mut dyn VectorSink,
 ) -> Result<ContactBounds> {
     let Streaming { tolerance_mm, window_poses } = stream;
-    let lengths = stroke_lengths_mm(recording);
+    let lengths: Vec<f64> = strokes.iter().map(stroke_length_mm).collect();
     let paint = vector_paint(brush);
     let mut bounds = ContactBounds::default();
     let mut physics = Reporter::start(Stage::Physics, &lengths, observer);
     let mut sweeping = Reporter::start(Stage::Sweep, &lengths, observer);
-    for (i, stroke) in recording.strokes.iter().enumerate() {
+    for (i, stroke) in strokes.into_iter().enumerate() {
         let start = Instant::now();
-        let path = BrushPath::new(stroke);
+        let path = BrushPath::new(&stroke);
+        drop(stroke);
         let mut sweep_s = 0.0;
         let mut swept = vec![false; brush.bristles.len()];
         let mut failed: Option<BristleError> = None;
@@ -483,13 +485,14 @@ impl ContactBounds {
 
 /// The view box of a render: the contacts' bounds, else the document page, else a 1 mm box.
 pub fn view_box_mm(strokes: &[&StrokeContacts], recording: &Recording, margin_mm: f64) -> [f64; 4] {
-    view_box_or_page(contact_bounds(strokes, margin_mm), recording)
+    view_box_or_page(contact_bounds(strokes, margin_mm), recording.document_size_mm)
 }
 
-/// `bounds` (a view box from [`ContactBounds`]), else the document page, else a 1 mm box.
-pub fn view_box_or_page(bounds: Option<[f64; 4]>, recording: &Recording) -> [f64; 4] {
+/// `bounds` (a view box from [`ContactBounds`]), else the document page (`document_size_mm`
+/// of the recording), else a 1 mm box.
+pub fn view_box_or_page(bounds: Option<[f64; 4]>, document_size_mm: Option<[f64; 2]>) -> [f64; 4] {
     bounds
-        .or_else(|| recording.document_size_mm.map(|[w, h]| [0.0, 0.0, w.max(1.0), h.max(1.0)]))
+        .or_else(|| document_size_mm.map(|[w, h]| [0.0, 0.0, w.max(1.0), h.max(1.0)]))
         .unwrap_or([0.0, 0.0, 1.0, 1.0])
 }
 

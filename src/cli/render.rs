@@ -526,12 +526,16 @@ fn progress_bar(len: usize) -> Option<indicatif::ProgressBar> {
     Some(bar)
 }
 
+/// The stage a progress bar shows, and when each stage was first shown (a streamed render
+/// moves between the physics and the sweeps stroke by stroke; each stage's rate counts from
+/// its start).
+type Shown = (Option<pipeline::Stage>, Vec<(pipeline::Stage, Instant)>);
+
 /// The progress bar of a single render on a terminal: the stage, the path length it has
 /// done, its rate and the time it has left. Cleared when dropped.
 struct RenderProgress {
     bar: indicatif::ProgressBar,
-    /// The stage shown and when it started.
-    stage: std::sync::Mutex<Option<(pipeline::Stage, Instant)>>,
+    stage: std::sync::Mutex<Shown>,
 }
 
 impl RenderProgress {
@@ -548,17 +552,21 @@ impl RenderProgress {
         }
         // The spinner turns while a long stroke is simulated between reports.
         bar.enable_steady_tick(std::time::Duration::from_millis(200));
-        Some(RenderProgress { bar, stage: std::sync::Mutex::new(None) })
+        Some(RenderProgress { bar, stage: std::sync::Mutex::new((None, Vec::new())) })
     }
 
     fn show(&self, p: pipeline::Progress) {
-        let mut stage = self.stage.lock().unwrap_or_else(|e| e.into_inner());
-        let started = match *stage {
-            Some((s, t)) if s == p.stage => t,
-            _ => {
+        let mut guard = self.stage.lock().unwrap_or_else(|e| e.into_inner());
+        let (shown, starts) = &mut *guard;
+        if *shown != Some(p.stage) {
+            *shown = Some(p.stage);
+            self.bar.set_prefix(p.stage.name());
+        }
+        let started = match starts.iter().find(|(s, _)| *s == p.stage) {
+            Some((_, t)) => *t,
+            None => {
                 let now = Instant::now();
-                *stage = Some((p.stage, now));
-                self.bar.set_prefix(p.stage.name());
+                starts.push((p.stage, now));
                 now
             }
         };
@@ -600,6 +608,8 @@ fn render_one(
     let limits = if job.no_limits { ReadLimits::NONE } else { ReadLimits::DEFAULT };
     let bytes = read_input_limited(input, limits.max_bytes)?;
     let recording = read_recording_with(&bytes, input, job.input_format, &limits)?;
+    // The file's bytes are parsed: a long recording's would be held through the render.
+    drop(bytes);
     if recording.strokes.is_empty() {
         return Err(BristleError::input("the recording holds no strokes").in_file(input));
     }
@@ -625,8 +635,9 @@ fn render_one(
         _ => false,
     };
     if let (true, Some((path, format))) = (streamed, &targets.output) {
-        let staged = render_svg_streamed(&recording, path, *format, job, &mut stats, observer)?;
-        return Ok((stats, recording.strokes.len(), vec![staged]));
+        let strokes = recording.strokes.len();
+        let staged = render_svg_streamed(recording, path, *format, job, &mut stats, observer)?;
+        return Ok((stats, strokes, vec![staged]));
     }
 
     let sims = pipeline::simulate_recording_observed(
@@ -715,7 +726,7 @@ fn render_one(
 /// stroke (or one window of a long stroke) at a time; the bytes are those of
 /// [`write_svg`].
 fn render_svg_streamed(
-    recording: &bristle::input::Recording,
+    recording: bristle::input::Recording,
     path: &str,
     format: OutputFormat,
     job: &Job,
@@ -728,9 +739,13 @@ fn render_svg_streamed(
         BristleError::internal(format!("cannot write the SVG's strokes: {e}")).in_file(path)
     };
     let body = scratch.file.try_clone().map_err(fail)?;
-    let mut groups = SvgStream::new(BufWriter::new(body), job.tolerance_mm);
+    // A long stroke's bristles come in windows; their path data waits here for the stroke's end.
+    let spill = interrupt::scratch(path)?;
+    let spill_file = spill.file.try_clone().map_err(fail)?;
+    let mut groups = SvgStream::new(BufWriter::new(body), job.tolerance_mm).with_spill(spill_file);
+    let document_size_mm = recording.document_size_mm;
     let bounds = pipeline::render_vector_streamed(
-        recording,
+        recording.strokes,
         &job.brush,
         &job.driver,
         pipeline::Streaming { tolerance_mm: job.tolerance_mm, window_poses: job.window_poses },
@@ -741,7 +756,7 @@ fn render_svg_streamed(
     let start = Instant::now();
     let mut body = groups.into_inner().into_inner().map_err(|e| fail(e.into_error()))?;
     body.seek(SeekFrom::Start(0)).map_err(fail)?;
-    let view_box = pipeline::view_box_or_page(bounds.view_box(job.margin_mm), recording);
+    let view_box = pipeline::view_box_or_page(bounds.view_box(job.margin_mm), document_size_mm);
     let meta = pipeline::metadata_json(&job.brush, &job.driver, job.tolerance_mm);
     let head = svg_head(view_box, &meta, job.tolerance_mm);
     let mut written = 0u64;
@@ -761,7 +776,7 @@ fn render_svg_streamed(
             document(&mut out)
         }
     })?;
-    drop(scratch);
+    drop((scratch, spill));
     stats.output_bytes += written;
     stats.time_s.write += start.elapsed().as_secs_f64();
     Ok(staged)

@@ -419,20 +419,24 @@ fn simulate(
 
     // A step that every bristle skipped is a resting brush: no physics at all.
     let physics_plans = has_input.iter().filter(|&&p| p).count() as u64;
-    let mut skipping = vec![0i64; has_input.len() + 1];
+    // Where the bristles' skipped runs start and end (held per run, not per plan entry: a
+    // long stroke has many entries), swept in order.
+    let mut events: Vec<(usize, i64)> = Vec::new();
     for b in &bristles {
         for &(first, last) in &b.skipped_runs {
-            skipping[first] += 1;
-            skipping[last + 1] -= 1;
+            events.push((first, 1));
+            events.push((last + 1, -1));
         }
     }
+    events.sort_unstable();
     let n = bristles.len() as i64;
     let mut resting_steps = 0u64;
     let mut count = 0i64;
-    for (index, delta) in skipping.iter().take(has_input.len()).enumerate() {
+    for (k, &(index, delta)) in events.iter().enumerate() {
         count += delta;
-        if count == n && has_input[index] {
-            resting_steps += 1;
+        let next = events.get(k + 1).map_or(has_input.len(), |e| e.0).min(has_input.len());
+        if count == n && index < next {
+            resting_steps += has_input[index..next].iter().filter(|&&p| p).count() as u64;
         }
     }
     stats.physics_steps += physics_plans - resting_steps;

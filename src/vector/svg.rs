@@ -202,26 +202,94 @@ pub fn write_svg(d: &Drawing) -> String {
 
 /// The strokes' groups of an SVG document, written to `out` stroke by stroke as their sweeps
 /// come (a stroke's in windows, see [`crate::pipeline::render_vector_streamed`]): the same
-/// bytes [`write_svg`] writes between [`svg_head`] and [`SVG_TAIL`]. Holds only the current
-/// stroke's path data (a bristle's windows are joined into its one path: the path data of
-/// subpaths that each start with a move is the data of each, one after another).
+/// bytes [`write_svg`] writes between [`svg_head`] and [`SVG_TAIL`]. A bristle's windows are
+/// joined into its one path (the path data of subpaths that each start with a move is the data
+/// of each, one after another). Until its stroke ends, path data is held in memory, or with
+/// [`SvgStream::with_spill`] in a file (so a long stroke holds only an index of its pieces).
 pub struct SvgStream<W: std::io::Write> {
     out: W,
     digits: usize,
-    /// The current stroke's paths by bristle index: (bristle id, path data so far).
-    paths: std::collections::BTreeMap<usize, (u32, String)>,
+    /// The current stroke's paths by bristle index: its id and its pieces of path data (in
+    /// memory, or offsets and lengths in the spill file).
+    paths: std::collections::BTreeMap<usize, (u32, Vec<Piece>)>,
+    spill: Option<(std::fs::File, u64)>,
     /// Bytes written so far.
     pub bytes: u64,
 }
 
+/// A piece of a bristle's path data.
+enum Piece {
+    Text(String),
+    Spilled { offset: u64, len: usize },
+}
+
+fn write_error(e: std::io::Error) -> crate::error::BristleError {
+    crate::error::BristleError::internal(format!("cannot write the SVG: {e}"))
+}
+
 impl<W: std::io::Write> SvgStream<W> {
     pub fn new(out: W, tolerance_mm: f64) -> SvgStream<W> {
-        SvgStream { out, digits: decimals(tolerance_mm), paths: Default::default(), bytes: 0 }
+        SvgStream {
+            out,
+            digits: decimals(tolerance_mm),
+            paths: Default::default(),
+            spill: None,
+            bytes: 0,
+        }
+    }
+
+    /// Holds the path data waiting for its stroke's end in `file` (read, written and
+    /// truncated here) instead of in memory.
+    pub fn with_spill(mut self, file: std::fs::File) -> SvgStream<W> {
+        self.spill = Some((file, 0));
+        self
     }
 
     /// The writer, once every stroke is done.
     pub fn into_inner(self) -> W {
         self.out
+    }
+
+    fn emit(&mut self, text: &[u8]) -> std::io::Result<()> {
+        self.bytes += text.len() as u64;
+        self.out.write_all(text)
+    }
+
+    fn write_group(&mut self, si: usize, paint: &Paint) -> std::io::Result<()> {
+        use std::io::{Read, Seek, SeekFrom};
+        let mut head = String::new();
+        push_group(&mut head, si, paint, std::iter::empty());
+        // push_group wrote the group's opening line and "</g>\n".
+        let open = head.len() - "</g>\n".len();
+        self.emit(&head.as_bytes()[..open])?;
+        let paths = std::mem::take(&mut self.paths);
+        let mut buf = Vec::new();
+        for (id, pieces) in paths.into_values() {
+            self.emit(format!("<path id=\"s{si}-b{id}\" fill-rule=\"nonzero\" d=\"").as_bytes())?;
+            for piece in pieces {
+                match piece {
+                    Piece::Text(text) => self.emit(text.as_bytes())?,
+                    Piece::Spilled { offset, len } => {
+                        let Some((file, _)) = self.spill.as_mut() else {
+                            continue;
+                        };
+                        buf.resize(len, 0);
+                        file.seek(SeekFrom::Start(offset))?;
+                        file.read_exact(&mut buf)?;
+                        let data = std::mem::take(&mut buf);
+                        self.emit(&data)?;
+                        buf = data;
+                    }
+                }
+            }
+            self.emit(b"\"/>\n")?;
+        }
+        self.emit(b"</g>\n")?;
+        if let Some((file, end)) = self.spill.as_mut() {
+            file.set_len(0)?;
+            *end = 0;
+        }
+        Ok(())
     }
 }
 
@@ -231,24 +299,30 @@ impl<W: std::io::Write> crate::pipeline::VectorSink for SvgStream<W> {
         _stroke: usize,
         sweeps: Vec<(usize, super::Sweep)>,
     ) -> crate::error::Result<()> {
+        use std::io::{Seek, SeekFrom};
         for (index, sweep) in sweeps {
             if sweep.path.elements().is_empty() {
                 continue;
             }
-            let entry = self.paths.entry(index).or_insert_with(|| (sweep.id, String::new()));
-            entry.1.push_str(&path_data(&sweep.path, self.digits));
+            let data = path_data(&sweep.path, self.digits);
+            let piece = match self.spill.as_mut() {
+                Some((file, end)) => {
+                    file.seek(SeekFrom::Start(*end))
+                        .and_then(|_| std::io::Write::write_all(file, data.as_bytes()))
+                        .map_err(write_error)?;
+                    let piece = Piece::Spilled { offset: *end, len: data.len() };
+                    *end += data.len() as u64;
+                    piece
+                }
+                None => Piece::Text(data),
+            };
+            self.paths.entry(index).or_insert_with(|| (sweep.id, Vec::new())).1.push(piece);
         }
         Ok(())
     }
 
     fn stroke_done(&mut self, stroke: usize, paint: Paint) -> crate::error::Result<()> {
-        let paths = std::mem::take(&mut self.paths);
-        let mut text = String::new();
-        push_group(&mut text, stroke, &paint, paths.values().map(|(id, d)| (*id, d.as_str())));
-        self.bytes += text.len() as u64;
-        self.out
-            .write_all(text.as_bytes())
-            .map_err(|e| crate::error::BristleError::internal(format!("cannot write the SVG: {e}")))
+        self.write_group(stroke, &paint).map_err(write_error)
     }
 }
 
@@ -302,6 +376,24 @@ mod tests {
             svg_head(drawing.view_box_mm, &drawing.metadata_json, 0.01) + &groups + SVG_TAIL;
         assert_eq!(streamed, write_svg(&drawing));
         assert_eq!(groups.matches("<path id=\"s0-b7\"").count(), 1);
+        // The same through a spill file.
+        let spill_path =
+            std::env::temp_dir().join(format!("bristle-svg-spill-{}", std::process::id()));
+        let spill = std::fs::OpenOptions::new()
+            .read(true)
+            .write(true)
+            .create(true)
+            .truncate(true)
+            .open(&spill_path)
+            .unwrap();
+        let mut stream = SvgStream::new(Vec::new(), 0.01).with_spill(spill);
+        stream.sweeps(0, vec![(0, sweep(7, square(0.0))), (3, sweep(9, square(5.0)))]).unwrap();
+        stream.sweeps(0, vec![(0, sweep(7, square(2.0)))]).unwrap();
+        stream.stroke_done(0, paint).unwrap();
+        stream.stroke_done(1, paint).unwrap();
+        let spilled = String::from_utf8(stream.into_inner()).unwrap();
+        let _ = std::fs::remove_file(&spill_path);
+        assert_eq!(spilled, groups);
     }
 
     #[test]
