@@ -312,7 +312,8 @@ pub fn simulate_stroke_observed(
 
 /// Contact poses a windowed simulation lets the bristles hold (finished runs and the open
 /// runs so far, all bristles together) before it hands them on: 2^17 poses are 6.3 MB, and
-/// sweeping them takes about as much again per pose (a 10 m stroke peaks at 54 MB resident).
+/// sweeping them takes several times that (a 10 m stroke at the default brush peaks at
+/// about 50 MB resident).
 pub const WINDOW_POSES: usize = 1 << 17;
 
 /// [`simulate_stroke`] with memory bounded by a window rather than by the stroke's length:
