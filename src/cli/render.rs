@@ -19,9 +19,10 @@ use bristle::pipeline;
 use bristle::raster::{BitDepth, Canvas, CanvasSpec, ColorModel, ImageFormat};
 use bristle::stats::Stats;
 use bristle::stroke::{DriverSettings, PosesFile, StrokeContacts};
+use bristle::vector::svg::{svg_head, SvgStream, SVG_TAIL};
 use bristle::vector::{write_pdf, write_svg};
 
-use super::brush_args::{checked, ranges, BrushArgs, DriverArgs};
+use super::brush_args::{checked, checked_count, ranges, BrushArgs, DriverArgs};
 use super::interrupt;
 use super::io::{read_input, read_input_limited, write_atomic};
 
@@ -68,6 +69,11 @@ pub struct RenderArgs {
     /// 1 million strokes, 5 million samples).
     #[arg(long)]
     pub no_limits: bool,
+    /// Contact poses (all bristles together) a long stroke's simulation holds before they are
+    /// swept and written, when writing SVG: memory against a few more segments where a run is
+    /// cut. 1000..=100000000.
+    #[arg(long, value_name = "N", default_value_t = pipeline::WINDOW_POSES)]
+    pub window_poses: usize,
     #[command(flatten)]
     pub brush: BrushArgs,
     #[command(flatten)]
@@ -153,6 +159,7 @@ struct Job {
     driver: DriverSettings,
     tolerance_mm: f64,
     margin_mm: f64,
+    window_poses: usize,
     no_limits: bool,
     input_format: Option<InputFormat>,
     raster: RasterArgs,
@@ -423,6 +430,7 @@ fn run_single(args: &RenderArgs, job: &Job, inputs: &[String]) -> Result<i32> {
 fn job_from_args(args: &RenderArgs) -> Result<Job> {
     checked(args.tolerance, "tolerance", ranges::TOLERANCE_MM, "mm")?;
     checked(args.margin, "margin", ranges::MARGIN_MM, "mm")?;
+    checked_count(args.window_poses, "window-poses", ranges::WINDOW_POSES)?;
     let r = &args.raster;
     checked(r.dpi, "dpi", ranges::DPI, "pixels per inch")?;
     for (name, v) in [("load", r.load), ("wetness", r.wetness), ("mixing", r.mixing)] {
@@ -441,6 +449,7 @@ fn job_from_args(args: &RenderArgs) -> Result<Job> {
         driver: args.driver.settings()?,
         tolerance_mm: args.tolerance,
         margin_mm: args.margin,
+        window_poses: args.window_poses,
         no_limits: args.no_limits,
         input_format,
         raster: r.clone(),
@@ -517,12 +526,16 @@ fn progress_bar(len: usize) -> Option<indicatif::ProgressBar> {
     Some(bar)
 }
 
+/// The stage a progress bar shows, and when each stage was first shown (a streamed render
+/// moves between the physics and the sweeps stroke by stroke; each stage's rate counts from
+/// its start).
+type Shown = (Option<pipeline::Stage>, Vec<(pipeline::Stage, Instant)>);
+
 /// The progress bar of a single render on a terminal: the stage, the path length it has
 /// done, its rate and the time it has left. Cleared when dropped.
 struct RenderProgress {
     bar: indicatif::ProgressBar,
-    /// The stage shown and when it started.
-    stage: std::sync::Mutex<Option<(pipeline::Stage, Instant)>>,
+    stage: std::sync::Mutex<Shown>,
 }
 
 impl RenderProgress {
@@ -539,17 +552,21 @@ impl RenderProgress {
         }
         // The spinner turns while a long stroke is simulated between reports.
         bar.enable_steady_tick(std::time::Duration::from_millis(200));
-        Some(RenderProgress { bar, stage: std::sync::Mutex::new(None) })
+        Some(RenderProgress { bar, stage: std::sync::Mutex::new((None, Vec::new())) })
     }
 
     fn show(&self, p: pipeline::Progress) {
-        let mut stage = self.stage.lock().unwrap_or_else(|e| e.into_inner());
-        let started = match *stage {
-            Some((s, t)) if s == p.stage => t,
-            _ => {
+        let mut guard = self.stage.lock().unwrap_or_else(|e| e.into_inner());
+        let (shown, starts) = &mut *guard;
+        if *shown != Some(p.stage) {
+            *shown = Some(p.stage);
+            self.bar.set_prefix(p.stage.name());
+        }
+        let started = match starts.iter().find(|(s, _)| *s == p.stage) {
+            Some((_, t)) => *t,
+            None => {
                 let now = Instant::now();
-                *stage = Some((p.stage, now));
-                self.bar.set_prefix(p.stage.name());
+                starts.push((p.stage, now));
                 now
             }
         };
@@ -591,6 +608,8 @@ fn render_one(
     let limits = if job.no_limits { ReadLimits::NONE } else { ReadLimits::DEFAULT };
     let bytes = read_input_limited(input, limits.max_bytes)?;
     let recording = read_recording_with(&bytes, input, job.input_format, &limits)?;
+    // The file's bytes are parsed: a long recording's would be held through the render.
+    drop(bytes);
     if recording.strokes.is_empty() {
         return Err(BristleError::input("the recording holds no strokes").in_file(input));
     }
@@ -607,6 +626,18 @@ fn render_one(
     if !job.no_limits {
         pipeline::check_work(&estimate, stats.estimated_canvas_pixels)
             .map_err(|e| e.in_file(input))?;
+    }
+
+    let streamed = match &targets.output {
+        Some((path, OutputFormat::Svg | OutputFormat::Svgz)) => {
+            path != "-" && targets.preview.is_none() && targets.poses.is_none()
+        }
+        _ => false,
+    };
+    if let (true, Some((path, format))) = (streamed, &targets.output) {
+        let strokes = recording.strokes.len();
+        let staged = render_svg_streamed(recording, path, *format, job, &mut stats, observer)?;
+        return Ok((stats, strokes, vec![staged]));
     }
 
     let sims = pipeline::simulate_recording_observed(
@@ -686,6 +717,87 @@ fn render_one(
         }
     }
     Ok((stats, recording.strokes.len(), staged))
+}
+
+/// Renders `recording` to an SVG (or SVGZ) file stroke by stroke: each stroke's groups are
+/// written to a scratch file beside `path` as it is swept and then dropped (see
+/// [`pipeline::render_vector_streamed`]); once every stroke is done and the view box is
+/// known, the head, the groups and the tail are copied into the staged output. Holds one
+/// stroke (or one window of a long stroke) at a time; the bytes are those of
+/// [`write_svg`].
+fn render_svg_streamed(
+    recording: bristle::input::Recording,
+    path: &str,
+    format: OutputFormat,
+    job: &Job,
+    stats: &mut Stats,
+    observer: pipeline::Observer<'_>,
+) -> Result<interrupt::Staged> {
+    use std::io::{BufWriter, Seek, SeekFrom};
+    let scratch = interrupt::scratch(path)?;
+    let fail = |e: std::io::Error| {
+        BristleError::internal(format!("cannot write the SVG's strokes: {e}")).in_file(path)
+    };
+    let body = scratch.file.try_clone().map_err(fail)?;
+    // A long stroke's bristles come in windows; their path data waits here for the stroke's end.
+    let spill = interrupt::scratch(path)?;
+    let spill_file = spill.file.try_clone().map_err(fail)?;
+    let mut groups = SvgStream::new(BufWriter::new(body), job.tolerance_mm).with_spill(spill_file);
+    let document_size_mm = recording.document_size_mm;
+    let bounds = pipeline::render_vector_streamed(
+        recording.strokes,
+        &job.brush,
+        &job.driver,
+        pipeline::Streaming { tolerance_mm: job.tolerance_mm, window_poses: job.window_poses },
+        stats,
+        observer,
+        &mut groups,
+    )?;
+    let start = Instant::now();
+    let mut body = groups.into_inner().into_inner().map_err(|e| fail(e.into_error()))?;
+    body.seek(SeekFrom::Start(0)).map_err(fail)?;
+    let view_box = pipeline::view_box_or_page(bounds.view_box(job.margin_mm), document_size_mm);
+    let meta = pipeline::metadata_json(&job.brush, &job.driver, job.tolerance_mm);
+    let head = svg_head(view_box, &meta, job.tolerance_mm);
+    let mut written = 0u64;
+    let staged = interrupt::stage_with(path, |out| {
+        let mut out = CountingWriter { inner: out, bytes: &mut written };
+        let mut document = |w: &mut dyn Write| -> std::io::Result<()> {
+            w.write_all(head.as_bytes())?;
+            std::io::copy(&mut body, w)?;
+            w.write_all(SVG_TAIL.as_bytes())
+        };
+        if format == OutputFormat::Svgz {
+            let mut gz = flate2::write::GzEncoder::new(&mut out, flate2::Compression::default());
+            document(&mut gz)?;
+            gz.finish()?;
+            Ok(())
+        } else {
+            document(&mut out)
+        }
+    })?;
+    drop((scratch, spill));
+    stats.output_bytes += written;
+    stats.time_s.write += start.elapsed().as_secs_f64();
+    Ok(staged)
+}
+
+/// Counts the bytes written through it.
+struct CountingWriter<'a, W: Write + ?Sized> {
+    inner: &'a mut W,
+    bytes: &'a mut u64,
+}
+
+impl<W: Write + ?Sized> Write for CountingWriter<'_, W> {
+    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+        let n = self.inner.write(buf)?;
+        *self.bytes += n as u64;
+        Ok(n)
+    }
+
+    fn flush(&mut self) -> std::io::Result<()> {
+        self.inner.flush()
+    }
 }
 
 /// Gzip of an SVG document, for `.svgz` output.
