@@ -457,7 +457,7 @@ fn poses_are_continuous_within_runs() {
         stats.contacts
     );
     assert!(stats.contacts > 1000);
-    // The stamp spacing is 0.25 mm now (half a diameter before, more here): on this arc a
+    // At the 0.25 mm stamp spacing on this arc a
     // contact off the ferrule moves a few nanometres further than the bound (23 nm measured).
     assert!(worst_excess < 1e-4, "{worst_excess}");
     assert!(worst_axis < 0.5 * seg);
@@ -637,7 +637,7 @@ fn physics_and_sweep_progress_move_within_a_stroke() {
 /// A windowed simulation hands on the same poses as a whole one: each bristle's runs, over
 /// the windows and what is left, joined where a window cut a run (the cut pose ends one piece
 /// and starts the next), are the runs of `simulate_stroke`, pose for pose, and so are the
-/// counters. Measured: 40 mm, 48 bristles, 2000-pose windows: 6 windows, 31 runs cut.
+/// counters (40 mm of drag, 500-pose windows).
 #[test]
 fn windows_rejoin_into_the_whole_strokes_runs() {
     use bristle::stroke::{simulate_stroke_windowed, BristleContacts, StrokeContacts};
@@ -668,6 +668,14 @@ fn windows_rejoin_into_the_whole_strokes_runs() {
     assert!(windows.len() >= 3, "{} windows", windows.len());
     let fractions = fractions.into_inner().unwrap();
     assert!(fractions.windows(2).all(|f| f[0] <= f[1]) && fractions.iter().all(|f| *f <= 1.0));
+    // One report per chunk handed on, each short of the whole stroke.
+    assert!(
+        fractions.len() >= windows.len(),
+        "{} reports, {} windows",
+        fractions.len(),
+        windows.len()
+    );
+    assert!(fractions.last().is_some_and(|f| *f < 1.0), "{fractions:?}");
     windows.push(rest.contacts);
     for (k, whole_bristle) in whole.contacts.bristles.iter().enumerate() {
         let mut joined: Vec<Vec<ContactPose>> = Vec::new();

@@ -28,7 +28,7 @@ fn skew(a: DVec3) -> DMat3 {
 
 /// `a b^T`.
 #[inline]
-fn outer(a: DVec3, b: DVec3) -> DMat3 {
+pub(super) fn outer(a: DVec3, b: DVec3) -> DMat3 {
     DMat3::from_cols(a * b.x, a * b.y, a * b.z)
 }
 

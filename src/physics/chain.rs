@@ -15,17 +15,12 @@
 //! (a Riccati recursion: the chain is a discrete-time system with the vertex position as its
 //! state and the edge directions as its inputs). The 2 x 2 pivots are the matrix's Schur
 //! complements in that order, so they are all positive definite exactly where the matrix is:
-//! the factor fails where a dense Cholesky would, and the caller's shift logic is unchanged.
+//! the factor fails where a dense Cholesky would, and the caller's shift series applies as is.
 
 use glam::{DMat2, DMat3, DVec2, DVec3};
 
+use super::bending::outer;
 use super::newton::NewtonSystem;
-
-/// `a b^T` for 3-vectors.
-#[inline]
-fn outer(a: DVec3, b: DVec3) -> DMat3 {
-    DMat3::from_cols(a * b.x, a * b.y, a * b.z)
-}
 
 /// One edge's part of the factor: its 2 x 2 pivot `M = [1 0; l10 1] diag(d0, d1) [1 l10; 0 1]`
 /// (an L D L^T with the pivots inverted: no square root on the recursion's critical path,
@@ -317,6 +312,8 @@ mod tests {
     }
 
     fn relative_difference(a: &[f64], b: &[f64]) -> f64 {
+        // `max` skips NaN: a non-finite solve must fail the comparison.
+        assert!(a.iter().chain(b).all(|v| v.is_finite()), "non-finite solve");
         let scale = b.iter().fold(0.0f64, |s, v| s.max(v.abs()));
         a.iter().zip(b).fold(0.0f64, |s, (x, y)| s.max((x - y).abs())) / scale
     }

@@ -1,7 +1,7 @@
 //! Dense symmetric positive definite solves for the quasi-static Newton step: Cholesky in
 //! place (row-major, lower triangle), with a diagonal shift when the matrix is not positive
-//! definite (the [`NewtonSystem`] of small models: a 6-vertex bristle's 8 unknowns factor
-//! faster dense than in any structured form), and the general solve of the lagged forces'
+//! definite (the [`NewtonSystem`] of rods up to `statics::DENSE_MAX_VERTICES`, where it is as
+//! fast as the chain factor), and the general solve of the lagged forces'
 //! Newton update.
 
 use super::newton::NewtonSystem;

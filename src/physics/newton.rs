@@ -20,7 +20,7 @@ pub trait NewtonSystem {
     /// Factors the matrix plus `shift` times the identity; false if that is not (numerically)
     /// positive definite. The factor replaces any earlier one.
     fn factor(&mut self, shift: f64) -> bool;
-    /// Solves (matrix + shift I) x = b in place with the last successful factor.
+    /// Solves (matrix + shift I) x = b in place; valid only after `factor` returned true.
     fn solve(&self, b: &mut [f64]);
 
     /// Factors the matrix with the smallest shift of the series 0, 1e-12, 1e-10, ... times the

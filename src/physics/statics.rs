@@ -431,12 +431,17 @@ impl Incremental for RodProblem<'_> {
             st.point_gradient[i] = g;
             st.point_hessian[i] = h;
         }
+        // The chain factor takes the point Hessians one by one; only the dense assembly needs
+        // their sums beyond each edge.
+        let dense = matches!(hessian, RodHessian::Dense(_));
         let (mut g_sum, mut h_sum) = (DVec3::ZERO, DMat3::ZERO);
         for j in (1..n - 1).rev() {
             g_sum += st.point_gradient[j + 1];
-            h_sum += st.point_hessian[j + 1];
             st.beyond_gradient[j] = g_sum;
-            st.beyond_hessian[j] = h_sum;
+            if dense {
+                h_sum += st.point_hessian[j + 1];
+                st.beyond_hessian[j] = h_sum;
+            }
         }
         for j in 1..=m {
             let (l, t, d) = (shape.rest_len[j], st.basis[j], st.dirs[j]);
@@ -996,6 +1001,8 @@ mod tests {
         let (x_dense, shift_dense) = newton_solves(bristle, &mut dense);
         let (x_chain, shift_chain) = newton_solves(bristle, &mut chain);
         assert_eq!(shift_dense, shift_chain, "{case}");
+        // `max` skips NaN: a non-finite solve must fail here, not pass as no difference.
+        assert!(x_dense.iter().chain(&x_chain).all(|v| v.is_finite()), "{case}");
         // Each solve against its own scale (the Newton step is tiny at equilibrium).
         let mut worst: f64 = 0.0;
         for (a, b) in x_dense.chunks(2 * edges).zip(x_chain.chunks(2 * edges)) {

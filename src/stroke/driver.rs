@@ -19,8 +19,7 @@
 //! are bisected in (up to [`REFINE_DEPTH`] times). For motion smooth between two poses (second
 //! order in the arc length) the half-way deviation is the largest, so every pose pair's hull
 //! lies within that bound of what the bristle swept between them. The bound is in mm, so the
-//! poses per bristle do not grow with the bristle count (thinner bristles used to be stamped
-//! more densely: hey with 1024 bristles had 69x the poses of 64).
+//! poses per bristle do not grow with the bristle count.
 //!
 //! Each stroke starts from a brush at rest, lowered onto the first pose (pre-roll: at 45
 //! degrees along the stroke's first direction, straight down for a dab), without stamps.
