@@ -124,6 +124,13 @@ pub struct NewtonScratch<H> {
     jacobian: Vec<f64>,
     column: Vec<f64>,
     delta: Vec<f64>,
+    /// Per contact, the largest lagged force seen that was too small (its minimizer pressed
+    /// harder) and the smallest that was too large, with those residuals: a bracket of the
+    /// fixed point.
+    too_small: Vec<(f64, f64)>,
+    too_large: Vec<(f64, f64)>,
+    /// Which end of the bracket moved last (+1 too small, -1 too large, 0 none).
+    moved_end: Vec<i8>,
 }
 
 impl<H> NewtonScratch<H> {
@@ -145,6 +152,9 @@ impl<H> NewtonScratch<H> {
             jacobian: vec![0.0; c * c],
             column: vec![0.0; n],
             delta: vec![0.0; c],
+            too_small: vec![(f64::NEG_INFINITY, 0.0); c],
+            too_large: vec![(f64::INFINITY, 0.0); c],
+            moved_end: vec![0; c],
         }
     }
 }
@@ -250,6 +260,9 @@ pub fn solve_lagged<P: Incremental>(
     let scale = model.force_scale_n();
     let tolerance = settings.lag_tolerance * scale;
     let rounds = settings.max_lag_iterations.max(1);
+    scratch.too_small[..c].fill((f64::NEG_INFINITY, 0.0));
+    scratch.too_large[..c].fill((f64::INFINITY, 0.0));
+    scratch.moved_end[..c].fill(0);
     for round in 0..rounds {
         let (iterations, converged) = minimize(model, settings, scratch);
         report.newton_iterations += iterations;
@@ -261,14 +274,43 @@ pub fn solve_lagged<P: Incremental>(
             .zip(&s.result[..c])
             .map(|(a, b)| (a - b).abs())
             .fold(0.0, f64::max);
-        report.converged = converged && change <= tolerance;
+        // Bracket the fixed point per contact. Where the forces a minimization ends with fall
+        // as the lagged ones rise past a jam (friction lifts the tip it presses), the updates
+        // below can cycle between a small force and a large one; the bracket then closes on
+        // the fixed point by false position, and a bracket narrower than the tolerance is a
+        // fixed point as far as the tolerance can tell (where the forces jump across it).
+        let mut bracketed = true;
+        for k in 0..c {
+            let (lagged, residual) = (s.lagged[k], s.result[k] - s.lagged[k]);
+            // Only a converged minimization tells which side of the fixed point it was on.
+            // Illinois: an end that stays while the other moves twice has its residual
+            // halved, so false position does not creep toward a jump in the forces.
+            if converged && residual > tolerance && lagged > s.too_small[k].0 {
+                s.too_small[k] = (lagged, residual);
+                if s.moved_end[k] == 1 {
+                    s.too_large[k].1 *= 0.5;
+                }
+                s.moved_end[k] = 1;
+            } else if converged && residual < -tolerance && lagged < s.too_large[k].0 {
+                s.too_large[k] = (lagged, residual);
+                if s.moved_end[k] == -1 {
+                    s.too_small[k].1 *= 0.5;
+                }
+                s.moved_end[k] = -1;
+            }
+            let width = s.too_large[k].0 - s.too_small[k].0.max(0.0);
+            let within = residual.abs() <= tolerance || (width >= 0.0 && width <= tolerance);
+            bracketed &= within;
+        }
+        report.converged = converged && (change <= tolerance || bracketed);
         if report.converged || round + 1 == rounds {
             break;
         }
         s.active.clear();
         s.active.extend((0..c).filter(|&k| s.lagged[k] > 0.0 || s.result[k] > 0.0));
         let m = s.active.len();
-        let mut newton = converged && n > 0;
+        let sensitivities = converged && n > 0;
+        let mut newton = sensitivities;
         if newton {
             for (a, &k) in s.active.iter().enumerate() {
                 let (g, f) =
@@ -296,14 +338,51 @@ pub fn solve_lagged<P: Incremental>(
             let cap = LAG_GROWTH * s.lagged[k].max(plain).max(tolerance);
             // A Newton step against the residual's sign means the forces grow at least as fast
             // as they are lagged (a jam): the fixed point is beyond, where the contact sticks.
-            let next = match newton && s.delta[a].is_finite() {
+            // Falling the same way (the forces fall at least as fast as they are lagged: a
+            // jammed contact letting go), plain repetition creeps down by a constant per
+            // round: the force then shrinks by LAG_GROWTH per round at least, and the bracket
+            // catches an overshoot.
+            let finite = newton && s.delta[a].is_finite();
+            let next = match finite {
                 true if s.delta[a] * residual >= 0.0 => s.lagged[k] + s.delta[a],
                 _ if residual > 0.0 => cap,
-                _ => plain,
+                true => plain.min(s.lagged[k] / LAG_GROWTH),
+                false => plain,
             };
-            s.lagged[k] = next.clamp(0.0, cap);
+            let mut next = next.clamp(0.0, cap);
+            let ((lo, r_lo), (hi, r_hi)) = (s.too_small[k], s.too_large[k]);
+            if hi.is_finite() && lo.is_finite() && !(next > lo && next < hi) {
+                // False position between the bracket's ends, kept off them.
+                let t = (r_lo / (r_lo - r_hi)).clamp(0.01, 0.99);
+                next = lo + t * (hi - lo);
+            }
+            if sensitivities && a == 0 {
+                s.step[..n].fill(0.0);
+            }
+            if sensitivities {
+                let change = next - s.lagged[k];
+                for (p, g) in s.step[..n].iter_mut().zip(&s.d_gradient[a * n..(a + 1) * n]) {
+                    *p -= g * change;
+                }
+            }
+            s.lagged[k] = next;
         }
         model.set_lagged_forces(&s.lagged[..c]);
+        // The next minimization's first Newton step, from the factor at hand: at the last
+        // minimizer the gradient is zero but for what the changed forces add (`d_gradient`
+        // times the change). One back-substitution instead of an assembly and a factor.
+        if sensitivities && m > 0 {
+            s.hessian.solve(&mut s.step[..n]);
+            let moved = model.displacement_m(&s.step[..n]);
+            if moved.is_finite() && moved <= settings.max_displacement_m {
+                let value = model.value_j();
+                if let Some(v) = model.try_step(&s.step[..n]) {
+                    if v < value {
+                        model.accept();
+                    }
+                }
+            }
+        }
     }
     report
 }
@@ -464,5 +543,98 @@ mod tests {
                 "step {step_mm}: {sticking}"
             );
         }
+    }
+
+    /// One unknown `q` drawn to `response(lambda)` of its lagged force: its normal force at
+    /// the minimizer is `q`, so `Lambda = response`. A stand-in for a bristle whose friction
+    /// first presses its tip harder (a jam, slope above 1) and then lifts it.
+    struct LaggedResponse {
+        response: fn(f64) -> f64,
+        lambda_n: f64,
+        q: f64,
+        trial: f64,
+    }
+
+    impl Incremental for LaggedResponse {
+        type Hessian = DenseHessian;
+        fn unknowns(&self) -> usize {
+            1
+        }
+        fn value_j(&self) -> f64 {
+            0.5 * (self.q - (self.response)(self.lambda_n)).powi(2)
+        }
+        fn assemble(&mut self, gradient: &mut [f64], hessian: &mut DenseHessian) {
+            gradient[0] = self.q - (self.response)(self.lambda_n);
+            hessian.matrix_mut()[0] = 1.0;
+        }
+        fn displacement_m(&self, step: &[f64]) -> f64 {
+            step[0].abs()
+        }
+        fn try_step(&mut self, step: &[f64]) -> Option<f64> {
+            self.trial = self.q + step[0];
+            Some(0.5 * (self.trial - (self.response)(self.lambda_n)).powi(2))
+        }
+        fn accept(&mut self) {
+            self.q = self.trial;
+        }
+        fn contact_points(&self) -> usize {
+            1
+        }
+        fn normal_forces(&self, lagged: &mut [f64], at_iterate: &mut [f64]) {
+            lagged[0] = self.lambda_n;
+            at_iterate[0] = self.q;
+        }
+        fn set_lagged_forces(&mut self, lagged: &[f64]) {
+            self.lambda_n = lagged[0];
+        }
+        fn force_sensitivities(&self, _c: usize, d_gradient: &mut [f64], d_force: &mut [f64]) {
+            let h = 1e-7;
+            let slope = ((self.response)(self.lambda_n + h) - (self.response)(self.lambda_n)) / h;
+            d_gradient[0] = -slope;
+            d_force[0] = 1.0;
+        }
+        fn force_scale_n(&self) -> f64 {
+            1.0
+        }
+    }
+
+    fn lag_to_fixed_point(response: fn(f64) -> f64, start_n: f64) -> (Solve, f64) {
+        let mut model = LaggedResponse { response, lambda_n: start_n, q: start_n, trial: 0.0 };
+        let settings = NewtonSettings {
+            tolerance_m: 1e-12,
+            max_iterations: 50,
+            max_displacement_m: 100.0,
+            lag_tolerance: 1e-4,
+            max_lag_iterations: 60,
+        };
+        let mut scratch = NewtonScratch::new(1, 1, DenseHessian::new(1));
+        let solve = solve_lagged(&mut model, &settings, &mut scratch);
+        (solve, model.lambda_n)
+    }
+
+    #[test]
+    fn lagged_forces_that_jam_and_then_lift_off_are_bracketed_to_their_fixed_point() {
+        // Jammed below 0.5 (Lambda = 0.3 + 2 lambda), falling through lambda at 13/18 above.
+        let (solve, lambda) = lag_to_fixed_point(
+            |l| if l < 0.5 { 0.3 + 2.0 * l } else { (1.3 - 2.6 * (l - 0.5)).max(0.0) },
+            0.0,
+        );
+        assert!(solve.converged, "{solve:?}");
+        assert!((lambda - 13.0 / 18.0).abs() < 1e-4, "{lambda}");
+        assert!(solve.lag_iterations < 30, "{solve:?}");
+        // Lifted off entirely above 0.5: no fixed point, the forces jump across 0.5, and the
+        // lagging ends there instead of cycling between 0 and the jam.
+        let (solve, lambda) =
+            lag_to_fixed_point(|l| if l < 0.5 { 0.3 + 2.0 * l } else { 0.0 }, 0.0);
+        assert!(solve.converged, "{solve:?}");
+        assert!((lambda - 0.5).abs() < 1e-4, "{lambda}");
+        assert!(solve.lag_iterations < 40, "{solve:?}");
+        // A jam letting go: below the unstable fixed point at 100 the forces fall a little
+        // faster than they are lagged (slope 1.0001, 0.01 a round at first), down to a contact
+        // that holds 0.2. Repetition would take some 500 rounds; the forces fall by quarters.
+        let (solve, lambda) = lag_to_fixed_point(|l| (1.0001 * l - 0.01).max(0.2), 5.0);
+        assert!(solve.converged, "{solve:?}");
+        assert!((lambda - 0.2).abs() < 1e-4, "{lambda}");
+        assert!(solve.lag_iterations < 30, "{solve:?}");
     }
 }
