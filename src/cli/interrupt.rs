@@ -7,6 +7,11 @@
 //! not done), and exits with 130 (SIGINT) or 143 (SIGTERM). Since a temporary file is created
 //! and a commit renames under that lock, a signal comes either before a commit (nothing of it
 //! is in place) or after it (all of it is), never half way.
+//!
+//! A target that is not a regular file (`/dev/null`, `/dev/stdout` on a pipe or terminal, a
+//! FIFO) is never renamed over: its output is staged in the system's temporary folder and
+//! copied into it at the commit. A symbolic link to a file is followed, and the file it names
+//! is replaced (the link stays).
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -66,7 +71,21 @@ pub fn set_hook(hook: Box<dyn FnOnce() + Send>) {
 pub struct Staged {
     tmp: PathBuf,
     target: PathBuf,
+    /// The target is a device, pipe or FIFO: copied into, not renamed over.
+    copy_into: bool,
     committed: bool,
+}
+
+/// Where an output to `path` goes: the file to put in place (a symbolic link's file), and
+/// whether it is something other than a regular file, to write into instead of replacing.
+fn placement(path: &Path) -> (PathBuf, bool) {
+    match std::fs::metadata(path) {
+        Ok(meta) if !meta.is_file() && !meta.is_dir() => (path.to_path_buf(), true),
+        Ok(_) if path.is_symlink() => {
+            (std::fs::canonicalize(path).unwrap_or_else(|_| path.to_path_buf()), false)
+        }
+        _ => (path.to_path_buf(), false),
+    }
 }
 
 impl Drop for Staged {
@@ -78,11 +97,13 @@ impl Drop for Staged {
     }
 }
 
-/// The temporary file `.NAME.PID.N.tmp` beside `target`.
-fn temp_path(target: &Path) -> PathBuf {
+/// The temporary file `.NAME.PID.N.tmp` beside `target` (in the system's temporary folder
+/// for a target that is copied into).
+fn temp_path(target: &Path, copy_into: bool) -> PathBuf {
     static COUNTER: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
     let n = COUNTER.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
     let dir = match target.parent() {
+        _ if copy_into => std::env::temp_dir(),
         Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
         _ => Path::new(".").to_path_buf(),
     };
@@ -104,8 +125,8 @@ pub fn stage(path: &str, bytes: &[u8]) -> Result<Staged> {
 
 /// A registered temporary file beside `path`, created under the lock, so that a signal
 /// either sees it registered or finds it not yet made.
-fn create_registered(target: &Path) -> Result<(PathBuf, std::fs::File)> {
-    let tmp = temp_path(target);
+fn create_registered(target: &Path, copy_into: bool) -> Result<(PathBuf, std::fs::File)> {
+    let tmp = temp_path(target, copy_into);
     let mut state = lock();
     let file = std::fs::OpenOptions::new()
         .read(true)
@@ -123,9 +144,9 @@ pub fn stage_with(
     path: &str,
     write: impl FnOnce(&mut dyn Write) -> std::io::Result<()>,
 ) -> Result<Staged> {
-    let target = PathBuf::from(path);
-    let (tmp, file) = create_registered(&target)?;
-    let staged = Staged { tmp, target, committed: false };
+    let (target, copy_into) = placement(Path::new(path));
+    let (tmp, file) = create_registered(&target, copy_into)?;
+    let staged = Staged { tmp, target, copy_into, committed: false };
     let mut out = std::io::BufWriter::new(file);
     write(&mut out)
         .and_then(|_| out.into_inner().map_err(|e| e.into_error()))
@@ -150,7 +171,8 @@ impl Drop for Scratch {
 
 /// A [`Scratch`] file beside `path`, open for reading and writing.
 pub fn scratch(path: &str) -> Result<Scratch> {
-    let (tmp, file) = create_registered(Path::new(path))?;
+    let (target, copy_into) = placement(Path::new(path));
+    let (tmp, file) = create_registered(&target, copy_into)?;
     Ok(Scratch { tmp, file })
 }
 
@@ -175,7 +197,8 @@ fn commit_with(staged: Vec<Staged>, then: impl FnOnce(&mut State)) -> Result<()>
     let mut result = Ok(());
     for mut s in staged {
         if result.is_ok() {
-            result = std::fs::rename(&s.tmp, &s.target).map_err(|e| write_fail(&s.target, e));
+            result =
+                put_in_place(&s.tmp, &s.target, s.copy_into).map_err(|e| write_fail(&s.target, e));
         }
         if result.is_err() {
             let _ = std::fs::remove_file(&s.tmp);
@@ -189,14 +212,29 @@ fn commit_with(staged: Vec<Staged>, then: impl FnOnce(&mut State)) -> Result<()>
     result
 }
 
+/// Renames `tmp` over `target`, or copies it into a target that is not a regular file (the
+/// temporary file is then removed).
+fn put_in_place(tmp: &Path, target: &Path, copy_into: bool) -> std::io::Result<()> {
+    if !copy_into {
+        return std::fs::rename(tmp, target);
+    }
+    let copied = std::fs::File::open(tmp).and_then(|mut from| {
+        let mut into = std::fs::OpenOptions::new().write(true).open(target)?;
+        std::io::copy(&mut from, &mut into)?;
+        into.flush()
+    });
+    let _ = std::fs::remove_file(tmp);
+    copied
+}
+
 /// Writes `bytes` to `path` through a temporary file and a rename, outside the registry: for
 /// a hook, which runs with the lock held.
 pub fn write_unregistered(path: &str, bytes: &[u8]) -> Result<()> {
-    let target = PathBuf::from(path);
-    let tmp = temp_path(&target);
+    let (target, copy_into) = placement(Path::new(path));
+    let tmp = temp_path(&target, copy_into);
     let result = std::fs::File::create(&tmp)
         .and_then(|mut f| f.write_all(bytes).and_then(|_| f.sync_all()))
-        .and_then(|_| std::fs::rename(&tmp, &target));
+        .and_then(|_| put_in_place(&tmp, &target, copy_into));
     if let Err(e) = result {
         let _ = std::fs::remove_file(&tmp);
         return Err(write_fail(&target, e));
