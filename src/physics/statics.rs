@@ -975,32 +975,50 @@ mod tests {
     #[test]
     fn the_chain_factor_agrees_with_the_dense_one_on_rod_steps() {
         let cases = [(4.0, 0.0), (4.0, 1.0), (4.0, 3.0), (9.0, 0.0), (9.0, 3.0)];
+        let mut shifted = 0;
         for vertices in [6, 12, 24] {
             for (press_mm, drag_mm) in cases {
-                for turned in [false, true] {
+                // Off equilibrium: each edge turned a little, or the rod folded in a zigzag
+                // (joints of about 110 degrees: an indefinite Hessian, factored shifted).
+                for (turn, zigzag) in [(0.0, 0.0), (0.05, 0.0), (0.0, 1.5)] {
                     let mut bristle = Bristle::pressed_and_dragged(vertices, press_mm, drag_mm);
-                    if turned {
-                        let st = &mut bristle.st;
-                        for (j, d) in st.dirs.iter_mut().enumerate().skip(1) {
-                            let angle = 0.1 * j as f64;
-                            *d =
-                                (*d + DVec3::new(angle.cos(), angle.sin(), 0.3) * 0.05).normalize();
-                        }
-                        RodProblem::place(&bristle.constants.rest_len, &st.dirs, &mut st.x);
+                    let st = &mut bristle.st;
+                    for (j, d) in st.dirs.iter_mut().enumerate().skip(1) {
+                        let angle = 0.1 * j as f64;
+                        let side = if j % 2 == 0 { zigzag } else { -zigzag };
+                        let push = DVec3::new(angle.cos(), angle.sin(), 0.3) * turn
+                            + d.any_orthonormal_vector() * side;
+                        *d = (*d + push).normalize();
                     }
-                    compare_solves(&mut bristle, format!("{vertices} vertices, pressed {press_mm} mm, dragged {drag_mm} mm, turned {turned}"));
+                    RodProblem::place(&bristle.constants.rest_len, &st.dirs, &mut st.x);
+                    let case = format!(
+                        "{vertices} vertices, pressed {press_mm} mm, dragged {drag_mm} mm, \
+                         turned {turn}, zigzag {zigzag}"
+                    );
+                    if compare_solves(&mut bristle, case).is_some_and(|s| s > 0.0) {
+                        shifted += 1;
+                    }
                 }
             }
         }
+        // The shifted factors were compared too.
+        assert!(shifted > 0);
     }
 
-    fn compare_solves(bristle: &mut Bristle, case: String) {
+    /// Compares the dense and chain solves of one step's Newton system; returns the shift.
+    fn compare_solves(bristle: &mut Bristle, case: String) -> Option<f64> {
         let edges = bristle.x.len() - 2;
         let mut dense = RodHessian::Dense(DenseHessian::new(2 * edges));
         let mut chain = RodHessian::Chain(ChainHessian::new(edges));
         let (x_dense, shift_dense) = newton_solves(bristle, &mut dense);
         let (x_chain, shift_chain) = newton_solves(bristle, &mut chain);
-        assert_eq!(shift_dense, shift_chain, "{case}");
+        // The same step of the shift series (its scale, the largest diagonal entry, may differ
+        // in the last digit between the two representations).
+        let same_shift = match (shift_dense, shift_chain) {
+            (Some(a), Some(b)) => (a - b).abs() <= 1e-12 * a.abs().max(b.abs()),
+            (a, b) => a == b,
+        };
+        assert!(same_shift, "{case}: dense {shift_dense:?} chain {shift_chain:?}");
         // `max` skips NaN: a non-finite solve must fail here, not pass as no difference.
         assert!(x_dense.iter().chain(&x_chain).all(|v| v.is_finite()), "{case}");
         // Each solve against its own scale (the Newton step is tiny at equilibrium).
@@ -1018,6 +1036,7 @@ mod tests {
                 );
         assert!(touching > 0);
         assert!(worst < 1e-11, "{case}: {worst:e}");
+        shift_dense
     }
 
     /// The bending term's gradient and Hessian against central differences of its energy
