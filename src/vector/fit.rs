@@ -78,7 +78,9 @@ struct SmoothRun<'a> {
 }
 
 impl<'a> SmoothRun<'a> {
-    fn new(segs: &'a [Seg], lengths: &[f64], accuracy: f64) -> SmoothRun<'a> {
+    /// `joints[k]` is [`joint_turn`] of pieces k-1 and k (`joints[0]` is not read): the chain
+    /// computes every joint once for its cuts and hands the run its stretch.
+    fn new(segs: &'a [Seg], lengths: &[f64], joints: &[f64], accuracy: f64) -> SmoothRun<'a> {
         let total: f64 = lengths.iter().sum();
         let mut knots = Vec::with_capacity(segs.len() + 1);
         let mut acc = 0.0;
@@ -96,7 +98,7 @@ impl<'a> SmoothRun<'a> {
         let mut flat_at = Vec::with_capacity(segs.len() + 1);
         for (i, seg) in segs.iter().enumerate() {
             if i > 0 {
-                acc += joint_turn(&segs[i - 1], seg);
+                acc += joints[i];
             }
             turning.push(acc);
             moments.push(moment);
@@ -394,7 +396,37 @@ fn cubic_turning(c: &CubicBez) -> f64 {
     total
 }
 
+/// Whether [`cubic_turning`] of `c` is at most `limit`, decided without its 32 atan2 calls when
+/// a bound settles it: over the same steps, `atan2(|cross|, dot) <= |cross| / dot` while
+/// `dot > 0` (tan x >= x), so a bound sum at most `limit` proves the exact sum is too. Within
+/// a margin of `limit` (and where a step turns 90 degrees or more) the exact sum decides, so
+/// the answer is always the exact one: the bound exceeds the sum by at least the sum of
+/// x^3 / 3 over the steps, far above the rounding of either sum wherever it matters (the limit
+/// is at least [`EXTRA_TURN_RAD`]).
+fn cubic_turning_within(c: &CubicBez, limit: f64) -> bool {
+    const N: usize = 32;
+    const MARGIN: f64 = 1e-9;
+    let d = c.deriv();
+    let mut prev = d.eval(0.0).to_vec2();
+    let mut bound = 0.0;
+    for k in 1..=N {
+        let v = d.eval(k as f64 / N as f64).to_vec2();
+        if v.hypot2() > 0.0 {
+            if prev.hypot2() > 0.0 {
+                let dot = prev.dot(v);
+                if dot <= 0.0 {
+                    return cubic_turning(c) <= limit;
+                }
+                bound += prev.cross(v).abs() / dot;
+            }
+            prev = v;
+        }
+    }
+    bound <= limit - MARGIN || cubic_turning(c) <= limit
+}
+
 /// A verified piece of output standing for a range of the run.
+#[derive(Clone)]
 enum Fitted {
     Line(Point),
     Cubic(CubicBez),
@@ -434,7 +466,7 @@ fn candidate(run: &SmoothRun, t0: f64, t1: f64, tol: f64) -> Option<Fitted> {
     if source_turning > MAX_CUBIC_TURN_RAD {
         return None;
     }
-    let tame = |c: &CubicBez| cubic_turning(c) <= source_turning + EXTRA_TURN_RAD;
+    let tame = |c: &CubicBez| cubic_turning_within(c, source_turning + EXTRA_TURN_RAD);
     if let Some((c, _)) = fit_to_cubic(run, t0..t1, tol).filter(|(c, _)| tame(c)) {
         return Some(Fitted::Cubic(c));
     }
@@ -466,8 +498,20 @@ fn fit_run(run: &SmoothRun, tol: f64, path: &mut BezPath, report: &mut FitReport
         let mut bad = n + 1;
         // Never probe below a few pieces first: one short cubic must not pin the rest.
         let mut end = (start + guess.max(MIN_FIRST_PROBE)).min(n);
+        // Candidates probed from this start: after a failed verification the bisection below
+        // it comes back to ends it has already probed, and a candidate is a pure function of
+        // its range.
+        let mut probed: Vec<(usize, Option<Fitted>)> = Vec::new();
         let accepted = loop {
-            match candidate(run, run.knots[start], run.knots[end], tol) {
+            let fitted = match probed.iter().find(|p| p.0 == end) {
+                Some(p) => p.1.clone(),
+                None => {
+                    let f = candidate(run, run.knots[start], run.knots[end], tol);
+                    probed.push((end, f.clone()));
+                    f
+                }
+            };
+            match fitted {
                 Some(f) => good = Some((end, f)),
                 None => bad = end,
             }
@@ -622,16 +666,19 @@ fn fit_local_chain(segs: &[Seg], head_on: &HeadOn, tol: f64, path: &mut BezPath)
         return report;
     }
     // A cut before piece i when the joint is a corner, or around a backward arc.
-    let turn_before = |i: usize| joint_turn(&segs[(i + n - 1) % n], &segs[i]);
+    // Each joint's turn once (two atan2 and four sin_cos): the cuts, the cusps and every run's
+    // turning all read it.
+    let turn_before: Vec<f64> =
+        (0..n).map(|i| joint_turn(&segs[(i + n - 1) % n], &segs[i])).collect();
     let cut_before = |i: usize| {
         let prev = &segs[(i + n - 1) % n];
         let cur = &segs[i];
-        prev.is_reversed_arc() || cur.is_reversed_arc() || turn_before(i) > CORNER_RAD
+        prev.is_reversed_arc() || cur.is_reversed_arc() || turn_before[i] > CORNER_RAD
     };
     let cuts: Vec<usize> = (0..n).filter(|&i| cut_before(i)).collect();
     let first = cuts.first().copied().unwrap_or(0);
     let rotated: Vec<Seg> = segs[first..].iter().chain(&segs[..first]).copied().collect();
-    let turns: Vec<f64> = (0..n).map(|i| turn_before((i + first) % n)).collect();
+    let turns: Vec<f64> = (0..n).map(|i| turn_before[(i + first) % n]).collect();
     let mut bounds: Vec<usize> = cuts.iter().map(|&c| (c + n - first) % n).collect();
     if bounds.is_empty() {
         bounds.push(0);
@@ -679,7 +726,7 @@ fn fit_local_chain(segs: &[Seg], head_on: &HeadOn, tol: f64, path: &mut BezPath)
                     fine.move_to(rotated[i].start());
                     let lengths: Vec<f64> =
                         rotated[i..j].iter().map(|s| s.length().max(1e-300)).collect();
-                    let run = SmoothRun::new(&rotated[i..j], &lengths, exact_acc);
+                    let run = SmoothRun::new(&rotated[i..j], &lengths, &turns[i..j], exact_acc);
                     fit_run(&run, exact_acc, &mut fine, &mut fine_report);
                 }
                 let use_fit = j > i + 1
@@ -700,7 +747,7 @@ fn fit_local_chain(segs: &[Seg], head_on: &HeadOn, tol: f64, path: &mut BezPath)
                 };
                 let lengths: Vec<f64> =
                     rotated[i..j].iter().map(|s| s.length().max(1e-300)).collect();
-                let run = SmoothRun::new(&rotated[i..j], &lengths, accuracy);
+                let run = SmoothRun::new(&rotated[i..j], &lengths, &turns[i..j], accuracy);
                 fit_run(&run, accuracy, &mut fitted, &mut report);
             }
             let added = (fitted.elements().len() - before) as u64;
@@ -869,23 +916,38 @@ pub fn head_on_marks(chains: &[Vec<Seg>], tol: f64) -> Vec<HeadOn> {
     // Broad phase over chain pieces: a grid of cells a few steps wide; each pair is looked at
     // in the cell holding the low corner of their boxes' overlap.
     let cell = (4.0 * step).max(near);
-    let key = |x: f64, y: f64| ((x / cell).floor() as i64, (y / cell).floor() as i64);
-    let mut grid: FastMap<(i64, i64), Vec<u32>> = FastMap::default();
+    let key = |x: f64, y: f64| (floor_i64(x / cell), floor_i64(y / cell));
+    // Each cell's members as a list threaded through one vector of (piece, previous entry)
+    // from the cell's last entry: a vector per cell cost more in allocation than the pairs
+    // did (hey.json: 0.16 G of 0.65 G), and sorting the entries more still.
+    const NONE: u32 = u32::MAX;
+    let mut last: FastMap<(i64, i64), u32> = FastMap::default();
+    let mut entries: Vec<(u32, u32)> = Vec::with_capacity(4 * infos.len());
     for (idx, info) in infos.iter().enumerate() {
         let k0 = key(info.rect.x0, info.rect.y0);
         let k1 = key(info.rect.x1, info.rect.y1);
         for x in k0.0..=k1.0 {
             for y in k0.1..=k1.1 {
-                grid.entry((x, y)).or_default().push(idx as u32);
+                let at = entries.len() as u32;
+                let prev = last.insert((x, y), at).unwrap_or(NONE);
+                entries.push((idx as u32, prev));
             }
         }
     }
+    let mut members: Vec<u32> = Vec::new();
     // Pieces this much closer than 120 degrees apart are never marked (cos 60 degrees = 0.5;
     // head-on: cos 25.8 degrees = 0.9).
     let opposite = std::f64::consts::PI - MEDIUM_COS.acos();
     // Per marked chain piece: (reach, accuracy allowed).
     let mut zones: FastMap<(usize, usize), (f64, f64)> = FastMap::default();
-    for (&cell_key, members) in &grid {
+    for (&cell_key, &tail) in &last {
+        members.clear();
+        let mut at = tail;
+        while at != NONE {
+            let (idx, prev) = entries[at as usize];
+            members.push(idx);
+            at = prev;
+        }
         for (u, &sa) in members.iter().enumerate() {
             let a = &infos[sa as usize];
             for &sb in &members[u + 1..] {
@@ -1033,6 +1095,17 @@ fn mark_around(segs: &[Seg], i: usize, reach: f64, accuracy: f64, marks: &mut He
     }
 }
 
+/// `x.floor() as i64`, without the call to libm's `floor` (x86-64 has no rounding instruction
+/// before SSE4.1): the same value for every input, saturating and NaN to 0 included.
+fn floor_i64(x: f64) -> i64 {
+    let t = x as i64;
+    if (t as f64) > x {
+        t.saturating_sub(1)
+    } else {
+        t
+    }
+}
+
 /// Distance between segments a0-a1 and b0-b1 (0 when they cross).
 fn segment_distance(a0: Point, a1: Point, b0: Point, b1: Point) -> f64 {
     let (da, db) = (a1 - a0, b1 - b0);
@@ -1113,6 +1186,85 @@ mod tests {
         });
         let elements = finished.recv_timeout(std::time::Duration::from_secs(30));
         assert!(matches!(elements, Ok(n) if n >= 2), "{elements:?}");
+    }
+
+    /// A small deterministic generator for the randomized cases below.
+    fn lcg(state: &mut u64) -> f64 {
+        *state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        (*state >> 11) as f64 / (1u64 << 53) as f64
+    }
+
+    #[test]
+    fn floor_i64_agrees_with_floor_everywhere() {
+        let mut st = 7;
+        let mut xs = vec![
+            0.0,
+            -0.0,
+            0.5,
+            -0.5,
+            -1.0,
+            1.0,
+            -2.0,
+            3.999999999999999,
+            -3.000000000000001,
+            1e19,
+            -1e19,
+            9.3e18,
+            -9.3e18,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::NAN,
+            f64::MAX,
+            f64::MIN,
+            f64::MIN_POSITIVE,
+            -f64::MIN_POSITIVE,
+        ];
+        xs.extend(
+            (0..10_000).map(|_| (lcg(&mut st) - 0.5) * 10f64.powf(lcg(&mut st) * 24.0 - 4.0)),
+        );
+        for x in xs {
+            assert_eq!(floor_i64(x), x.floor() as i64, "{x}");
+        }
+    }
+
+    /// The bound only ever settles what the exact sum would: on random cubics (tame, loopy,
+    /// cusped, degenerate) and limits near their turning, the answer is the exact one.
+    #[test]
+    fn turning_bound_gives_the_exact_answer() {
+        let mut st = 11;
+        let mut settled_by_bound = 0;
+        for case in 0..20_000 {
+            let mut p = || Point::new(lcg(&mut st) * 4.0 - 2.0, lcg(&mut st) * 4.0 - 2.0);
+            let (p0, mut p1, mut p2, p3) = (p(), p(), p(), p());
+            if case % 4 == 0 {
+                // Nearly straight: arms along the chord.
+                let d = p3 - p0;
+                p1 = p0 + d * 0.3 + Vec2::new(-d.y, d.x) * 0.01;
+                p2 = p0 + d * 0.7 - Vec2::new(-d.y, d.x) * 0.02;
+            } else if case % 7 == 0 {
+                p2 = p1;
+            }
+            let c = CubicBez::new(p0, p1, p2, p3);
+            let exact = cubic_turning(&c);
+            for limit in [exact, exact - 1e-12, exact + 1e-12, exact * 1.01, exact * 0.99, 0.5] {
+                assert_eq!(cubic_turning_within(&c, limit), exact <= limit, "{c:?} {limit}");
+            }
+            let loose = exact + 0.05;
+            settled_by_bound += usize::from({
+                let mut bound = 0.0;
+                let d = c.deriv();
+                let mut ok = true;
+                for k in 1..=32 {
+                    let (a, b) = (d.eval((k - 1) as f64 / 32.0), d.eval(k as f64 / 32.0));
+                    let (a, b) = (a.to_vec2(), b.to_vec2());
+                    ok &= a.dot(b) > 0.0;
+                    bound += a.cross(b).abs() / a.dot(b);
+                }
+                ok && bound <= loose
+            });
+        }
+        // The cheap path is taken for tame cubics (most of them when nearly straight).
+        assert!(settled_by_bound > 4000, "{settled_by_bound}");
     }
 
     #[test]
