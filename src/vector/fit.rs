@@ -75,6 +75,9 @@ struct SmoothRun<'a> {
     flat_at: Vec<usize>,
     /// Largest distance between the polyline `flat` and the pieces, mm.
     flat_sagitta: f64,
+    /// The piece [`SmoothRun::locate`] found last: kurbo samples a range in increasing
+    /// order, so the next answer is usually at or just after it.
+    hint: std::cell::Cell<usize>,
 }
 
 impl<'a> SmoothRun<'a> {
@@ -126,7 +129,16 @@ impl<'a> SmoothRun<'a> {
         if let Some(last) = segs.last() {
             flat.push(last.end());
         }
-        SmoothRun { segs, knots, turning, moments, flat, flat_at, flat_sagitta }
+        SmoothRun {
+            segs,
+            knots,
+            turning,
+            moments,
+            flat,
+            flat_at,
+            flat_sagitta,
+            hint: std::cell::Cell::new(0),
+        }
     }
 
     /// Tangent turning between parameters t0 < t1, interpolated within pieces, rad.
@@ -143,11 +155,13 @@ impl<'a> SmoothRun<'a> {
         let n = self.segs.len();
         let t = t.clamp(0.0, 1.0);
         // First knot strictly greater than t (or >= for the left side).
+        let hint = self.hint.get();
         let idx = if sign < 0.0 {
-            self.knots[1..n].partition_point(|&k| k < t)
+            partition_point_from(&self.knots[1..n], hint, |&k| k < t)
         } else {
-            self.knots[1..n].partition_point(|&k| k <= t)
+            partition_point_from(&self.knots[1..n], hint, |&k| k <= t)
         };
+        self.hint.set(idx);
         let (k0, k1) = (self.knots[idx], self.knots[idx + 1]);
         let local = if k1 > k0 { (t - k0) / (k1 - k0) } else { 0.0 };
         (idx, local.clamp(0.0, 1.0))
@@ -233,6 +247,20 @@ impl<'a> SmoothRun<'a> {
             let p = c.eval(k as f64 / samples as f64);
             let dist = |j: usize| point_segment_distance(p, pts[j], pts[j + 1]);
             let mut best = dist(cur);
+            // A sample passes exactly when some segment is within `limit`, however it is
+            // found: walk downhill from the last nearest and stop there when it is close
+            // enough (two distances per sample, not six); the search below only runs for
+            // samples that would otherwise fail.
+            while cur + 1 < segs {
+                let d = dist(cur + 1);
+                if d >= best {
+                    break;
+                }
+                (best, cur) = (d, cur + 1);
+            }
+            if best <= limit {
+                continue;
+            }
             if cur > 0 && dist(cur - 1) < best {
                 cur -= 1;
                 best = dist(cur);
@@ -252,6 +280,35 @@ impl<'a> SmoothRun<'a> {
             }
         }
         true
+    }
+}
+
+/// `slice.partition_point(pred)` (`pred` true on a prefix, false after it), searched by
+/// galloping from `hint` both ways: a few probes when the answer is near the hint instead of
+/// a bisection of the whole slice. The same index for every input.
+fn partition_point_from<T>(slice: &[T], hint: usize, pred: impl Fn(&T) -> bool) -> usize {
+    let len = slice.len();
+    let h = hint.min(len);
+    if h > 0 && !pred(&slice[h - 1]) {
+        // The answer is below h: everything from `hi` on is false.
+        let (mut hi, mut step) = (h - 1, 1);
+        while hi >= step && !pred(&slice[hi - step]) {
+            hi -= step;
+            step *= 2;
+        }
+        let lo = if hi >= step { hi - step + 1 } else { 0 };
+        lo + slice[lo..hi].partition_point(pred)
+    } else if h < len && pred(&slice[h]) {
+        // The answer is above h: everything below `lo` is true.
+        let (mut lo, mut step) = (h + 1, 1);
+        while lo + step - 1 < len && pred(&slice[lo + step - 1]) {
+            lo += step;
+            step *= 2;
+        }
+        let hi = (lo + step - 1).min(len);
+        lo + slice[lo..hi].partition_point(pred)
+    } else {
+        h
     }
 }
 
@@ -1192,6 +1249,24 @@ mod tests {
     fn lcg(state: &mut u64) -> f64 {
         *state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
         (*state >> 11) as f64 / (1u64 << 53) as f64
+    }
+
+    #[test]
+    fn partition_point_from_agrees_with_partition_point() {
+        let mut st = 3;
+        for len in 0..40 {
+            let mut v: Vec<f64> = (0..len).map(|_| (lcg(&mut st) * 8.0).floor()).collect();
+            v.sort_by(f64::total_cmp);
+            for t in -1..10 {
+                let t = t as f64;
+                for hint in 0..len + 3 {
+                    for pred in [&(|k: &f64| *k <= t) as &dyn Fn(&f64) -> bool, &|k: &f64| *k < t] {
+                        let want = v.partition_point(pred);
+                        assert_eq!(partition_point_from(&v, hint, pred), want, "{v:?} {t} {hint}");
+                    }
+                }
+            }
+        }
     }
 
     #[test]
