@@ -883,7 +883,18 @@ fn written_exactly(segs: &[Seg], tol: f64) -> bool {
 /// Drops pieces too short to carry a direction; chains go through this before marking and
 /// fitting so that piece indices agree.
 pub fn clean_chain(chain: &[Seg]) -> Vec<Seg> {
-    chain.iter().copied().filter(|s| s.length() > 1e-12).collect()
+    chain.iter().copied().filter(|s| longer_than(s, 1e-12)).collect()
+}
+
+/// `seg.length() > min`, without the length's sine and cosine calls for an arc when its sweep
+/// alone settles it: the midpoint rule's every speed sample `sqrt(a^2 sin^2 + b^2 cos^2)` is at
+/// at least the smaller half axis `b`, so the length is at least `|dphi| b`; the slack covers
+/// rounding in both.
+fn longer_than(seg: &Seg, min: f64) -> bool {
+    match *seg {
+        Seg::Arc { e, dphi, .. } if dphi.abs() * e.a.min(e.b) > min * (1.0 + 1e-6) => true,
+        _ => seg.length() > min,
+    }
 }
 
 /// Pieces to write exactly because a bristle's boundary meets itself head-on there: pieces of
@@ -922,13 +933,20 @@ pub fn head_on_marks(chains: &[Vec<Seg>], tol: f64) -> Vec<HeadOn> {
         /// Largest distance between the short pieces and the chain piece, mm.
         sagitta: f64,
     }
-    let mut infos: Vec<SegInfo> = Vec::new();
+    let segs: usize = chains.iter().map(Vec::len).sum();
+    let mut infos: Vec<SegInfo> = Vec::with_capacity(segs);
+    pieces.reserve(2 * segs);
+    along.reserve(2 * segs);
     for (c, chain) in chains.iter().enumerate() {
         let mut total = 0.0;
         for (i, seg) in chain.iter().enumerate() {
-            let k = ((seg.length() / step).ceil() as usize).clamp(1, 256);
+            // An arc's length, start and end each cost sine and cosine calls: computed once
+            // (the end is the last piece's, `eval(1.0)` as `Seg::end` computes it).
+            let length = seg.length();
+            let k = ((length / step).ceil() as usize).clamp(1, 256);
             let first = pieces.len();
-            let mut prev = seg.start();
+            let start = seg.start();
+            let mut prev = start;
             let mut rect = kurbo::Rect::from_points(prev, prev);
             for j in 1..=k {
                 let p = seg.eval(j as f64 / k as f64);
@@ -938,7 +956,11 @@ pub fn head_on_marks(chains: &[Vec<Seg>], tol: f64) -> Vec<HeadOn> {
                 rect = rect.union_pt(p);
                 prev = p;
             }
-            let chord = seg.end() - seg.start();
+            let end = match seg {
+                Seg::Line(_, p1) => *p1,
+                Seg::Arc { .. } => prev,
+            };
+            let chord = end - start;
             let (angle, half) = match seg {
                 Seg::Line(..) => (chord.atan2(), 0.0),
                 // Every tangent of an arc, and so every piece's chord, is within the arc's
@@ -950,7 +972,7 @@ pub fn head_on_marks(chains: &[Vec<Seg>], tol: f64) -> Vec<HeadOn> {
             let sagitta = match seg {
                 Seg::Line(..) => 0.0,
                 Seg::Arc { e, .. } => {
-                    let l = seg.length() / k as f64;
+                    let l = length / k as f64;
                     let rho = e.b * e.b / e.a.max(1e-300);
                     (l * l / (8.0 * rho.max(1e-300))).min(l)
                 }
@@ -1265,6 +1287,28 @@ mod tests {
                         assert_eq!(partition_point_from(&v, hint, pred), want, "{v:?} {t} {hint}");
                     }
                 }
+            }
+        }
+    }
+
+    /// The sweep bound only ever answers what the length would.
+    #[test]
+    fn longer_than_agrees_with_the_length() {
+        let mut st = 5;
+        for _ in 0..20_000 {
+            let b = 10f64.powf(lcg(&mut st) * 10.0 - 12.0);
+            let a = b * (1.0 + 5.0 * lcg(&mut st));
+            let angle = lcg(&mut st) * 6.0;
+            let e = Ellipse {
+                center: Point::new(lcg(&mut st) * 100.0, 3.0),
+                u: Vec2::new(angle.cos(), angle.sin()),
+                a,
+                b,
+            };
+            let dphi = (lcg(&mut st) - 0.5) * 10f64.powf(lcg(&mut st) * 4.0 - 3.0);
+            let seg = Seg::Arc { e, phi0: lcg(&mut st) * 7.0 - 3.5, dphi };
+            for min in [1e-12, seg.length(), seg.length() * (1.0 - 1e-15), dphi.abs() * b] {
+                assert_eq!(longer_than(&seg, min), seg.length() > min, "{seg:?} {min}");
             }
         }
     }

@@ -96,8 +96,8 @@ pub fn pair_hull(a: &Ellipse, b: &Ellipse) -> PairHull {
     }
     // Samples within rounding of zero take the sign of the larger neighbour side; counting
     // them as positive keeps the bracket logic simple and only affects tangencies.
-    let positive: Vec<bool> = f.iter().map(|&v| v > 0.0).collect();
-    let mut roots = Vec::new();
+    let positive: [bool; ROOT_SAMPLES] = std::array::from_fn(|k| f[k] > 0.0);
+    let mut roots = Vec::with_capacity(4);
     for k in 0..ROOT_SAMPLES {
         let k1 = (k + 1) % ROOT_SAMPLES;
         if positive[k] != positive[k1] {
