@@ -84,13 +84,30 @@ fn refine_root(a: &Ellipse, b: &Ellipse, mut lo: f64, mut hi: f64, rising: bool)
 
 /// Classifies the hull of `a` then `b`.
 pub fn pair_hull(a: &Ellipse, b: &Ellipse) -> PairHull {
+    let d = b.center - a.center;
+    let scale = a.a.max(b.a) + d.hypot();
+    // Only the samples' signs matter below (and whether any is far from zero). The radial
+    // supports are |M^T n| with M = [a u, b v], so they differ by at most |M_B - M_A| (the
+    // Frobenius norm bounds the operator norm): where the centres' offset `d.n` exceeds that
+    // by a margin well above the rounding of `gap_at` (and of the identity test's 1e-12
+    // scale), `gap_at` has the sign of `d.n` and is far from zero, and its two square roots
+    // are not needed. Moving contacts skip most samples; the signs are exactly `gap_at`'s.
+    let shape_change =
+        ((b.u * b.a - a.u * a.a).hypot2() + (b.v() * b.b - a.v() * a.b).hypot2()).sqrt();
+    let settled = shape_change * (1.0 + 1e-9) + 4e-12 * scale;
     let mut f = [0.0; ROOT_SAMPLES];
+    let mut far = false;
     for (fk, n) in f.iter_mut().zip(sample_normals()) {
-        *fk = gap_at(a, b, *n);
+        let along = d.dot(*n);
+        if along.abs() > settled {
+            *fk = along;
+            far = true;
+        } else {
+            *fk = gap_at(a, b, *n);
+        }
     }
-    let scale = a.a.max(b.a) + (b.center - a.center).hypot();
     let max_abs = f.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-    if max_abs <= 1e-12 * scale {
+    if !far && max_abs <= 1e-12 * scale {
         // The same ellipse twice.
         return PairHull::Contained { b_outer: true };
     }
@@ -273,6 +290,72 @@ mod tests {
         // Stadium area: 2 r * d + pi r^2, positive orientation.
         let want = 2.0 * 3.0 + std::f64::consts::PI;
         assert!((path.area() - want).abs() < 1e-6, "{}", path.area());
+    }
+
+    /// The skipped samples never change a sign: on random pairs (moving, turning, growing,
+    /// nearly identical), the classification equals the one from every `gap_at` sample.
+    #[test]
+    fn skipped_samples_keep_the_classification() {
+        fn every_sample(a: &Ellipse, b: &Ellipse) -> Vec<bool> {
+            sample_normals().iter().map(|n| gap_at(a, b, *n) > 0.0).collect()
+        }
+        let mut st: u64 = 9;
+        let mut r = || {
+            st = st.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (st >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for case in 0..5000 {
+            let (ra, rb) = (0.05 + r(), 0.05 + r());
+            let angle = r() * 6.0;
+            let a = Ellipse {
+                center: kurbo::Point::new(r() * 100.0, r() * 100.0),
+                u: kurbo::Vec2::new(angle.cos(), angle.sin()),
+                a: ra.max(rb),
+                b: ra.min(rb),
+            };
+            let step = match case % 3 {
+                0 => 1e-9 * r(),
+                1 => 0.01 * r(),
+                _ => r(),
+            };
+            let turn = angle + (r() - 0.5) * step;
+            let b = Ellipse {
+                center: a.center + kurbo::Vec2::new(r() - 0.5, r() - 0.5) * step,
+                u: kurbo::Vec2::new(turn.cos(), turn.sin()),
+                a: a.a * (1.0 + (r() - 0.5) * step),
+                b: a.b * (1.0 + (r() - 0.5) * step * 0.5),
+            };
+            let want = every_sample(&a, &b);
+            let got = pair_hull(&a, &b);
+            let reference = {
+                // The classification as it was, from every sample.
+                let f: Vec<f64> = sample_normals().iter().map(|n| gap_at(&a, &b, *n)).collect();
+                let scale = a.a.max(b.a) + (b.center - a.center).hypot();
+                if f.iter().fold(0.0f64, |m, v| m.max(v.abs())) <= 1e-12 * scale {
+                    None
+                } else {
+                    Some(want.clone())
+                }
+            };
+            match (reference, &got) {
+                (None, PairHull::Contained { b_outer: true }) => {}
+                (Some(signs), _) => {
+                    let changes = (0..ROOT_SAMPLES)
+                        .filter(|&k| signs[k] != signs[(k + 1) % ROOT_SAMPLES])
+                        .count();
+                    let roots = match &got {
+                        PairHull::Contained { b_outer } => {
+                            assert_eq!(*b_outer, signs[0]);
+                            0
+                        }
+                        PairHull::Regular { .. } => 2,
+                        PairHull::General(roots) => roots.len(),
+                    };
+                    assert_eq!(roots, changes, "{a:?} {b:?}");
+                }
+                (None, other) => panic!("{other:?} for the same ellipse twice"),
+            }
+        }
     }
 
     #[test]
