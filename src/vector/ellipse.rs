@@ -100,7 +100,10 @@ pub fn normal(theta: f64) -> Vec2 {
 /// `x` wrapped into (-pi, pi].
 pub fn wrap_pi(x: f64) -> f64 {
     use std::f64::consts::{PI, TAU};
-    let r = (x + PI).rem_euclid(TAU) - PI;
+    let y = x + PI;
+    // `rem_euclid` calls fmod; on [0, 2 pi) it is the identity (fmod is exact), which covers
+    // most differences of two angles in (-pi, pi].
+    let r = if (0.0..TAU).contains(&y) { y - PI } else { y.rem_euclid(TAU) - PI };
     if r <= -PI {
         r + TAU
     } else {
@@ -268,6 +271,28 @@ mod tests {
             angle_rad: 0.5,
         })
         .unwrap()
+    }
+
+    /// The fast path is bit-for-bit the `rem_euclid` formula.
+    #[test]
+    fn wrap_pi_is_the_rem_euclid_formula() {
+        let reference = |x: f64| {
+            let r = (x + PI).rem_euclid(2.0 * PI) - PI;
+            if r <= -PI {
+                r + 2.0 * PI
+            } else {
+                r
+            }
+        };
+        let mut st: u64 = 1;
+        let mut xs = vec![0.0, -0.0, PI, -PI, 2.0 * PI, -2.0 * PI, 3.0 * PI, 1e-300, -1e-300];
+        for _ in 0..100_000 {
+            st = st.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            xs.push(((st >> 11) as f64 / (1u64 << 53) as f64 - 0.5) * 30.0);
+        }
+        for x in xs {
+            assert_eq!(wrap_pi(x).to_bits(), reference(x).to_bits(), "{x}");
+        }
     }
 
     #[test]

@@ -937,6 +937,7 @@ pub fn head_on_marks(chains: &[Vec<Seg>], tol: f64) -> Vec<HeadOn> {
     let mut infos: Vec<SegInfo> = Vec::with_capacity(segs);
     pieces.reserve(2 * segs);
     along.reserve(2 * segs);
+    let mut piece_len: Vec<f64> = Vec::with_capacity(2 * segs);
     for (c, chain) in chains.iter().enumerate() {
         let mut total = 0.0;
         for (i, seg) in chain.iter().enumerate() {
@@ -950,9 +951,11 @@ pub fn head_on_marks(chains: &[Vec<Seg>], tol: f64) -> Vec<HeadOn> {
             let mut rect = kurbo::Rect::from_points(prev, prev);
             for j in 1..=k {
                 let p = seg.eval(j as f64 / k as f64);
+                let l = (p - prev).hypot();
                 pieces.push((prev, p));
+                piece_len.push(l);
                 along.push(total);
-                total += (p - prev).hypot();
+                total += l;
                 rect = rect.union_pt(p);
                 prev = p;
             }
@@ -1002,9 +1005,13 @@ pub fn head_on_marks(chains: &[Vec<Seg>], tol: f64) -> Vec<HeadOn> {
     const NONE: u32 = u32::MAX;
     let mut last: FastMap<(i64, i64), u32> = FastMap::default();
     let mut entries: Vec<(u32, u32)> = Vec::with_capacity(4 * infos.len());
+    // Each box's low corner cell: the cell of the low corner of two boxes' overlap is the
+    // larger of theirs on each axis (floor is monotone), with no division per pair.
+    let mut corners: Vec<(i64, i64)> = Vec::with_capacity(infos.len());
     for (idx, info) in infos.iter().enumerate() {
         let k0 = key(info.rect.x0, info.rect.y0);
         let k1 = key(info.rect.x1, info.rect.y1);
+        corners.push(k0);
         for x in k0.0..=k1.0 {
             for y in k0.1..=k1.1 {
                 let at = entries.len() as u32;
@@ -1014,6 +1021,8 @@ pub fn head_on_marks(chains: &[Vec<Seg>], tol: f64) -> Vec<HeadOn> {
         }
     }
     let mut members: Vec<u32> = Vec::new();
+    // Far above the rounding of the boxes' corners, far below a cell.
+    let slack = 1e-3 * tol;
     // Pieces this much closer than 120 degrees apart are never marked (cos 60 degrees = 0.5;
     // head-on: cos 25.8 degrees = 0.9).
     let opposite = std::f64::consts::PI - MEDIUM_COS.acos();
@@ -1034,11 +1043,19 @@ pub fn head_on_marks(chains: &[Vec<Seg>], tol: f64) -> Vec<HeadOn> {
                 if exact_chain[a.chain] && exact_chain[b.chain] {
                     continue;
                 }
-                let overlap = a.rect.intersect(b.rect);
-                if overlap.width() < 0.0 || overlap.height() < 0.0 {
+                // Boxes apart by more than `slack` hold pieces more than 2 pad (the largest
+                // distance that marks) apart. (`Rect::intersect` clamps to an empty rectangle,
+                // so the width test this replaces never skipped a pair.)
+                let (ra, rb) = (&a.rect, &b.rect);
+                if ra.x0 > rb.x1 + slack
+                    || rb.x0 > ra.x1 + slack
+                    || ra.y0 > rb.y1 + slack
+                    || rb.y0 > ra.y1 + slack
+                {
                     continue;
                 }
-                if key(overlap.x0, overlap.y0) != cell_key {
+                let (ca, cb) = (corners[sa as usize], corners[sb as usize]);
+                if (ca.0.max(cb.0), ca.1.max(cb.1)) != cell_key {
                     continue;
                 }
                 let spread = crate::vector::ellipse::wrap_pi(a.angle - b.angle).abs();
@@ -1057,7 +1074,7 @@ pub fn head_on_marks(chains: &[Vec<Seg>], tol: f64) -> Vec<HeadOn> {
                         let (a0, a1) = pieces[pi];
                         let (b0, b1) = pieces[pj];
                         let (da, db) = (a1 - a0, b1 - b0);
-                        let (la, lb) = (da.hypot(), db.hypot());
+                        let (la, lb) = (piece_len[pi], piece_len[pj]);
                         if la == 0.0 || lb == 0.0 || da.dot(db) > -MEDIUM_COS * la * lb {
                             continue;
                         }
