@@ -277,19 +277,27 @@ fn outline(e: &[Ellipse], steps: &[(f64, f64)], chains: &mut Vec<Chain>) {
         let mut segs = Vec::new();
         let mut tags = Vec::new();
         let mut id = first;
+        // End on the first line, so that the arc closing the loop sits between two lines
+        // where the fishtail trimming sees it (pushed last rather than rotated there: the
+        // rotation moved every piece of a long outline).
+        let mut first_line = None;
         while !visited[id] {
             visited[id] = true;
-            segs.push(line(id));
-            tags.push(Tag::Line(id / 2));
+            if first_line.is_none() {
+                first_line = Some(line(id));
+            } else {
+                segs.push(line(id));
+                tags.push(Tag::Line(id / 2));
+            }
             let (arc, next) = after(id);
             segs.push(arc);
             tags.push(Tag::Arc(arc_pose(id)));
             id = next;
         }
-        // End on the first line, so that the arc closing the loop sits between two lines
-        // where the fishtail trimming sees it.
-        segs.rotate_left(1);
-        tags.rotate_left(1);
+        if let Some(l) = first_line {
+            segs.push(l);
+            tags.push(Tag::Line(first / 2));
+        }
         trim_fishtails(&mut segs, &mut tags);
         trim_spurs(e, steps, &mut segs, &mut tags);
         chains.push(Chain { segs, hull_fallback: false });
@@ -498,16 +506,19 @@ fn spur_search(
             let Some((lo_b, hi_b)) = piece_hulls(&segs[i + fwd], tags[i + fwd], steps.len()) else {
                 continue;
             };
+            let (lo, hi) = (lo_a.min(lo_b), hi_a.max(hi_b));
+            let inner = (i - back + 1..i + fwd).all(|k| k == i || !segs[k].is_reversed_arc());
+            let plausible = lo < m && m <= hi && inner;
+            // Searching arcs, a crossing only matters to a loop that passes these tests (the
+            // search goes on past any other): the sampled crossing search is skipped.
+            // Searching tangents, the first crossing ends the search either way.
+            if arcs && !plausible {
+                continue;
+            }
             let Some((s, t)) = piece_crossing(&segs[i - back], &segs[i + fwd]) else {
                 continue;
             };
-            let (lo, hi) = (lo_a.min(lo_b), hi_a.max(hi_b));
-            let inner = (i - back + 1..i + fwd).all(|k| k == i || !segs[k].is_reversed_arc());
-            if lo < m
-                && m <= hi
-                && inner
-                && spur_is_cuttable(e, steps, segs, i, (back, fwd), (s, t), (lo, m, hi))
-            {
+            if plausible && spur_is_cuttable(e, steps, segs, i, (back, fwd), (s, t), (lo, m, hi)) {
                 return Some((back, fwd, s, t));
             }
             if !arcs {

@@ -225,14 +225,22 @@ impl<'a> SmoothRun<'a> {
         let mut tc = 0.0;
         for q in &pts {
             let mut t = tc;
+            // Once a step leaves t unchanged (to the bit) the remaining ones would too, and
+            // the offset just computed is the one at the final t.
+            let mut at_t = None;
             for _ in 0..4 {
                 let r = c.eval(t) - *q;
                 let v = d1.eval(t).to_vec2();
                 let denom = v.hypot2() + r.dot(d2.eval(t).to_vec2());
                 let step = if denom > 0.0 { r.dot(v) / denom } else { 0.0 };
-                t = (t - step).clamp(0.0, 1.0);
+                let next = (t - step).clamp(0.0, 1.0);
+                if next.to_bits() == t.to_bits() {
+                    at_t = Some(r);
+                    break;
+                }
+                t = next;
             }
-            if (c.eval(t) - *q).hypot() <= tol {
+            if at_t.unwrap_or_else(|| c.eval(t) - *q).hypot() <= tol {
                 tc = t;
             } else if cubic_distance(c, *q) > tol {
                 return false;
@@ -370,13 +378,18 @@ fn cubic_distance(c: &CubicBez, q: Point) -> f64 {
     }
     let deriv = c.deriv();
     let mut t = best_t;
-    for _ in 0..4 {
+    for k in 0..4 {
         let d = deriv.eval(t).to_vec2();
         let dd = d.hypot2();
         if dd == 0.0 {
             break;
         }
-        t = (t - (c.eval(t) - q).dot(d) / dd).clamp(0.0, 1.0);
+        let next = (t - (c.eval(t) - q).dot(d) / dd).clamp(0.0, 1.0);
+        if next.to_bits() == t.to_bits() && k > 0 {
+            // A fixed point: the remaining steps would add the same distance again.
+            break;
+        }
+        t = next;
         best = best.min(dist2(t));
     }
     best.sqrt()
@@ -1003,7 +1016,8 @@ pub fn head_on_marks(chains: &[Vec<Seg>], tol: f64) -> Vec<HeadOn> {
     // from the cell's last entry: a vector per cell cost more in allocation than the pairs
     // did (hey.json: 0.16 G of 0.65 G), and sorting the entries more still.
     const NONE: u32 = u32::MAX;
-    let mut last: FastMap<(i64, i64), u32> = FastMap::default();
+    let mut last: FastMap<(i64, i64), u32> =
+        FastMap::with_capacity_and_hasher(infos.len(), Default::default());
     let mut entries: Vec<(u32, u32)> = Vec::with_capacity(4 * infos.len());
     // Each box's low corner cell: the cell of the low corner of two boxes' overlap is the
     // larger of theirs on each axis (floor is monotone), with no division per pair.
