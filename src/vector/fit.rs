@@ -547,7 +547,9 @@ fn candidate(run: &SmoothRun, t0: f64, t1: f64, tol: f64) -> Option<Fitted> {
     let third = (b.p - a.p).hypot() / 3.0;
     let unit = |v: Vec2| v / v.hypot().max(1e-300);
     let c = CubicBez::new(a.p, a.p + unit(a.tangent) * third, b.p - unit(b.tangent) * third, b.p);
-    let close = (1..8).all(|k| {
+    // Middle first: a cubic that strays usually does so most there (all eighths are checked
+    // before it is accepted, so the order changes nothing else).
+    let close = [4, 2, 6, 1, 3, 5, 7].iter().all(|&k| {
         let f = k as f64 / 8.0;
         cubic_distance(&c, run.point(t0 + (t1 - t0) * f)) <= tol
     });
