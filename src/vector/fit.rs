@@ -1052,6 +1052,9 @@ pub fn head_on_marks(chains: &[Vec<Seg>], tol: f64) -> Vec<HeadOn> {
             members.push(idx);
             at = prev;
         }
+        // In piece order, as the per-cell vectors had them: a pair's two sides then come in
+        // the same order (`dist - a.sagitta - b.sagitta` rounds differently the other way).
+        members.reverse();
         for (u, &sa) in members.iter().enumerate() {
             let a = &infos[sa as usize];
             for &sb in &members[u + 1..] {
