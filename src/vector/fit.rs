@@ -75,10 +75,15 @@ struct SmoothRun<'a> {
     flat_at: Vec<usize>,
     /// Largest distance between the polyline `flat` and the pieces, mm.
     flat_sagitta: f64,
+    /// The piece [`SmoothRun::locate`] found last: kurbo samples a range in increasing
+    /// order, so the next answer is usually at or just after it.
+    hint: std::cell::Cell<usize>,
 }
 
 impl<'a> SmoothRun<'a> {
-    fn new(segs: &'a [Seg], lengths: &[f64], accuracy: f64) -> SmoothRun<'a> {
+    /// `joints[k]` is [`joint_turn`] of pieces k-1 and k (`joints[0]` is not read): the chain
+    /// computes every joint once for its cuts and hands the run its stretch.
+    fn new(segs: &'a [Seg], lengths: &[f64], joints: &[f64], accuracy: f64) -> SmoothRun<'a> {
         let total: f64 = lengths.iter().sum();
         let mut knots = Vec::with_capacity(segs.len() + 1);
         let mut acc = 0.0;
@@ -96,7 +101,7 @@ impl<'a> SmoothRun<'a> {
         let mut flat_at = Vec::with_capacity(segs.len() + 1);
         for (i, seg) in segs.iter().enumerate() {
             if i > 0 {
-                acc += joint_turn(&segs[i - 1], seg);
+                acc += joints[i];
             }
             turning.push(acc);
             moments.push(moment);
@@ -124,7 +129,16 @@ impl<'a> SmoothRun<'a> {
         if let Some(last) = segs.last() {
             flat.push(last.end());
         }
-        SmoothRun { segs, knots, turning, moments, flat, flat_at, flat_sagitta }
+        SmoothRun {
+            segs,
+            knots,
+            turning,
+            moments,
+            flat,
+            flat_at,
+            flat_sagitta,
+            hint: std::cell::Cell::new(0),
+        }
     }
 
     /// Tangent turning between parameters t0 < t1, interpolated within pieces, rad.
@@ -141,11 +155,13 @@ impl<'a> SmoothRun<'a> {
         let n = self.segs.len();
         let t = t.clamp(0.0, 1.0);
         // First knot strictly greater than t (or >= for the left side).
+        let hint = self.hint.get();
         let idx = if sign < 0.0 {
-            self.knots[1..n].partition_point(|&k| k < t)
+            partition_point_from(&self.knots[1..n], hint, |&k| k < t)
         } else {
-            self.knots[1..n].partition_point(|&k| k <= t)
+            partition_point_from(&self.knots[1..n], hint, |&k| k <= t)
         };
+        self.hint.set(idx);
         let (k0, k1) = (self.knots[idx], self.knots[idx + 1]);
         let local = if k1 > k0 { (t - k0) / (k1 - k0) } else { 0.0 };
         (idx, local.clamp(0.0, 1.0))
@@ -209,14 +225,22 @@ impl<'a> SmoothRun<'a> {
         let mut tc = 0.0;
         for q in &pts {
             let mut t = tc;
+            // Once a step leaves t unchanged (to the bit) the remaining ones would too, and
+            // the offset just computed is the one at the final t.
+            let mut at_t = None;
             for _ in 0..4 {
                 let r = c.eval(t) - *q;
                 let v = d1.eval(t).to_vec2();
                 let denom = v.hypot2() + r.dot(d2.eval(t).to_vec2());
                 let step = if denom > 0.0 { r.dot(v) / denom } else { 0.0 };
-                t = (t - step).clamp(0.0, 1.0);
+                let next = (t - step).clamp(0.0, 1.0);
+                if next.to_bits() == t.to_bits() {
+                    at_t = Some(r);
+                    break;
+                }
+                t = next;
             }
-            if (c.eval(t) - *q).hypot() <= tol {
+            if at_t.unwrap_or_else(|| c.eval(t) - *q).hypot() <= tol {
                 tc = t;
             } else if cubic_distance(c, *q) > tol {
                 return false;
@@ -231,6 +255,20 @@ impl<'a> SmoothRun<'a> {
             let p = c.eval(k as f64 / samples as f64);
             let dist = |j: usize| point_segment_distance(p, pts[j], pts[j + 1]);
             let mut best = dist(cur);
+            // A sample passes exactly when some segment is within `limit`, however it is
+            // found: walk downhill from the last nearest and stop there when it is close
+            // enough (two distances per sample, not six); the search below only runs for
+            // samples that would otherwise fail.
+            while cur + 1 < segs {
+                let d = dist(cur + 1);
+                if d >= best {
+                    break;
+                }
+                (best, cur) = (d, cur + 1);
+            }
+            if best <= limit {
+                continue;
+            }
             if cur > 0 && dist(cur - 1) < best {
                 cur -= 1;
                 best = dist(cur);
@@ -250,6 +288,35 @@ impl<'a> SmoothRun<'a> {
             }
         }
         true
+    }
+}
+
+/// `slice.partition_point(pred)` (`pred` true on a prefix, false after it), searched by
+/// galloping from `hint` both ways: a few probes when the answer is near the hint instead of
+/// a bisection of the whole slice. The same index for every input.
+fn partition_point_from<T>(slice: &[T], hint: usize, pred: impl Fn(&T) -> bool) -> usize {
+    let len = slice.len();
+    let h = hint.min(len);
+    if h > 0 && !pred(&slice[h - 1]) {
+        // The answer is below h: everything from `hi` on is false.
+        let (mut hi, mut step) = (h - 1, 1);
+        while hi >= step && !pred(&slice[hi - step]) {
+            hi -= step;
+            step *= 2;
+        }
+        let lo = if hi >= step { hi - step + 1 } else { 0 };
+        lo + slice[lo..hi].partition_point(pred)
+    } else if h < len && pred(&slice[h]) {
+        // The answer is above h: everything below `lo` is true.
+        let (mut lo, mut step) = (h + 1, 1);
+        while lo + step - 1 < len && pred(&slice[lo + step - 1]) {
+            lo += step;
+            step *= 2;
+        }
+        let hi = (lo + step - 1).min(len);
+        lo + slice[lo..hi].partition_point(pred)
+    } else {
+        h
     }
 }
 
@@ -311,13 +378,18 @@ fn cubic_distance(c: &CubicBez, q: Point) -> f64 {
     }
     let deriv = c.deriv();
     let mut t = best_t;
-    for _ in 0..4 {
+    for k in 0..4 {
         let d = deriv.eval(t).to_vec2();
         let dd = d.hypot2();
         if dd == 0.0 {
             break;
         }
-        t = (t - (c.eval(t) - q).dot(d) / dd).clamp(0.0, 1.0);
+        let next = (t - (c.eval(t) - q).dot(d) / dd).clamp(0.0, 1.0);
+        if next.to_bits() == t.to_bits() && k > 0 {
+            // A fixed point: the remaining steps would add the same distance again.
+            break;
+        }
+        t = next;
         best = best.min(dist2(t));
     }
     best.sqrt()
@@ -394,7 +466,37 @@ fn cubic_turning(c: &CubicBez) -> f64 {
     total
 }
 
+/// Whether [`cubic_turning`] of `c` is at most `limit`, decided without its 32 atan2 calls when
+/// a bound settles it: over the same steps, `atan2(|cross|, dot) <= |cross| / dot` while
+/// `dot > 0` (tan x >= x), so a bound sum at most `limit` proves the exact sum is too. Within
+/// a margin of `limit` (and where a step turns 90 degrees or more) the exact sum decides, so
+/// the answer is always the exact one: the bound exceeds the sum by at least the sum of
+/// x^3 / 3 over the steps, far above the rounding of either sum wherever it matters (the limit
+/// is at least [`EXTRA_TURN_RAD`]).
+fn cubic_turning_within(c: &CubicBez, limit: f64) -> bool {
+    const N: usize = 32;
+    const MARGIN: f64 = 1e-9;
+    let d = c.deriv();
+    let mut prev = d.eval(0.0).to_vec2();
+    let mut bound = 0.0;
+    for k in 1..=N {
+        let v = d.eval(k as f64 / N as f64).to_vec2();
+        if v.hypot2() > 0.0 {
+            if prev.hypot2() > 0.0 {
+                let dot = prev.dot(v);
+                if dot <= 0.0 {
+                    return cubic_turning(c) <= limit;
+                }
+                bound += prev.cross(v).abs() / dot;
+            }
+            prev = v;
+        }
+    }
+    bound <= limit - MARGIN || cubic_turning(c) <= limit
+}
+
 /// A verified piece of output standing for a range of the run.
+#[derive(Clone)]
 enum Fitted {
     Line(Point),
     Cubic(CubicBez),
@@ -434,7 +536,7 @@ fn candidate(run: &SmoothRun, t0: f64, t1: f64, tol: f64) -> Option<Fitted> {
     if source_turning > MAX_CUBIC_TURN_RAD {
         return None;
     }
-    let tame = |c: &CubicBez| cubic_turning(c) <= source_turning + EXTRA_TURN_RAD;
+    let tame = |c: &CubicBez| cubic_turning_within(c, source_turning + EXTRA_TURN_RAD);
     if let Some((c, _)) = fit_to_cubic(run, t0..t1, tol).filter(|(c, _)| tame(c)) {
         return Some(Fitted::Cubic(c));
     }
@@ -445,7 +547,9 @@ fn candidate(run: &SmoothRun, t0: f64, t1: f64, tol: f64) -> Option<Fitted> {
     let third = (b.p - a.p).hypot() / 3.0;
     let unit = |v: Vec2| v / v.hypot().max(1e-300);
     let c = CubicBez::new(a.p, a.p + unit(a.tangent) * third, b.p - unit(b.tangent) * third, b.p);
-    let close = (1..8).all(|k| {
+    // Middle first: a cubic that strays usually does so most there (all eighths are checked
+    // before it is accepted, so the order changes nothing else).
+    let close = [4, 2, 6, 1, 3, 5, 7].iter().all(|&k| {
         let f = k as f64 / 8.0;
         cubic_distance(&c, run.point(t0 + (t1 - t0) * f)) <= tol
     });
@@ -466,8 +570,20 @@ fn fit_run(run: &SmoothRun, tol: f64, path: &mut BezPath, report: &mut FitReport
         let mut bad = n + 1;
         // Never probe below a few pieces first: one short cubic must not pin the rest.
         let mut end = (start + guess.max(MIN_FIRST_PROBE)).min(n);
+        // Candidates probed from this start: after a failed verification the bisection below
+        // it comes back to ends it has already probed, and a candidate is a pure function of
+        // its range.
+        let mut probed: Vec<(usize, Option<Fitted>)> = Vec::new();
         let accepted = loop {
-            match candidate(run, run.knots[start], run.knots[end], tol) {
+            let fitted = match probed.iter().find(|p| p.0 == end) {
+                Some(p) => p.1.clone(),
+                None => {
+                    let f = candidate(run, run.knots[start], run.knots[end], tol);
+                    probed.push((end, f.clone()));
+                    f
+                }
+            };
+            match fitted {
                 Some(f) => good = Some((end, f)),
                 None => bad = end,
             }
@@ -622,16 +738,19 @@ fn fit_local_chain(segs: &[Seg], head_on: &HeadOn, tol: f64, path: &mut BezPath)
         return report;
     }
     // A cut before piece i when the joint is a corner, or around a backward arc.
-    let turn_before = |i: usize| joint_turn(&segs[(i + n - 1) % n], &segs[i]);
+    // Each joint's turn once (two atan2 and four sin_cos): the cuts, the cusps and every run's
+    // turning all read it.
+    let turn_before: Vec<f64> =
+        (0..n).map(|i| joint_turn(&segs[(i + n - 1) % n], &segs[i])).collect();
     let cut_before = |i: usize| {
         let prev = &segs[(i + n - 1) % n];
         let cur = &segs[i];
-        prev.is_reversed_arc() || cur.is_reversed_arc() || turn_before(i) > CORNER_RAD
+        prev.is_reversed_arc() || cur.is_reversed_arc() || turn_before[i] > CORNER_RAD
     };
     let cuts: Vec<usize> = (0..n).filter(|&i| cut_before(i)).collect();
     let first = cuts.first().copied().unwrap_or(0);
     let rotated: Vec<Seg> = segs[first..].iter().chain(&segs[..first]).copied().collect();
-    let turns: Vec<f64> = (0..n).map(|i| turn_before((i + first) % n)).collect();
+    let turns: Vec<f64> = (0..n).map(|i| turn_before[(i + first) % n]).collect();
     let mut bounds: Vec<usize> = cuts.iter().map(|&c| (c + n - first) % n).collect();
     if bounds.is_empty() {
         bounds.push(0);
@@ -679,7 +798,7 @@ fn fit_local_chain(segs: &[Seg], head_on: &HeadOn, tol: f64, path: &mut BezPath)
                     fine.move_to(rotated[i].start());
                     let lengths: Vec<f64> =
                         rotated[i..j].iter().map(|s| s.length().max(1e-300)).collect();
-                    let run = SmoothRun::new(&rotated[i..j], &lengths, exact_acc);
+                    let run = SmoothRun::new(&rotated[i..j], &lengths, &turns[i..j], exact_acc);
                     fit_run(&run, exact_acc, &mut fine, &mut fine_report);
                 }
                 let use_fit = j > i + 1
@@ -700,7 +819,7 @@ fn fit_local_chain(segs: &[Seg], head_on: &HeadOn, tol: f64, path: &mut BezPath)
                 };
                 let lengths: Vec<f64> =
                     rotated[i..j].iter().map(|s| s.length().max(1e-300)).collect();
-                let run = SmoothRun::new(&rotated[i..j], &lengths, accuracy);
+                let run = SmoothRun::new(&rotated[i..j], &lengths, &turns[i..j], accuracy);
                 fit_run(&run, accuracy, &mut fitted, &mut report);
             }
             let added = (fitted.elements().len() - before) as u64;
@@ -779,7 +898,18 @@ fn written_exactly(segs: &[Seg], tol: f64) -> bool {
 /// Drops pieces too short to carry a direction; chains go through this before marking and
 /// fitting so that piece indices agree.
 pub fn clean_chain(chain: &[Seg]) -> Vec<Seg> {
-    chain.iter().copied().filter(|s| s.length() > 1e-12).collect()
+    chain.iter().copied().filter(|s| longer_than(s, 1e-12)).collect()
+}
+
+/// `seg.length() > min`, without the length's sine and cosine calls for an arc when its sweep
+/// alone settles it: the midpoint rule's every speed sample `sqrt(a^2 sin^2 + b^2 cos^2)` is at
+/// at least the smaller half axis `b`, so the length is at least `|dphi| b`; the slack covers
+/// rounding in both.
+fn longer_than(seg: &Seg, min: f64) -> bool {
+    match *seg {
+        Seg::Arc { e, dphi, .. } if dphi.abs() * e.a.min(e.b) > min * (1.0 + 1e-6) => true,
+        _ => seg.length() > min,
+    }
 }
 
 /// Pieces to write exactly because a bristle's boundary meets itself head-on there: pieces of
@@ -818,23 +948,37 @@ pub fn head_on_marks(chains: &[Vec<Seg>], tol: f64) -> Vec<HeadOn> {
         /// Largest distance between the short pieces and the chain piece, mm.
         sagitta: f64,
     }
-    let mut infos: Vec<SegInfo> = Vec::new();
+    let segs: usize = chains.iter().map(Vec::len).sum();
+    let mut infos: Vec<SegInfo> = Vec::with_capacity(segs);
+    pieces.reserve(2 * segs);
+    along.reserve(2 * segs);
+    let mut piece_len: Vec<f64> = Vec::with_capacity(2 * segs);
     for (c, chain) in chains.iter().enumerate() {
         let mut total = 0.0;
         for (i, seg) in chain.iter().enumerate() {
-            let k = ((seg.length() / step).ceil() as usize).clamp(1, 256);
+            // An arc's length, start and end each cost sine and cosine calls: computed once
+            // (the end is the last piece's, `eval(1.0)` as `Seg::end` computes it).
+            let length = seg.length();
+            let k = ((length / step).ceil() as usize).clamp(1, 256);
             let first = pieces.len();
-            let mut prev = seg.start();
+            let start = seg.start();
+            let mut prev = start;
             let mut rect = kurbo::Rect::from_points(prev, prev);
             for j in 1..=k {
                 let p = seg.eval(j as f64 / k as f64);
+                let l = (p - prev).hypot();
                 pieces.push((prev, p));
+                piece_len.push(l);
                 along.push(total);
-                total += (p - prev).hypot();
+                total += l;
                 rect = rect.union_pt(p);
                 prev = p;
             }
-            let chord = seg.end() - seg.start();
+            let end = match seg {
+                Seg::Line(_, p1) => *p1,
+                Seg::Arc { .. } => prev,
+            };
+            let chord = end - start;
             let (angle, half) = match seg {
                 Seg::Line(..) => (chord.atan2(), 0.0),
                 // Every tangent of an arc, and so every piece's chord, is within the arc's
@@ -846,7 +990,7 @@ pub fn head_on_marks(chains: &[Vec<Seg>], tol: f64) -> Vec<HeadOn> {
             let sagitta = match seg {
                 Seg::Line(..) => 0.0,
                 Seg::Arc { e, .. } => {
-                    let l = seg.length() / k as f64;
+                    let l = length / k as f64;
                     let rho = e.b * e.b / e.a.max(1e-300);
                     (l * l / (8.0 * rho.max(1e-300))).min(l)
                 }
@@ -869,23 +1013,48 @@ pub fn head_on_marks(chains: &[Vec<Seg>], tol: f64) -> Vec<HeadOn> {
     // Broad phase over chain pieces: a grid of cells a few steps wide; each pair is looked at
     // in the cell holding the low corner of their boxes' overlap.
     let cell = (4.0 * step).max(near);
-    let key = |x: f64, y: f64| ((x / cell).floor() as i64, (y / cell).floor() as i64);
-    let mut grid: FastMap<(i64, i64), Vec<u32>> = FastMap::default();
+    let key = |x: f64, y: f64| (floor_i64(x / cell), floor_i64(y / cell));
+    // Each cell's members as a list threaded through one vector of (piece, previous entry)
+    // from the cell's last entry: a vector per cell cost more in allocation than the pairs
+    // did (hey.json: 0.16 G of 0.65 G), and sorting the entries more still.
+    const NONE: u32 = u32::MAX;
+    let mut last: FastMap<(i64, i64), u32> =
+        FastMap::with_capacity_and_hasher(infos.len(), Default::default());
+    let mut entries: Vec<(u32, u32)> = Vec::with_capacity(4 * infos.len());
+    // Each box's low corner cell: the cell of the low corner of two boxes' overlap is the
+    // larger of theirs on each axis (floor is monotone), with no division per pair.
+    let mut corners: Vec<(i64, i64)> = Vec::with_capacity(infos.len());
     for (idx, info) in infos.iter().enumerate() {
         let k0 = key(info.rect.x0, info.rect.y0);
         let k1 = key(info.rect.x1, info.rect.y1);
+        corners.push(k0);
         for x in k0.0..=k1.0 {
             for y in k0.1..=k1.1 {
-                grid.entry((x, y)).or_default().push(idx as u32);
+                let at = entries.len() as u32;
+                let prev = last.insert((x, y), at).unwrap_or(NONE);
+                entries.push((idx as u32, prev));
             }
         }
     }
+    let mut members: Vec<u32> = Vec::new();
+    // Far above the rounding of the boxes' corners, far below a cell.
+    let slack = 1e-3 * tol;
     // Pieces this much closer than 120 degrees apart are never marked (cos 60 degrees = 0.5;
     // head-on: cos 25.8 degrees = 0.9).
     let opposite = std::f64::consts::PI - MEDIUM_COS.acos();
     // Per marked chain piece: (reach, accuracy allowed).
     let mut zones: FastMap<(usize, usize), (f64, f64)> = FastMap::default();
-    for (&cell_key, members) in &grid {
+    for (&cell_key, &tail) in &last {
+        members.clear();
+        let mut at = tail;
+        while at != NONE {
+            let (idx, prev) = entries[at as usize];
+            members.push(idx);
+            at = prev;
+        }
+        // In piece order, as the per-cell vectors had them: a pair's two sides then come in
+        // the same order (`dist - a.sagitta - b.sagitta` rounds differently the other way).
+        members.reverse();
         for (u, &sa) in members.iter().enumerate() {
             let a = &infos[sa as usize];
             for &sb in &members[u + 1..] {
@@ -893,11 +1062,19 @@ pub fn head_on_marks(chains: &[Vec<Seg>], tol: f64) -> Vec<HeadOn> {
                 if exact_chain[a.chain] && exact_chain[b.chain] {
                     continue;
                 }
-                let overlap = a.rect.intersect(b.rect);
-                if overlap.width() < 0.0 || overlap.height() < 0.0 {
+                // Boxes apart by more than `slack` hold pieces more than 2 pad (the largest
+                // distance that marks) apart. (`Rect::intersect` clamps to an empty rectangle,
+                // so the width test this replaces never skipped a pair.)
+                let (ra, rb) = (&a.rect, &b.rect);
+                if ra.x0 > rb.x1 + slack
+                    || rb.x0 > ra.x1 + slack
+                    || ra.y0 > rb.y1 + slack
+                    || rb.y0 > ra.y1 + slack
+                {
                     continue;
                 }
-                if key(overlap.x0, overlap.y0) != cell_key {
+                let (ca, cb) = (corners[sa as usize], corners[sb as usize]);
+                if (ca.0.max(cb.0), ca.1.max(cb.1)) != cell_key {
                     continue;
                 }
                 let spread = crate::vector::ellipse::wrap_pi(a.angle - b.angle).abs();
@@ -916,7 +1093,7 @@ pub fn head_on_marks(chains: &[Vec<Seg>], tol: f64) -> Vec<HeadOn> {
                         let (a0, a1) = pieces[pi];
                         let (b0, b1) = pieces[pj];
                         let (da, db) = (a1 - a0, b1 - b0);
-                        let (la, lb) = (da.hypot(), db.hypot());
+                        let (la, lb) = (piece_len[pi], piece_len[pj]);
                         if la == 0.0 || lb == 0.0 || da.dot(db) > -MEDIUM_COS * la * lb {
                             continue;
                         }
@@ -1033,6 +1210,17 @@ fn mark_around(segs: &[Seg], i: usize, reach: f64, accuracy: f64, marks: &mut He
     }
 }
 
+/// `x.floor() as i64`, without the call to libm's `floor` (x86-64 has no rounding instruction
+/// before SSE4.1): the same value for every input, saturating and NaN to 0 included.
+fn floor_i64(x: f64) -> i64 {
+    let t = x as i64;
+    if (t as f64) > x {
+        t.saturating_sub(1)
+    } else {
+        t
+    }
+}
+
 /// Distance between segments a0-a1 and b0-b1 (0 when they cross).
 fn segment_distance(a0: Point, a1: Point, b0: Point, b1: Point) -> f64 {
     let (da, db) = (a1 - a0, b1 - b0);
@@ -1113,6 +1301,125 @@ mod tests {
         });
         let elements = finished.recv_timeout(std::time::Duration::from_secs(30));
         assert!(matches!(elements, Ok(n) if n >= 2), "{elements:?}");
+    }
+
+    /// A small deterministic generator for the randomized cases below.
+    fn lcg(state: &mut u64) -> f64 {
+        *state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        (*state >> 11) as f64 / (1u64 << 53) as f64
+    }
+
+    #[test]
+    fn partition_point_from_agrees_with_partition_point() {
+        let mut st = 3;
+        for len in 0..40 {
+            let mut v: Vec<f64> = (0..len).map(|_| (lcg(&mut st) * 8.0).floor()).collect();
+            v.sort_by(f64::total_cmp);
+            for t in -1..10 {
+                let t = t as f64;
+                for hint in 0..len + 3 {
+                    for pred in [&(|k: &f64| *k <= t) as &dyn Fn(&f64) -> bool, &|k: &f64| *k < t] {
+                        let want = v.partition_point(pred);
+                        assert_eq!(partition_point_from(&v, hint, pred), want, "{v:?} {t} {hint}");
+                    }
+                }
+            }
+        }
+    }
+
+    /// The sweep bound only ever answers what the length would.
+    #[test]
+    fn longer_than_agrees_with_the_length() {
+        let mut st = 5;
+        for _ in 0..20_000 {
+            let b = 10f64.powf(lcg(&mut st) * 10.0 - 12.0);
+            let a = b * (1.0 + 5.0 * lcg(&mut st));
+            let angle = lcg(&mut st) * 6.0;
+            let e = Ellipse {
+                center: Point::new(lcg(&mut st) * 100.0, 3.0),
+                u: Vec2::new(angle.cos(), angle.sin()),
+                a,
+                b,
+            };
+            let dphi = (lcg(&mut st) - 0.5) * 10f64.powf(lcg(&mut st) * 4.0 - 3.0);
+            let seg = Seg::Arc { e, phi0: lcg(&mut st) * 7.0 - 3.5, dphi };
+            for min in [1e-12, seg.length(), seg.length() * (1.0 - 1e-15), dphi.abs() * b] {
+                assert_eq!(longer_than(&seg, min), seg.length() > min, "{seg:?} {min}");
+            }
+        }
+    }
+
+    #[test]
+    fn floor_i64_agrees_with_floor_everywhere() {
+        let mut st = 7;
+        let mut xs = vec![
+            0.0,
+            -0.0,
+            0.5,
+            -0.5,
+            -1.0,
+            1.0,
+            -2.0,
+            3.999999999999999,
+            -3.000000000000001,
+            1e19,
+            -1e19,
+            9.3e18,
+            -9.3e18,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::NAN,
+            f64::MAX,
+            f64::MIN,
+            f64::MIN_POSITIVE,
+            -f64::MIN_POSITIVE,
+        ];
+        xs.extend(
+            (0..10_000).map(|_| (lcg(&mut st) - 0.5) * 10f64.powf(lcg(&mut st) * 24.0 - 4.0)),
+        );
+        for x in xs {
+            assert_eq!(floor_i64(x), x.floor() as i64, "{x}");
+        }
+    }
+
+    /// The bound only ever settles what the exact sum would: on random cubics (tame, loopy,
+    /// cusped, degenerate) and limits near their turning, the answer is the exact one.
+    #[test]
+    fn turning_bound_gives_the_exact_answer() {
+        let mut st = 11;
+        let mut settled_by_bound = 0;
+        for case in 0..20_000 {
+            let mut p = || Point::new(lcg(&mut st) * 4.0 - 2.0, lcg(&mut st) * 4.0 - 2.0);
+            let (p0, mut p1, mut p2, p3) = (p(), p(), p(), p());
+            if case % 4 == 0 {
+                // Nearly straight: arms along the chord.
+                let d = p3 - p0;
+                p1 = p0 + d * 0.3 + Vec2::new(-d.y, d.x) * 0.01;
+                p2 = p0 + d * 0.7 - Vec2::new(-d.y, d.x) * 0.02;
+            } else if case % 7 == 0 {
+                p2 = p1;
+            }
+            let c = CubicBez::new(p0, p1, p2, p3);
+            let exact = cubic_turning(&c);
+            for limit in [exact, exact - 1e-12, exact + 1e-12, exact * 1.01, exact * 0.99, 0.5] {
+                assert_eq!(cubic_turning_within(&c, limit), exact <= limit, "{c:?} {limit}");
+            }
+            let loose = exact + 0.05;
+            settled_by_bound += usize::from({
+                let mut bound = 0.0;
+                let d = c.deriv();
+                let mut ok = true;
+                for k in 1..=32 {
+                    let (a, b) = (d.eval((k - 1) as f64 / 32.0), d.eval(k as f64 / 32.0));
+                    let (a, b) = (a.to_vec2(), b.to_vec2());
+                    ok &= a.dot(b) > 0.0;
+                    bound += a.cross(b).abs() / a.dot(b);
+                }
+                ok && bound <= loose
+            });
+        }
+        // The cheap path is taken for tame cubics (most of them when nearly straight).
+        assert!(settled_by_bound > 4000, "{settled_by_bound}");
     }
 
     #[test]
