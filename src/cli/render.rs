@@ -752,7 +752,9 @@ fn render_svg_streamed(
         stats,
         observer,
         &mut groups,
-    )?;
+    )
+    // The stream's only errors are writes of its scratch files beside the output.
+    .map_err(|e| e.in_file(path))?;
     let start = Instant::now();
     let mut body = groups.into_inner().into_inner().map_err(|e| fail(e.into_error()))?;
     body.seek(SeekFrom::Start(0)).map_err(fail)?;
