@@ -269,17 +269,14 @@ pub fn solve_lagged<P: Incremental>(
         report.lag_iterations += 1;
         let s = &mut *scratch;
         model.normal_forces(&mut s.lagged[..c], &mut s.result[..c]);
-        let change = s.lagged[..c]
-            .iter()
-            .zip(&s.result[..c])
-            .map(|(a, b)| (a - b).abs())
-            .fold(0.0, f64::max);
         // Bracket the fixed point per contact. Where the forces a minimization ends with fall
         // as the lagged ones rise past a jam (friction lifts the tip it presses), the updates
         // below can cycle between a small force and a large one; the bracket then closes on
         // the fixed point by false position, and a bracket narrower than the tolerance is a
         // fixed point as far as the tolerance can tell (where the forces jump across it).
-        let mut bracketed = true;
+        // Settled: every force is within the tolerance of the one it led to, or bracketed
+        // that closely.
+        let mut settled = true;
         for k in 0..c {
             let (lagged, residual) = (s.lagged[k], s.result[k] - s.lagged[k]);
             // Only a converged minimization tells which side of the fixed point it was on.
@@ -300,9 +297,9 @@ pub fn solve_lagged<P: Incremental>(
             }
             let width = s.too_large[k].0 - s.too_small[k].0.max(0.0);
             let within = residual.abs() <= tolerance || (width >= 0.0 && width <= tolerance);
-            bracketed &= within;
+            settled &= within;
         }
-        report.converged = converged && (change <= tolerance || bracketed);
+        report.converged = converged && settled;
         if report.converged || round + 1 == rounds {
             break;
         }
@@ -310,6 +307,10 @@ pub fn solve_lagged<P: Incremental>(
         s.active.extend((0..c).filter(|&k| s.lagged[k] > 0.0 || s.result[k] > 0.0));
         let m = s.active.len();
         let sensitivities = converged && n > 0;
+        if sensitivities {
+            // The gradient the changed forces add, summed below.
+            s.step[..n].fill(0.0);
+        }
         let mut newton = sensitivities;
         if newton {
             for (a, &k) in s.active.iter().enumerate() {
@@ -355,9 +356,6 @@ pub fn solve_lagged<P: Incremental>(
                 // False position between the bracket's ends, kept off them.
                 let t = (r_lo / (r_lo - r_hi)).clamp(0.01, 0.99);
                 next = lo + t * (hi - lo);
-            }
-            if sensitivities && a == 0 {
-                s.step[..n].fill(0.0);
             }
             if sensitivities {
                 let change = next - s.lagged[k];

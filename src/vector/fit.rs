@@ -447,23 +447,28 @@ impl ParamCurveFit for SmoothRun<'_> {
 /// loop winds the other way: such a cubic turns a full extra half turn at least.
 const EXTRA_TURN_RAD: f64 = 0.5;
 
-/// Absolute tangent turning of a cubic, rad, summed over 32 steps (a cusp shows as a half
-/// turn).
-fn cubic_turning(c: &CubicBez) -> f64 {
+/// The consecutive nonzero tangents of a cubic over 32 equal steps of its parameter, in pairs
+/// (a zero tangent, at a cusp, or a non-finite one is skipped).
+fn tangent_steps(c: &CubicBez) -> impl Iterator<Item = (Vec2, Vec2)> {
     const N: usize = 32;
     let d = c.deriv();
     let mut prev = d.eval(0.0).to_vec2();
-    let mut total = 0.0;
-    for k in 1..=N {
+    (1..=N).filter_map(move |k| {
         let v = d.eval(k as f64 / N as f64).to_vec2();
         if v.hypot2() > 0.0 {
-            if prev.hypot2() > 0.0 {
-                total += prev.cross(v).atan2(prev.dot(v)).abs();
-            }
+            let pair = (prev.hypot2() > 0.0).then_some((prev, v));
             prev = v;
+            pair
+        } else {
+            None
         }
-    }
-    total
+    })
+}
+
+/// Absolute tangent turning of a cubic, rad, summed over 32 steps (a cusp shows as a half
+/// turn).
+fn cubic_turning(c: &CubicBez) -> f64 {
+    tangent_steps(c).fold(0.0, |total, (prev, v)| total + prev.cross(v).atan2(prev.dot(v)).abs())
 }
 
 /// Whether [`cubic_turning`] of `c` is at most `limit`, decided without its 32 atan2 calls when
@@ -474,23 +479,14 @@ fn cubic_turning(c: &CubicBez) -> f64 {
 /// x^3 / 3 over the steps, far above the rounding of either sum wherever it matters (the limit
 /// is at least [`EXTRA_TURN_RAD`]).
 fn cubic_turning_within(c: &CubicBez, limit: f64) -> bool {
-    const N: usize = 32;
     const MARGIN: f64 = 1e-9;
-    let d = c.deriv();
-    let mut prev = d.eval(0.0).to_vec2();
     let mut bound = 0.0;
-    for k in 1..=N {
-        let v = d.eval(k as f64 / N as f64).to_vec2();
-        if v.hypot2() > 0.0 {
-            if prev.hypot2() > 0.0 {
-                let dot = prev.dot(v);
-                if dot <= 0.0 {
-                    return cubic_turning(c) <= limit;
-                }
-                bound += prev.cross(v).abs() / dot;
-            }
-            prev = v;
+    for (prev, v) in tangent_steps(c) {
+        let dot = prev.dot(v);
+        if dot <= 0.0 {
+            return cubic_turning(c) <= limit;
         }
+        bound += prev.cross(v).abs() / dot;
     }
     bound <= limit - MARGIN || cubic_turning(c) <= limit
 }
