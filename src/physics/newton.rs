@@ -11,6 +11,8 @@ use super::dense::solve_general;
 const SHIFT_START: f64 = 1e-12;
 const SHIFT_GROWTH: f64 = 100.0;
 const SHIFT_TRIES: usize = 12;
+/// Geometric bisections narrowing a shift that factors toward the smallest that does.
+const SHIFT_BISECTIONS: usize = 3;
 
 /// A symmetric Newton matrix the minimization factors once per iteration and solves against
 /// several right-hand sides (the step, then one per contact for the lagged forces' update).
@@ -40,11 +42,41 @@ pub trait NewtonSystem {
         let mut shift = SHIFT_START * scale;
         for _ in 1..SHIFT_TRIES {
             if self.factor(shift) {
-                return Some(shift);
+                // The first shift is negligible: nothing to narrow.
+                if shift <= SHIFT_START * scale {
+                    return Some(shift);
+                }
+                return Some(self.narrow_shift(shift / SHIFT_GROWTH, shift));
             }
             shift *= SHIFT_GROWTH;
         }
         None
+    }
+
+    /// Between a shift that fails (`low`) and one that factors (`high`, the current factor),
+    /// the smallest that factors to within a factor of [`SHIFT_GROWTH`]^(1/2^n) for
+    /// [`SHIFT_BISECTIONS`] geometric bisections; leaves it factored and returns it. Near a
+    /// saddle the shifted step's component along the negative-curvature direction is the
+    /// gradient's over (shift - |lambda_min|): with a shift 100 times too large the iterate
+    /// crawls off the saddle by about 1 % per iteration, with one within a factor 1.8 it
+    /// leaves it in a few (the trust region bounds the step).
+    fn narrow_shift(&mut self, mut low: f64, mut high: f64) -> f64 {
+        let mut factored_high = true;
+        for _ in 0..SHIFT_BISECTIONS {
+            let mid = (low * high).sqrt();
+            if self.factor(mid) {
+                high = mid;
+                factored_high = true;
+            } else {
+                low = mid;
+                factored_high = false;
+            }
+        }
+        if !factored_high {
+            // The factor of `high` was replaced by the failed attempt.
+            let _ = self.factor(high);
+        }
+        high
     }
 }
 
@@ -391,6 +423,40 @@ mod tests {
     use crate::physics::contact::ContactLaw;
     use crate::physics::dense::DenseHessian;
     use glam::{DMat3, DVec3};
+
+    /// An indefinite matrix (eigenvalues -lambda, 1, 4 in a rotated basis) gets a shift just
+    /// above lambda, within the bisections' factor of it (not the series' factor of 100), and
+    /// the factor left in place is that shift's: the solve inverts A + shift I.
+    #[test]
+    fn the_shift_of_an_indefinite_matrix_is_narrowed_to_just_above_its_negative_eigenvalue() {
+        let narrowing = SHIFT_GROWTH.powf(0.5f64.powi(SHIFT_BISECTIONS as i32));
+        for lambda in [3e-9, 2e-5, 0.37, 0.9] {
+            let (c, s) = (0.6, 0.8);
+            // Q diag(-lambda, 1, 4) Q^T with Q a rotation about the third axis then the first.
+            let q = [[c, -s, 0.0], [s * c, c * c, -s], [s * s, c * s, c]];
+            let eig = [-lambda, 1.0, 4.0];
+            let mut a = [0.0; 9];
+            for i in 0..3 {
+                for j in 0..3 {
+                    a[i * 3 + j] = (0..3).map(|k| q[i][k] * eig[k] * q[j][k]).sum();
+                }
+            }
+            let mut system = DenseHessian::new(3);
+            system.matrix_mut().copy_from_slice(&a);
+            let shift = system.factor_shifted().unwrap_or(f64::NAN);
+            assert!(shift > lambda && shift <= lambda * narrowing * 1.000_001, "{lambda}: {shift}");
+            let x = [0.3, -1.1, 0.7];
+            let mut b: Vec<f64> = (0..3)
+                .map(|i| {
+                    (0..3).map(|j| (a[i * 3 + j] + if i == j { shift } else { 0.0 }) * x[j]).sum()
+                })
+                .collect();
+            system.solve(&mut b);
+            for (got, want) in b.iter().zip(x) {
+                assert!((got - want).abs() < 1e-6 * want.abs().max(1.0), "{lambda}: {b:?}");
+            }
+        }
+    }
 
     /// One point on the canvas z = 0, on a linear spring (in the plane) to an anchor dragged
     /// along the canvas, pressed by a normal load: the model of the friction test.
