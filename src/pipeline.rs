@@ -37,7 +37,9 @@ pub struct WorkEstimate {
     /// `physics_step_mm`, times the bristles.
     pub bristle_steps: u64,
     /// Stamps along every stroke at the stamp spacing, times the bristles: the contact poses
-    /// held in memory at once for a stroke are at most these.
+    /// if every bristle touched at every stamp. Bristles in the air make fewer, extra poses
+    /// where the motion strays more (painting30sec at the defaults: 1.5 M estimated, 564 k
+    /// made).
     pub poses: u64,
 }
 
@@ -69,7 +71,9 @@ pub fn estimate_work(
 /// Bristle steps a render may be estimated at without `--no-limits`: about 13 minutes of
 /// physics on one core (an hour of handwriting with the default brush is about 28 million).
 pub const MAX_BRISTLE_STEPS: u64 = 100_000_000;
-/// Contact poses a render may be estimated at without `--no-limits`: about 3 GB of poses.
+/// Contact poses a render may be estimated at without `--no-limits`: about 6 minutes of
+/// sweeping on one core at 7 us a pose. Poses are streamed (a stroke, and a long stroke in
+/// windows), so this bounds time, not memory.
 pub const MAX_POSES: u64 = 50_000_000;
 /// Raster canvas pixels without `--no-limits`: A4 at 1200 dpi is 140 million; 300 million
 /// take 1.2 GB as 8-bit RGBA, 6 GB as 32-bit CMYK with alpha.
