@@ -142,6 +142,32 @@ impl Seg {
         }
     }
 
+    /// `(self.eval(t), self.deriv(t))`, bit for bit, from one sine and cosine.
+    pub fn eval_deriv(&self, t: f64) -> (Point, Vec2) {
+        match *self {
+            Seg::Line(p0, p1) => (p0.lerp(p1, t), p1 - p0),
+            Seg::Arc { e, phi0, dphi } => {
+                let (s, c) = (phi0 + dphi * t).sin_cos();
+                let v = e.v();
+                let p = e.center + e.u * (e.a * c) + v * (e.b * s);
+                (p, (e.u * (-e.a * s) + v * (e.b * c)) * dphi)
+            }
+        }
+    }
+
+    /// Segments [`Seg::append_to`] writes at `accuracy_mm`, without writing them: kurbo's arc
+    /// subdivision count (`Arc::append_iter`), the same expression.
+    pub fn appended_segments(&self, accuracy_mm: f64) -> u64 {
+        match *self {
+            Seg::Line(..) => 1,
+            Seg::Arc { e, dphi, .. } => {
+                let scaled_err = e.a.max(e.b) / accuracy_mm;
+                let n_err = (1.1163 * scaled_err).powf(1.0 / 6.0).max(3.999_999);
+                (n_err * dphi.abs() * (1.0 / (2.0 * std::f64::consts::PI))).ceil() as u64
+            }
+        }
+    }
+
     /// d point / d t.
     pub fn deriv(&self, t: f64) -> Vec2 {
         match *self {
@@ -245,6 +271,11 @@ impl Seg {
     }
 }
 
+/// Segments [`append_chain`] writes for `chain` at `accuracy_mm`.
+pub fn chain_segments(chain: &[Seg], accuracy_mm: f64) -> u64 {
+    chain.iter().map(|s| s.appended_segments(accuracy_mm)).sum()
+}
+
 /// Appends a closed chain of pieces to `path` as one subpath.
 pub fn append_chain(chain: &[Seg], path: &mut BezPath, accuracy_mm: f64) {
     let Some(first) = chain.first() else {
@@ -292,6 +323,45 @@ mod tests {
         }
         for x in xs {
             assert_eq!(wrap_pi(x).to_bits(), reference(x).to_bits(), "{x}");
+        }
+    }
+
+    /// Random pieces: `eval_deriv` is `eval` and `deriv` to the bit, and `appended_segments`
+    /// counts what `append_to` writes.
+    #[test]
+    fn eval_deriv_and_segment_count_agree_with_the_pieces() {
+        let mut st: u64 = 5;
+        let mut r = || {
+            st = st.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (st >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for case in 0..20_000 {
+            let angle = (r() - 0.5) * 20.0;
+            let (ra, rb) = (1e-3 + 2.0 * r(), 1e-3 + 2.0 * r());
+            let e = Ellipse {
+                center: Point::new(r() * 200.0, r() * 200.0),
+                u: Vec2::new(angle.cos(), angle.sin()),
+                a: ra.max(rb),
+                b: ra.min(rb),
+            };
+            let seg = if case % 5 == 0 {
+                Seg::Line(Point::new(r(), r()), Point::new(r(), r()))
+            } else {
+                let dphi = if case % 7 == 0 { 0.0 } else { (r() - 0.5) * 4.0 * PI };
+                Seg::Arc { e, phi0: (r() - 0.5) * 20.0, dphi }
+            };
+            let t = r();
+            let (p, d) = seg.eval_deriv(t);
+            assert_eq!((p, d), (seg.eval(t), seg.deriv(t)), "{seg:?} at {t}");
+            let accuracy = [1e-4, 1e-3, 0.01, 0.1][case % 4];
+            let mut path = BezPath::new();
+            path.move_to(seg.start());
+            seg.append_to(&mut path, accuracy);
+            assert_eq!(
+                seg.appended_segments(accuracy),
+                path.elements().len() as u64 - 1,
+                "{seg:?} at {accuracy}"
+            );
         }
     }
 

@@ -274,8 +274,11 @@ fn outline(e: &[Ellipse], steps: &[(f64, f64)], chains: &mut Vec<Chain>) {
         if visited[first] {
             continue;
         }
-        let mut segs = Vec::new();
-        let mut tags = Vec::new();
+        // An unsplit outline has a line and an arc per tangent; growing a long one by
+        // doubling copied it about twice over (hey: 0.02 G).
+        let cap = if first == 1 { 4 * m } else { 0 };
+        let mut segs = Vec::with_capacity(cap);
+        let mut tags = Vec::with_capacity(cap);
         let mut id = first;
         // End on the first line, so that the arc closing the loop sits between two lines
         // where the fishtail trimming sees it (pushed last rather than rotated there: the

@@ -13,7 +13,7 @@ use kurbo::{
     PathEl, Point, Vec2,
 };
 
-use super::ellipse::{append_chain, Seg};
+use super::ellipse::{append_chain, chain_segments, Seg};
 use super::segment_count;
 
 /// Tangent turn (rad) at a joint beyond which the chain is cut instead of fitted across.
@@ -350,7 +350,7 @@ fn piece_moments(seg: &Seg, u0: f64, u1: f64) -> [f64; 3] {
                 let (mid, half) = (0.5 * (a + b), 0.5 * (b - a));
                 for &(w, x) in kurbo::common::GAUSS_LEGENDRE_COEFFS_8 {
                     let u = mid + x * half;
-                    let (p, d) = (seg.eval(u), seg.deriv(u));
+                    let (p, d) = seg.eval_deriv(u);
                     let ydx = w * half * d.x * p.y;
                     m[0] += ydx;
                     m[1] += p.x * ydx;
@@ -403,21 +403,23 @@ impl ParamCurveFit for SmoothRun<'_> {
         let (i, u) = self.locate(t, sign);
         let seg = &self.segs[i];
         let unit = |v: Vec2| v / v.hypot().max(1e-300);
+        let (p, d) = seg.eval_deriv(u);
         let tangent = if u == 0.0 && i > 0 {
-            unit(self.segs[i - 1].deriv(1.0)) + unit(seg.deriv(0.0))
+            unit(self.segs[i - 1].deriv(1.0)) + unit(d)
         } else if u == 1.0 && i + 1 < self.segs.len() {
-            unit(seg.deriv(1.0)) + unit(self.segs[i + 1].deriv(0.0))
+            unit(d) + unit(self.segs[i + 1].deriv(0.0))
         } else {
-            seg.deriv(u)
+            d
         };
-        CurveFitSample { p: seg.eval(u), tangent }
+        CurveFitSample { p, tangent }
     }
 
     fn sample_pt_deriv(&self, t: f64) -> (Point, Vec2) {
         let (i, u) = self.locate(t, 1.0);
         let seg = &self.segs[i];
         let scale = 1.0 / (self.knots[i + 1] - self.knots[i]).max(1e-300);
-        (seg.eval(u), seg.deriv(u) * scale)
+        let (p, d) = seg.eval_deriv(u);
+        (p, d * scale)
     }
 
     /// Exact per piece (kurbo's default quadrature over a range of many pieces with small
@@ -754,11 +756,10 @@ fn fit_local_chain(segs: &[Seg], head_on: &HeadOn, tol: f64, path: &mut BezPath)
     bounds.push(n);
     // The exact chain itself when it is already small (hulls of flat contacts: four lines and
     // four sharp tips); otherwise whichever of exact and fitted has fewer segments.
-    let mut raw = BezPath::new();
-    append_chain(&rotated, &mut raw, exact_acc);
-    let raw_count = segment_count(&raw);
+    // Counted without writing it: most chains are fitted.
+    let raw_count = chain_segments(&rotated, exact_acc);
     if n > 1 && raw_count <= SMALL_CHAIN_SEGMENTS {
-        path.extend(raw);
+        append_chain(&rotated, path, exact_acc);
         report.raw_segments = raw_count;
         return report;
     }
@@ -845,6 +846,8 @@ fn fit_local_chain(segs: &[Seg], head_on: &HeadOn, tol: f64, path: &mut BezPath)
             raw_segments: raw_count,
             ..FitReport::default()
         };
+        let mut raw = BezPath::new();
+        append_chain(&rotated, &mut raw, exact_acc);
         raw
     } else {
         fitted
@@ -883,9 +886,7 @@ fn written_exactly(segs: &[Seg], tol: f64) -> bool {
     match segs {
         [] | [Seg::Arc { .. }] => true,
         _ if segs.len() as u64 <= SMALL_CHAIN_SEGMENTS => {
-            let mut raw = BezPath::new();
-            append_chain(segs, &mut raw, tol * EXACT_ARC_FRACTION);
-            segment_count(&raw) <= SMALL_CHAIN_SEGMENTS
+            chain_segments(segs, tol * EXACT_ARC_FRACTION) <= SMALL_CHAIN_SEGMENTS
         }
         _ => false,
     }
@@ -946,16 +947,21 @@ pub fn head_on_marks(chains: &[Vec<Seg>], tol: f64) -> Vec<HeadOn> {
     }
     let segs: usize = chains.iter().map(Vec::len).sum();
     let mut infos: Vec<SegInfo> = Vec::with_capacity(segs);
-    pieces.reserve(2 * segs);
-    along.reserve(2 * segs);
-    let mut piece_len: Vec<f64> = Vec::with_capacity(2 * segs);
+    // An arc's length, start and end each cost sine and cosine calls: computed once (the end
+    // is the last piece's, `eval(1.0)` as `Seg::end` computes it). The lengths first, so that
+    // the pieces are allocated once.
+    let lengths: Vec<f64> = chains.iter().flatten().map(Seg::length).collect();
+    let splits = |length: f64| ((length / step).ceil() as usize).clamp(1, 256);
+    let total_pieces: usize = lengths.iter().map(|&l| splits(l)).sum();
+    pieces.reserve(total_pieces);
+    along.reserve(total_pieces);
+    let mut piece_len: Vec<f64> = Vec::with_capacity(total_pieces);
+    let mut lengths = lengths.into_iter();
     for (c, chain) in chains.iter().enumerate() {
         let mut total = 0.0;
         for (i, seg) in chain.iter().enumerate() {
-            // An arc's length, start and end each cost sine and cosine calls: computed once
-            // (the end is the last piece's, `eval(1.0)` as `Seg::end` computes it).
-            let length = seg.length();
-            let k = ((length / step).ceil() as usize).clamp(1, 256);
+            let length = lengths.next().unwrap_or_else(|| seg.length());
+            let k = splits(length);
             let first = pieces.len();
             let start = seg.start();
             let mut prev = start;

@@ -32,10 +32,6 @@ pub enum PairHull {
     General(Vec<(f64, bool)>),
 }
 
-fn gap(a: &Ellipse, b: &Ellipse, theta: f64) -> f64 {
-    gap_at(a, b, normal(theta))
-}
-
 /// `h_B(n) - h_A(n)` with the centres taken relative to each other, so that strokes far from
 /// the origin keep their digits.
 fn gap_at(a: &Ellipse, b: &Ellipse, n: kurbo::Vec2) -> f64 {
@@ -48,10 +44,9 @@ fn sample_normals() -> &'static [kurbo::Vec2; ROOT_SAMPLES] {
     NORMALS.get_or_init(|| std::array::from_fn(|k| normal(TAU * k as f64 / ROOT_SAMPLES as f64)))
 }
 
-/// d gap / d theta = (p_B - p_A) . n'(theta), with p the support points.
-fn gap_slope(a: &Ellipse, b: &Ellipse, theta: f64) -> f64 {
-    let n = normal(theta);
-    let dn = normal(theta + std::f64::consts::FRAC_PI_2);
+/// d gap / d theta = (p_B - p_A) . n'(theta), with p the support points, at the normal `n`
+/// of theta and `dn` of theta + pi/2.
+fn gap_slope_at(a: &Ellipse, b: &Ellipse, n: kurbo::Vec2, dn: kurbo::Vec2) -> f64 {
     let offset = |e: &Ellipse| e.support_point(n) - e.center;
     ((b.center - a.center) + offset(b) - offset(a)).dot(dn)
 }
@@ -61,7 +56,9 @@ fn gap_slope(a: &Ellipse, b: &Ellipse, theta: f64) -> f64 {
 fn refine_root(a: &Ellipse, b: &Ellipse, mut lo: f64, mut hi: f64, rising: bool) -> f64 {
     let mut x = 0.5 * (lo + hi);
     for _ in 0..60 {
-        let f = gap(a, b, x);
+        // The gap and its slope at one normal.
+        let n = normal(x);
+        let f = gap_at(a, b, n);
         if f == 0.0 {
             return x;
         }
@@ -70,7 +67,7 @@ fn refine_root(a: &Ellipse, b: &Ellipse, mut lo: f64, mut hi: f64, rising: bool)
         } else {
             hi = x;
         }
-        let slope = gap_slope(a, b, x);
+        let slope = gap_slope_at(a, b, n, normal(x + std::f64::consts::FRAC_PI_2));
         let newton = x - f / slope;
         let next =
             if slope != 0.0 && newton > lo && newton < hi { newton } else { 0.5 * (lo + hi) };
