@@ -7,6 +7,7 @@
 
 use kurbo::{Arc, BezPath, Point, Vec2};
 
+use super::trig::sin_cos;
 use crate::stroke::ContactPose;
 
 /// Smallest half axis accepted, mm: keeps degenerate poses finite.
@@ -75,13 +76,13 @@ impl Ellipse {
     }
 
     pub fn point_at(&self, phi: f64) -> Point {
-        let (s, c) = phi.sin_cos();
+        let (s, c) = sin_cos(phi);
         self.center + self.u * (self.a * c) + self.v() * (self.b * s)
     }
 
     /// d point / d phi.
     pub fn deriv_at(&self, phi: f64) -> Vec2 {
-        let (s, c) = phi.sin_cos();
+        let (s, c) = sin_cos(phi);
         self.u * (-self.a * s) + self.v() * (self.b * c)
     }
 
@@ -93,7 +94,7 @@ impl Ellipse {
 
 /// Unit normal of angle `theta`.
 pub fn normal(theta: f64) -> Vec2 {
-    let (s, c) = theta.sin_cos();
+    let (s, c) = sin_cos(theta);
     Vec2::new(c, s)
 }
 
@@ -147,7 +148,7 @@ impl Seg {
         match *self {
             Seg::Line(p0, p1) => (p0.lerp(p1, t), p1 - p0),
             Seg::Arc { e, phi0, dphi } => {
-                let (s, c) = (phi0 + dphi * t).sin_cos();
+                let (s, c) = sin_cos(phi0 + dphi * t);
                 let v = e.v();
                 let p = e.center + e.u * (e.a * c) + v * (e.b * s);
                 (p, (e.u * (-e.a * s) + v * (e.b * c)) * dphi)
@@ -200,8 +201,8 @@ impl Seg {
                 // by rotation: two sin_cos calls instead of N.
                 const N: usize = 8;
                 let h = dphi / N as f64;
-                let (mut s, mut c) = (phi0 + 0.5 * h).sin_cos();
-                let (sh, ch) = h.sin_cos();
+                let (mut s, mut c) = sin_cos(phi0 + 0.5 * h);
+                let (sh, ch) = sin_cos(h);
                 let (a2, b2) = (e.a * e.a, e.b * e.b);
                 let mut sum = 0.0;
                 for _ in 0..N {
@@ -239,7 +240,10 @@ impl Seg {
             Seg::Line(..) => 0.0,
             Seg::Arc { e, phi0, dphi } => {
                 // Normal angle in the ellipse frame; it stays within pi/2 of phi.
-                let theta = |phi: f64| (phi.sin() / e.b).atan2(phi.cos() / e.a);
+                let theta = |phi: f64| {
+                    let (s, c) = sin_cos(phi);
+                    (s / e.b).atan2(c / e.a)
+                };
                 (dphi + wrap_pi(theta(phi0 + dphi) - theta(phi0) - dphi)).abs()
             }
         }

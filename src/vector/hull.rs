@@ -45,16 +45,25 @@ fn sample_normals() -> &'static [kurbo::Vec2; ROOT_SAMPLES] {
 }
 
 /// d gap / d theta = (p_B - p_A) . n'(theta), with p the support points, at the normal `n`
-/// of theta and `dn` of theta + pi/2.
+/// of theta and its derivative `dn`.
 fn gap_slope_at(a: &Ellipse, b: &Ellipse, n: kurbo::Vec2, dn: kurbo::Vec2) -> f64 {
     let offset = |e: &Ellipse| e.support_point(n) - e.center;
     ((b.center - a.center) + offset(b) - offset(a)).dot(dn)
 }
 
 /// The root of `gap` in [lo, hi] where it turns positive (`rising`) or non-positive, by
-/// safeguarded Newton.
-fn refine_root(a: &Ellipse, b: &Ellipse, mut lo: f64, mut hi: f64, rising: bool) -> f64 {
-    let mut x = 0.5 * (lo + hi);
+/// safeguarded Newton from the secant of the samples `f_lo`, `f_hi` (of opposite signs, or
+/// stand-ins of the same signs) at the ends.
+fn refine_root(
+    a: &Ellipse,
+    b: &Ellipse,
+    (mut lo, mut hi): (f64, f64),
+    (f_lo, f_hi): (f64, f64),
+    rising: bool,
+) -> f64 {
+    // The secant's root lies in the bracket; a midpoint start took a Newton step or two more.
+    let w = f_lo / (f_lo - f_hi);
+    let mut x = if w > 0.0 && w < 1.0 { lo + (hi - lo) * w } else { 0.5 * (lo + hi) };
     for _ in 0..60 {
         // The gap and its slope at one normal.
         let n = normal(x);
@@ -67,7 +76,8 @@ fn refine_root(a: &Ellipse, b: &Ellipse, mut lo: f64, mut hi: f64, rising: bool)
         } else {
             hi = x;
         }
-        let slope = gap_slope_at(a, b, n, normal(x + std::f64::consts::FRAC_PI_2));
+        // n turned a quarter: the normal of x + pi/2 without another sine and cosine.
+        let slope = gap_slope_at(a, b, n, kurbo::Vec2::new(-n.y, n.x));
         let newton = x - f / slope;
         let next =
             if slope != 0.0 && newton > lo && newton < hi { newton } else { 0.5 * (lo + hi) };
@@ -117,7 +127,8 @@ pub fn pair_hull(a: &Ellipse, b: &Ellipse) -> PairHull {
         if positive[k] != positive[k1] {
             let lo = TAU * k as f64 / ROOT_SAMPLES as f64;
             let hi = lo + TAU / ROOT_SAMPLES as f64;
-            roots.push((refine_root(a, b, lo, hi, positive[k1]), positive[k1]));
+            let root = refine_root(a, b, (lo, hi), (f[k], f[k1]), positive[k1]);
+            roots.push((root, positive[k1]));
         }
     }
     match roots.len() {

@@ -11,6 +11,7 @@ pub mod fit;
 pub mod hull;
 pub mod pdf;
 pub mod svg;
+mod trig;
 
 use kurbo::{BezPath, PathEl, Rect, Shape};
 
