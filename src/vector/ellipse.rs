@@ -7,7 +7,7 @@
 
 use kurbo::{Arc, BezPath, Point, Vec2};
 
-use super::trig::sin_cos;
+use super::trig::{atan2, sin_cos};
 use crate::stroke::ContactPose;
 
 /// Smallest half axis accepted, mm: keeps degenerate poses finite.
@@ -72,7 +72,7 @@ impl Ellipse {
     /// Ellipse parameter `phi` (point `c + a cos(phi) u + b sin(phi) v`) of the boundary point
     /// with outward normal `n`.
     pub fn phi_of_normal(&self, n: Vec2) -> f64 {
-        (self.b * self.v().dot(n)).atan2(self.a * self.u.dot(n))
+        atan2(self.b * self.v().dot(n), self.a * self.u.dot(n))
     }
 
     pub fn point_at(&self, phi: f64) -> Point {
@@ -88,7 +88,7 @@ impl Ellipse {
 
     /// Rotation of the major axis, rad.
     pub fn angle(&self) -> f64 {
-        self.u.y.atan2(self.u.x)
+        atan2(self.u.y, self.u.x)
     }
 }
 
@@ -242,7 +242,7 @@ impl Seg {
                 // Normal angle in the ellipse frame; it stays within pi/2 of phi.
                 let theta = |phi: f64| {
                     let (s, c) = sin_cos(phi);
-                    (s / e.b).atan2(c / e.a)
+                    atan2(s / e.b, c / e.a)
                 };
                 (dphi + wrap_pi(theta(phi0 + dphi) - theta(phi0) - dphi)).abs()
             }

@@ -574,7 +574,7 @@ fn crossings_along(p: &Seg, q: &Seg) -> Vec<(f64, f64)> {
         }
         Seg::Arc { e, phi0, dphi } => {
             let d = pt - e.center;
-            let phi = (d.dot(e.v()) / e.b).atan2(d.dot(e.u) / e.a);
+            let phi = super::trig::atan2(d.dot(e.v()) / e.b, d.dot(e.u) / e.a);
             // Turned from phi0 in the arc's direction, in [0, 2 pi); just before phi0 is its
             // start.
             let turned = ((phi - phi0) * dphi.signum()).rem_euclid(TAU);

@@ -15,6 +15,7 @@ use kurbo::{
 
 use super::ellipse::{append_chain, chain_segments, Seg};
 use super::segment_count;
+use super::trig::atan2;
 
 /// Tangent turn (rad) at a joint beyond which the chain is cut instead of fitted across.
 pub const CORNER_RAD: f64 = 0.3;
@@ -470,7 +471,7 @@ fn tangent_steps(c: &CubicBez) -> impl Iterator<Item = (Vec2, Vec2)> {
 /// Absolute tangent turning of a cubic, rad, summed over 32 steps (a cusp shows as a half
 /// turn).
 fn cubic_turning(c: &CubicBez) -> f64 {
-    tangent_steps(c).fold(0.0, |total, (prev, v)| total + prev.cross(v).atan2(prev.dot(v)).abs())
+    tangent_steps(c).fold(0.0, |total, (prev, v)| total + atan2(prev.cross(v), prev.dot(v)).abs())
 }
 
 /// Whether [`cubic_turning`] of `c` is at most `limit`, decided without its 32 atan2 calls when
@@ -657,7 +658,7 @@ fn joint_turn(a: &Seg, b: &Seg) -> f64 {
     if da.hypot2() == 0.0 || db.hypot2() == 0.0 {
         return 0.0;
     }
-    da.cross(db).atan2(da.dot(db)).abs()
+    atan2(da.cross(db), da.dot(db)).abs()
 }
 
 /// Fit accuracy of marked pieces (where the bristle's boundary meets itself at more than 120
@@ -982,10 +983,10 @@ pub fn head_on_marks(chains: &[Vec<Seg>], tol: f64) -> Vec<HeadOn> {
             };
             let chord = end - start;
             let (angle, half) = match seg {
-                Seg::Line(..) => (chord.atan2(), 0.0),
+                Seg::Line(..) => (atan2(chord.y, chord.x), 0.0),
                 // Every tangent of an arc, and so every piece's chord, is within the arc's
                 // turning of its chord direction.
-                Seg::Arc { .. } => (chord.atan2(), seg.turning()),
+                Seg::Arc { .. } => (atan2(chord.y, chord.x), seg.turning()),
             };
             // A chord of length l on a curve of curvature radius at least rho: sagitta at most
             // l^2 / (8 rho) (an ellipse's smallest curvature radius is b^2 / a).

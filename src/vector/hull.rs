@@ -199,7 +199,7 @@ pub fn thin_ellipses(ellipses: &[Ellipse], slack_mm: f64) -> Vec<Ellipse> {
 /// `(a - b)` times the turn of the major axis (the support function's largest derivative in
 /// the angle).
 fn hausdorff_bound(p: &Ellipse, q: &Ellipse) -> f64 {
-    let turn = p.u.cross(q.u).atan2(p.u.dot(q.u));
+    let turn = super::trig::atan2(p.u.cross(q.u), p.u.dot(q.u));
     // An ellipse turned by half a turn is the same ellipse.
     let turn = turn.abs().min(std::f64::consts::PI - turn.abs());
     (q.center - p.center).hypot()

@@ -110,6 +110,79 @@ fn kernel_cos(x: f64, y: f64) -> f64 {
     w + (((1.0 - w) - hz) + (z * r - x * y))
 }
 
+/// `y.atan2(x)` within two ulps: fdlibm's (musl's) `atan` on `|y / x|`, with the standard
+/// library's answer for zeros, non-finite numbers and ratios beyond 2^+-60. glibc's `atan2`
+/// cost about 145 instructions a call here; this is about 60.
+#[inline]
+pub fn atan2(y: f64, x: f64) -> f64 {
+    const PI_LO: f64 = f64::from_bits(0x3ca1a62633145c07); // 1.2246467991473531772e-16
+    let (ax, ay) = (x.abs(), y.abs());
+    if !(ax > 0.0 && ay > 0.0 && ax < f64::INFINITY && ay < f64::INFINITY) {
+        return y.atan2(x);
+    }
+    let t = ay / ax;
+    if !(t > 8.673_617_379_884_035e-19 && t < 1.152_921_504_606_847e18) {
+        return y.atan2(x);
+    }
+    let z = atan_positive(t);
+    match (x < 0.0, y < 0.0) {
+        (false, false) => z,
+        (false, true) => -z,
+        (true, false) => std::f64::consts::PI - (z - PI_LO),
+        (true, true) => (z - PI_LO) - std::f64::consts::PI,
+    }
+}
+
+/// atan(t) for finite t > 0: reduced by atan(0.5), atan(1), atan(1.5) or atan(inf) (as a
+/// double-double), then an odd polynomial of degree 23.
+#[inline]
+fn atan_positive(t: f64) -> f64 {
+    const ATAN_HI: [f64; 4] = [
+        f64::from_bits(0x3fddac670561bb4f), // 4.63647609000806093515e-1
+        f64::from_bits(0x3fe921fb54442d18), // 7.85398163397448278999e-1
+        f64::from_bits(0x3fef730bd281f69b), // 9.82793723247329054082e-1
+        f64::from_bits(0x3ff921fb54442d18), // 1.57079632679489655800e0
+    ];
+    const ATAN_LO: [f64; 4] = [
+        f64::from_bits(0x3c7a2b7f222f65e2), // 2.26987774529616870924e-17
+        f64::from_bits(0x3c81a62633145c07), // 3.06161699786838301793e-17
+        f64::from_bits(0x3c7007887af0cbbd), // 1.39033110312309984516e-17
+        f64::from_bits(0x3c91a62633145c07), // 6.12323399573676603587e-17
+    ];
+    const AT: [f64; 11] = [
+        f64::from_bits(0x3fd555555555550d), // 3.33333333333329318027e-1
+        f64::from_bits(0xbfc999999998ebc4), // -1.99999999998764832476e-1
+        f64::from_bits(0x3fc24924920083ff), // 1.42857142725034663711e-1
+        f64::from_bits(0xbfbc71c6fe231671), // -1.11111104054623557880e-1
+        f64::from_bits(0x3fb745cdc54c206e), // 9.09088713343650656196e-2
+        f64::from_bits(0xbfb3b0f2af749a6d), // -7.69187620504482999495e-2
+        f64::from_bits(0x3fb10d66a0d03d51), // 6.66107313738753120669e-2
+        f64::from_bits(0xbfadde2d52defd9a), // -5.83357013379057348645e-2
+        f64::from_bits(0x3fa97b4b24760deb), // 4.97687799461593236017e-2
+        f64::from_bits(0xbfa2b4442c6a6c2f), // -3.65315727442169155270e-2
+        f64::from_bits(0x3f90ad3ae322da11), // 1.62858201153657823623e-2
+    ];
+    let (id, x) = if t < 0.4375 {
+        (None, t)
+    } else if t < 0.6875 {
+        (Some(0), (2.0 * t - 1.0) / (2.0 + t))
+    } else if t < 1.1875 {
+        (Some(1), (t - 1.0) / (t + 1.0))
+    } else if t < 2.4375 {
+        (Some(2), (t - 1.5) / (1.0 + 1.5 * t))
+    } else {
+        (Some(3), -1.0 / t)
+    };
+    let z = x * x;
+    let w = z * z;
+    let s1 = z * (AT[0] + w * (AT[2] + w * (AT[4] + w * (AT[6] + w * (AT[8] + w * AT[10])))));
+    let s2 = w * (AT[1] + w * (AT[3] + w * (AT[5] + w * (AT[7] + w * AT[9]))));
+    match id {
+        None => x - x * (s1 + s2),
+        Some(i) => ATAN_HI[i] - ((x * (s1 + s2) - ATAN_LO[i]) - x),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -183,5 +256,41 @@ mod tests {
         }
         assert!(kurbo::common::cbrt_fast(f64::NAN).is_nan());
         assert_eq!(kurbo::common::cbrt_fast(f64::NEG_INFINITY), f64::NEG_INFINITY);
+    }
+
+    /// Random directions, both signs, ratios from tiny to huge and near the reduction's
+    /// thresholds: within two ulps of the standard library's `atan2`.
+    #[test]
+    fn atan2_is_within_two_ulps_of_the_standard_library() {
+        let mut st: u64 = 17;
+        let mut r = || {
+            st = st.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (st >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut pairs = vec![(0.0, 1.0), (-0.0, -1.0), (1.0, 0.0), (0.0, 0.0), (1e-300, 1e300)];
+        pairs.extend([(f64::INFINITY, 1.0), (1.0, f64::NEG_INFINITY), (f64::NAN, 1.0)]);
+        for &t in &[0.4375, 0.6875, 1.1875, 2.4375, 1.0, 0.5, 1.5] {
+            for v in [t, f64::next_up(t), f64::next_down(t)] {
+                pairs.extend([(v, 1.0), (-v, 1.0), (v, -1.0), (-v, -1.0)]);
+            }
+        }
+        for case in 0..400_000 {
+            let angle = (r() - 0.5) * 2.0 * std::f64::consts::PI;
+            let len = 10f64.powi((r() * 20.0 - 10.0) as i32);
+            let (y, x) = if case % 10 == 0 {
+                ((r() - 0.5) * 1e-12, r() - 0.5)
+            } else {
+                (len * angle.sin(), len * angle.cos())
+            };
+            pairs.push((y, x));
+        }
+        for (y, x) in pairs {
+            let (got, want) = (atan2(y, x), y.atan2(x));
+            if want.is_nan() {
+                assert!(got.is_nan());
+            } else {
+                assert!(ulps(got, want) <= 2, "atan2({y:e}, {x:e}): {got:e} against {want:e}");
+            }
+        }
     }
 }
