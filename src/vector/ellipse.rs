@@ -156,6 +156,15 @@ impl Seg {
         }
     }
 
+    /// The points `self.eval(j / n)` for j = 0 to n (n >= 1): the first and the last as
+    /// `eval` computes them, an arc's others by rotating the one before by the step's angle
+    /// (one sine and cosine for the step instead of one a point). The rotation's rounding grows
+    /// by about an ulp a step (a few 1e-13 of the arc's size after 4096 steps); lines are
+    /// `eval`'s to the bit.
+    pub fn uniform_points(&self, n: usize) -> UniformPoints {
+        UniformPoints { seg: *self, n: n.max(1), j: 0, sc: (0.0, 1.0), step: None }
+    }
+
     /// Segments [`Seg::append_to`] writes at `accuracy_mm`, without writing them: kurbo's arc
     /// subdivision count (`Arc::append_iter`), the same expression.
     pub fn appended_segments(&self, accuracy_mm: f64) -> u64 {
@@ -275,6 +284,43 @@ impl Seg {
     }
 }
 
+/// [`Seg::uniform_points`].
+pub struct UniformPoints {
+    seg: Seg,
+    n: usize,
+    j: usize,
+    /// Sine and cosine of the ellipse parameter at the point before (arcs).
+    sc: (f64, f64),
+    /// Of the step, once a point inside is asked for.
+    step: Option<(f64, f64)>,
+}
+
+impl Iterator for UniformPoints {
+    type Item = Point;
+
+    fn next(&mut self) -> Option<Point> {
+        let (j, n) = (self.j, self.n);
+        if j > n {
+            return None;
+        }
+        self.j += 1;
+        let Seg::Arc { e, phi0, dphi } = self.seg else {
+            return Some(self.seg.eval(j as f64 / n as f64));
+        };
+        let (s, c) = if j == 0 {
+            sin_cos(phi0 + dphi * 0.0)
+        } else if j == n {
+            sin_cos(phi0 + dphi * 1.0)
+        } else {
+            let (sh, ch) = *self.step.get_or_insert_with(|| sin_cos(dphi / n as f64));
+            let (s, c) = self.sc;
+            (s * ch + c * sh, c * ch - s * sh)
+        };
+        self.sc = (s, c);
+        Some(e.center + e.u * (e.a * c) + e.v() * (e.b * s))
+    }
+}
+
 /// Segments [`append_chain`] writes for `chain` at `accuracy_mm`.
 pub fn chain_segments(chain: &[Seg], accuracy_mm: f64) -> u64 {
     chain.iter().map(|s| s.appended_segments(accuracy_mm)).sum()
@@ -366,6 +412,45 @@ mod tests {
                 path.elements().len() as u64 - 1,
                 "{seg:?} at {accuracy}"
             );
+        }
+    }
+
+    /// Random arcs (up to several turns, up to 4096 steps) and lines: every uniform point
+    /// within 8 (n + 1) ulps plus 1e-14 (eval's own rounding of the angle) of the arc's size
+    /// (centre offset plus major half axis) of `eval`'s, the ends and lines `eval`'s exactly.
+    #[test]
+    fn uniform_points_follow_eval() {
+        let mut st: u64 = 29;
+        let mut r = || {
+            st = st.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (st >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for case in 0..3000 {
+            let angle = (r() - 0.5) * 20.0;
+            let (ra, rb) = (1e-3 + 2.0 * r(), 1e-3 + 2.0 * r());
+            let e = Ellipse {
+                center: Point::new(r() * 200.0, r() * 200.0),
+                u: Vec2::new(angle.cos(), angle.sin()),
+                a: ra.max(rb),
+                b: ra.min(rb),
+            };
+            let seg = if case % 5 == 0 {
+                Seg::Line(e.center, Point::new(r(), r()))
+            } else {
+                Seg::Arc { e, phi0: (r() - 0.5) * 20.0, dphi: (r() - 0.5) * 8.0 * PI }
+            };
+            let n = [1, 2, 7, 16, 256, 4096][case % 6];
+            let points: Vec<Point> = seg.uniform_points(n).collect();
+            assert_eq!(points.len(), n + 1);
+            let size = e.center.to_vec2().hypot() + e.a;
+            let bound = (8.0 * (n + 1) as f64 * f64::EPSILON + 1e-14) * size;
+            for (j, p) in points.iter().enumerate() {
+                let want = seg.eval(j as f64 / n as f64);
+                assert!((*p - want).hypot() <= bound, "{seg:?} {j}/{n}: {p:?} {want:?}");
+                if matches!(seg, Seg::Line(..)) || j == 0 || j == n {
+                    assert_eq!(*p, want);
+                }
+            }
         }
     }
 

@@ -590,10 +590,11 @@ fn crossings_along(p: &Seg, q: &Seg) -> Vec<(f64, f64)> {
     }
     let samples = ((p.turning() / 0.01).ceil() as usize).clamp(16, 4096);
     let mut out = Vec::new();
-    let mut prev = implicit(p.eval(0.0));
-    for k in 1..=samples {
+    let mut points = p.uniform_points(samples);
+    let mut prev = points.next().map_or(0.0, implicit);
+    for (k, point) in (1..=samples).zip(points) {
         let (mut lo, mut hi) = ((k - 1) as f64 / samples as f64, k as f64 / samples as f64);
-        let f = implicit(p.eval(hi));
+        let f = implicit(point);
         if (prev > 0.0) != (f > 0.0) {
             let rising = f > 0.0;
             for _ in 0..64 {

@@ -15,7 +15,7 @@ use kurbo::{
 
 use super::ellipse::{append_chain, chain_segments, Seg};
 use super::segment_count;
-use super::trig::atan2;
+use super::trig::{atan2, sin_cos};
 
 /// Tangent turn (rad) at a joint beyond which the chain is cut instead of fitted across.
 pub const CORNER_RAD: f64 = 0.3;
@@ -122,7 +122,7 @@ impl<'a> SmoothRun<'a> {
                 }
             };
             let samples = samples.clamp(1.0, 4096.0) as usize;
-            flat.extend((0..samples).map(|k| seg.eval(k as f64 / samples as f64)));
+            flat.extend(seg.uniform_points(samples).take(samples));
         }
         turning.push(acc);
         moments.push(moment);
@@ -342,21 +342,37 @@ fn piece_moments(seg: &Seg, u0: f64, u1: f64) -> [f64; 3] {
                 dx * (p0.y * p0.y + p0.y * p1.y + p1.y * p1.y) / 3.0,
             ]
         }
-        Seg::Arc { dphi, .. } => {
+        Seg::Arc { e, phi0, dphi } => {
             let parts = ((dphi * (u1 - u0)).abs() / 0.5).ceil().max(1.0) as usize;
+            let width = (u1 - u0) / parts as f64;
+            let half = 0.5 * width;
+            // The parts are equally wide: the nodes' angle offsets from a part's middle are
+            // the same in every part, and the middles a rotation apart, so the 8 points of a
+            // part cost one rotation instead of 8 sines and cosines (hey: 0.06 G).
+            let offsets: [(f64, f64, f64); 4] = std::array::from_fn(|k| {
+                let (w, x) = kurbo::common::GAUSS_LEGENDRE_COEFFS_8_HALF[k];
+                let (sd, cd) = sin_cos(dphi * half * x);
+                (w, sd, cd)
+            });
+            let (mut sm, mut cm) = sin_cos(phi0 + dphi * (u0 + half));
+            let (sw, cw) = sin_cos(dphi * width);
+            let (au, bv) = (e.u * e.a, e.v() * e.b);
             let mut m = [0.0; 3];
-            for k in 0..parts {
-                let a = u0 + (u1 - u0) * k as f64 / parts as f64;
-                let b = u0 + (u1 - u0) * (k + 1) as f64 / parts as f64;
-                let (mid, half) = (0.5 * (a + b), 0.5 * (b - a));
-                for &(w, x) in kurbo::common::GAUSS_LEGENDRE_COEFFS_8 {
-                    let u = mid + x * half;
-                    let (p, d) = seg.eval_deriv(u);
-                    let ydx = w * half * d.x * p.y;
-                    m[0] += ydx;
-                    m[1] += p.x * ydx;
-                    m[2] += p.y * ydx;
+            for _ in 0..parts {
+                for &(w, sd, cd) in &offsets {
+                    for (s, c) in [
+                        (sm * cd - cm * sd, cm * cd + sm * sd),
+                        (sm * cd + cm * sd, cm * cd - sm * sd),
+                    ] {
+                        let p = e.center + au * c + bv * s;
+                        let dx = (bv.x * c - au.x * s) * dphi;
+                        let ydx = w * half * dx * p.y;
+                        m[0] += ydx;
+                        m[1] += p.x * ydx;
+                        m[2] += p.y * ydx;
+                    }
                 }
+                (sm, cm) = (sm * cw + cm * sw, cm * cw - sm * sw);
             }
             m
         }
@@ -949,8 +965,8 @@ pub fn head_on_marks(chains: &[Vec<Seg>], tol: f64) -> Vec<HeadOn> {
     let segs: usize = chains.iter().map(Vec::len).sum();
     let mut infos: Vec<SegInfo> = Vec::with_capacity(segs);
     // An arc's length, start and end each cost sine and cosine calls: computed once (the end
-    // is the last piece's, `eval(1.0)` as `Seg::end` computes it). The lengths first, so that
-    // the pieces are allocated once.
+    // is the last piece's, as `Seg::end` computes it; the points between by rotation). The
+    // lengths first, so that the pieces are allocated once.
     let lengths: Vec<f64> = chains.iter().flatten().map(Seg::length).collect();
     let splits = |length: f64| ((length / step).ceil() as usize).clamp(1, 256);
     let total_pieces: usize = lengths.iter().map(|&l| splits(l)).sum();
@@ -964,11 +980,11 @@ pub fn head_on_marks(chains: &[Vec<Seg>], tol: f64) -> Vec<HeadOn> {
             let length = lengths.next().unwrap_or_else(|| seg.length());
             let k = splits(length);
             let first = pieces.len();
-            let start = seg.start();
+            let mut points = seg.uniform_points(k);
+            let start = points.next().unwrap_or_else(|| seg.start());
             let mut prev = start;
             let mut rect = kurbo::Rect::from_points(prev, prev);
-            for j in 1..=k {
-                let p = seg.eval(j as f64 / k as f64);
+            for p in points {
                 let l = (p - prev).hypot();
                 pieces.push((prev, p));
                 piece_len.push(l);
@@ -1285,6 +1301,54 @@ mod tests {
     use super::*;
     use crate::vector::ellipse::Ellipse;
     use kurbo::Shape;
+    use std::f64::consts::PI;
+
+    /// The rotated Gauss nodes give the moments of the 8-point rule at each node's own sine
+    /// and cosine: random arcs (up to two turns, sub-ranges), within 1e-12 of the integrals'
+    /// scale (coordinates^3 times the sweep).
+    #[test]
+    fn arc_moments_agree_with_the_rule_at_every_node() {
+        let reference = |seg: &Seg, u0: f64, u1: f64| {
+            let Seg::Arc { dphi, .. } = *seg else { unreachable!() };
+            let parts = ((dphi * (u1 - u0)).abs() / 0.5).ceil().max(1.0) as usize;
+            let mut m = [0.0; 3];
+            for k in 0..parts {
+                let a = u0 + (u1 - u0) * k as f64 / parts as f64;
+                let b = u0 + (u1 - u0) * (k + 1) as f64 / parts as f64;
+                let (mid, half) = (0.5 * (a + b), 0.5 * (b - a));
+                for &(w, x) in kurbo::common::GAUSS_LEGENDRE_COEFFS_8 {
+                    let (p, d) = seg.eval_deriv(mid + x * half);
+                    let ydx = w * half * d.x * p.y;
+                    m = [m[0] + ydx, m[1] + p.x * ydx, m[2] + p.y * ydx];
+                }
+            }
+            m
+        };
+        let mut st: u64 = 23;
+        let mut r = || {
+            st = st.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (st >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for _ in 0..20_000 {
+            let angle = (r() - 0.5) * 20.0;
+            let (ra, rb) = (1e-3 + 2.0 * r(), 1e-3 + 2.0 * r());
+            let e = Ellipse {
+                center: Point::new((r() - 0.5) * 4.0, (r() - 0.5) * 4.0),
+                u: Vec2::new(angle.cos(), angle.sin()),
+                a: ra.max(rb),
+                b: ra.min(rb),
+            };
+            let seg = Seg::Arc { e, phi0: (r() - 0.5) * 20.0, dphi: (r() - 0.5) * 8.0 * PI };
+            let (u0, u1) = if r() < 0.5 { (0.0, 1.0) } else { (0.5 * r(), 0.5 + 0.5 * r()) };
+            let (got, want) = (piece_moments(&seg, u0, u1), reference(&seg, u0, u1));
+            let Seg::Arc { dphi, .. } = seg else { unreachable!() };
+            let size = e.center.to_vec2().hypot() + e.a;
+            let scale = size.powi(3) * (dphi * (u1 - u0)).abs();
+            for k in 0..3 {
+                assert!((got[k] - want[k]).abs() <= 1e-12 * scale, "{seg:?} {k}: {got:?} {want:?}");
+            }
+        }
+    }
 
     /// kurbo#602: fitting a fold (out along +x, back past the start) at a loose accuracy
     /// made kurbo's ITP root finder loop forever on a candidate with huge arms; our fit hit
