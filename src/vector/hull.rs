@@ -64,11 +64,16 @@ fn refine_root(
     // The secant's root lies in the bracket; a midpoint start took a Newton step or two more.
     let w = f_lo / (f_lo - f_hi);
     let mut x = if w > 0.0 && w < 1.0 { lo + (hi - lo) * w } else { 0.5 * (lo + hi) };
+    // A few ulps of the supports' size, mm.
+    let noise = 8.0 * f64::EPSILON * (a.a.max(b.a) + (b.center - a.center).hypot());
     for _ in 0..60 {
         // The gap and its slope at one normal.
         let n = normal(x);
         let f = gap_at(a, b, n);
-        if f == 0.0 {
+        if f.abs() <= noise {
+            // Within the gap's own rounding of zero: further steps only follow that noise
+            // (where the contacts barely differ, the slope is small and they wandered on, by
+            // more than 1e-14, until the bracket had been halved that far).
             return x;
         }
         if (f <= 0.0) == rising {
@@ -364,6 +369,64 @@ mod tests {
                 (None, other) => panic!("{other:?} for the same ellipse twice"),
             }
         }
+    }
+
+    /// Random moving, turning, growing and creeping pairs: each root is where a bisection of
+    /// the gap to the last bit puts it, within the gap's rounding over its slope (plus 1e-14).
+    #[test]
+    fn roots_stop_at_the_gaps_rounding() {
+        let mut st: u64 = 31;
+        let mut r = || {
+            st = st.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (st >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut roots = 0;
+        for case in 0..3000 {
+            let (ra, rb) = (0.05 + r(), 0.05 + r());
+            let angle = r() * 6.0;
+            let a = Ellipse {
+                center: Point::new(r() * 100.0, r() * 100.0),
+                u: Vec2::new(angle.cos(), angle.sin()),
+                a: ra.max(rb),
+                b: ra.min(rb),
+            };
+            let step = [1e-4, 0.01, 0.3][case % 3] * r();
+            let turn = angle + (r() - 0.5) * step;
+            let b = Ellipse {
+                center: a.center + Vec2::new(r() - 0.5, r() - 0.5) * step,
+                u: Vec2::new(turn.cos(), turn.sin()),
+                a: a.a * (1.0 + (r() - 0.5) * step),
+                b: a.b * (1.0 + (r() - 0.5) * step * 0.5),
+            };
+            let found: Vec<(f64, bool)> = match pair_hull(&a, &b) {
+                PairHull::Regular { right, left } => vec![(right, true), (left, false)],
+                PairHull::General(roots) => roots,
+                PairHull::Contained { .. } => continue,
+            };
+            let noise = 8.0 * f64::EPSILON * (a.a.max(b.a) + (b.center - a.center).hypot());
+            for (x, rising) in found {
+                // A bracket around x where the gap changes sign, bisected to the last bit.
+                let g = |t: f64| gap_at(&a, &b, normal(t));
+                let (mut lo, mut hi) = (x - 0.05, x + 0.05);
+                if (g(lo) > 0.0) == (g(hi) > 0.0) {
+                    continue;
+                }
+                while hi - lo > 4.0 * f64::EPSILON * hi.abs().max(1.0) {
+                    let mid = 0.5 * (lo + hi);
+                    if (g(mid) > 0.0) == rising {
+                        hi = mid;
+                    } else {
+                        lo = mid;
+                    }
+                }
+                let n = normal(x);
+                let slope = gap_slope_at(&a, &b, n, Vec2::new(-n.y, n.x)).abs();
+                let bound = 2.0 * noise / slope.max(1e-300) + 1e-14;
+                assert!((x - lo).abs() <= bound, "{a:?} {b:?}: {x} against {lo} (bound {bound})");
+                roots += 1;
+            }
+        }
+        assert!(roots > 2000, "{roots} roots checked");
     }
 
     #[test]
