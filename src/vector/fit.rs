@@ -220,8 +220,7 @@ impl<'a> SmoothRun<'a> {
     /// a local minimum can only overstate a distance, which makes the check stricter.
     fn cubic_within(&self, c: &CubicBez, t0: f64, t1: f64, tol: f64) -> bool {
         let pts = self.check_points(t0, t1);
-        let d1 = c.deriv();
-        let d2 = d1.deriv();
+        let poly = PowerCubic::new(c);
         // Source to cubic.
         let mut tc = 0.0;
         for q in &pts {
@@ -230,9 +229,9 @@ impl<'a> SmoothRun<'a> {
             // the offset just computed is the one at the final t.
             let mut at_t = None;
             for _ in 0..4 {
-                let r = c.eval(t) - *q;
-                let v = d1.eval(t).to_vec2();
-                let denom = v.hypot2() + r.dot(d2.eval(t).to_vec2());
+                let (p, v, dv) = poly.eval_derivs(t);
+                let r = p - *q;
+                let denom = v.hypot2() + r.dot(dv);
                 let step = if denom > 0.0 { r.dot(v) / denom } else { 0.0 };
                 let next = (t - step).clamp(0.0, 1.0);
                 if next.to_bits() == t.to_bits() {
@@ -241,7 +240,7 @@ impl<'a> SmoothRun<'a> {
                 }
                 t = next;
             }
-            if at_t.unwrap_or_else(|| c.eval(t) - *q).hypot() <= tol {
+            if at_t.unwrap_or_else(|| poly.eval(t) - *q).hypot() <= tol {
                 tc = t;
             } else if cubic_distance(c, *q) > tol {
                 return false;
@@ -253,7 +252,7 @@ impl<'a> SmoothRun<'a> {
         let samples = (2 * segs).clamp(16, 2048);
         let mut cur = 0;
         for k in 1..samples {
-            let p = c.eval(k as f64 / samples as f64);
+            let p = poly.eval(k as f64 / samples as f64);
             let dist = |j: usize| point_segment_distance(p, pts[j], pts[j + 1]);
             let mut best = dist(cur);
             // A sample passes exactly when some segment is within `limit`, however it is
@@ -318,6 +317,41 @@ fn partition_point_from<T>(slice: &[T], hint: usize, pred: impl Fn(&T) -> bool) 
         lo + slice[lo..hi].partition_point(pred)
     } else {
         h
+    }
+}
+
+/// A cubic in the power basis, `a + b t + c t^2 + d t^3`: a point with its first and second
+/// derivatives costs about half the operations of kurbo's Bernstein forms of the cubic, its
+/// derivative and its second derivative (the checks' nearest-point steps make about 40 % of
+/// `cubic_within`'s evaluations). It rounds differently, by about an ulp of the control
+/// points' size.
+struct PowerCubic {
+    a: Vec2,
+    b: Vec2,
+    c: Vec2,
+    d: Vec2,
+}
+
+impl PowerCubic {
+    fn new(c: &CubicBez) -> PowerCubic {
+        let (p0, p1, p2, p3) = (c.p0.to_vec2(), c.p1.to_vec2(), c.p2.to_vec2(), c.p3.to_vec2());
+        PowerCubic {
+            a: p0,
+            b: (p1 - p0) * 3.0,
+            c: (p2 - p1 * 2.0 + p0) * 3.0,
+            d: p3 - p0 + (p1 - p2) * 3.0,
+        }
+    }
+
+    fn eval(&self, t: f64) -> Point {
+        (self.a + (self.b + (self.c + self.d * t) * t) * t).to_point()
+    }
+
+    /// The point, first and second derivatives at `t`.
+    fn eval_derivs(&self, t: f64) -> (Point, Vec2, Vec2) {
+        let c2 = self.c * 2.0;
+        let d3 = self.d * 3.0;
+        (self.eval(t), self.b + (c2 + d3 * t) * t, c2 + d3 * (2.0 * t))
     }
 }
 
@@ -1302,6 +1336,25 @@ mod tests {
     use crate::vector::ellipse::Ellipse;
     use kurbo::Shape;
     use std::f64::consts::PI;
+
+    /// Random cubics (control points up to 10 mm from the origin): the power basis's point
+    /// and derivatives within 1e-13 of kurbo's.
+    #[test]
+    fn power_cubic_agrees_with_kurbo() {
+        let mut st = 41;
+        for _ in 0..20_000 {
+            let mut pt = || Point::new((lcg(&mut st) - 0.5) * 20.0, (lcg(&mut st) - 0.5) * 20.0);
+            let c = CubicBez::new(pt(), pt(), pt(), pt());
+            let poly = PowerCubic::new(&c);
+            let t = lcg(&mut st);
+            let (p, v, dv) = poly.eval_derivs(t);
+            let (d1, d2) = (c.deriv(), c.deriv().deriv());
+            assert!((p - c.eval(t)).hypot() < 1e-13, "{c:?} {t}");
+            assert!((poly.eval(t) - c.eval(t)).hypot() < 1e-13, "{c:?} {t}");
+            assert!((v - d1.eval(t).to_vec2()).hypot() < 1e-12, "{c:?} {t}");
+            assert!((dv - d2.eval(t).to_vec2()).hypot() < 1e-12, "{c:?} {t}");
+        }
+    }
 
     /// The rotated Gauss nodes give the moments of the 8-point rule at each node's own sine
     /// and cosine: random arcs (up to two turns, sub-ranges), within 1e-12 of the integrals'
