@@ -1001,18 +1001,24 @@ pub fn head_on_marks(chains: &[Vec<Seg>], tol: f64) -> Vec<HeadOn> {
     // An arc's length, start and end each cost sine and cosine calls: computed once (the end
     // is the last piece's, as `Seg::end` computes it; the points between by rotation). The
     // lengths first, so that the pieces are allocated once.
-    let lengths: Vec<f64> = chains.iter().flatten().map(Seg::length).collect();
     let splits = |length: f64| ((length / step).ceil() as usize).clamp(1, 256);
-    let total_pieces: usize = lengths.iter().map(|&l| splits(l)).sum();
+    let sized: Vec<(f64, usize)> = chains
+        .iter()
+        .flatten()
+        .map(|seg| {
+            let length = seg.length();
+            (length, splits(length))
+        })
+        .collect();
+    let total_pieces: usize = sized.iter().map(|&(_, k)| k).sum();
     pieces.reserve(total_pieces);
     along.reserve(total_pieces);
     let mut piece_len: Vec<f64> = Vec::with_capacity(total_pieces);
-    let mut lengths = lengths.into_iter();
+    let mut sized = sized.into_iter();
     for (c, chain) in chains.iter().enumerate() {
         let mut total = 0.0;
         for (i, seg) in chain.iter().enumerate() {
-            let length = lengths.next().unwrap_or_else(|| seg.length());
-            let k = splits(length);
+            let (length, k) = sized.next().unwrap_or_else(|| (seg.length(), splits(seg.length())));
             let first = pieces.len();
             let mut points = seg.uniform_points(k);
             let start = points.next().unwrap_or_else(|| seg.start());
