@@ -7,6 +7,7 @@
 
 use kurbo::{Arc, BezPath, Point, Vec2};
 
+use super::trig::{atan2, sin_cos};
 use crate::stroke::ContactPose;
 
 /// Smallest half axis accepted, mm: keeps degenerate poses finite.
@@ -71,29 +72,29 @@ impl Ellipse {
     /// Ellipse parameter `phi` (point `c + a cos(phi) u + b sin(phi) v`) of the boundary point
     /// with outward normal `n`.
     pub fn phi_of_normal(&self, n: Vec2) -> f64 {
-        (self.b * self.v().dot(n)).atan2(self.a * self.u.dot(n))
+        atan2(self.b * self.v().dot(n), self.a * self.u.dot(n))
     }
 
     pub fn point_at(&self, phi: f64) -> Point {
-        let (s, c) = phi.sin_cos();
+        let (s, c) = sin_cos(phi);
         self.center + self.u * (self.a * c) + self.v() * (self.b * s)
     }
 
     /// d point / d phi.
     pub fn deriv_at(&self, phi: f64) -> Vec2 {
-        let (s, c) = phi.sin_cos();
+        let (s, c) = sin_cos(phi);
         self.u * (-self.a * s) + self.v() * (self.b * c)
     }
 
     /// Rotation of the major axis, rad.
     pub fn angle(&self) -> f64 {
-        self.u.y.atan2(self.u.x)
+        atan2(self.u.y, self.u.x)
     }
 }
 
 /// Unit normal of angle `theta`.
 pub fn normal(theta: f64) -> Vec2 {
-    let (s, c) = theta.sin_cos();
+    let (s, c) = sin_cos(theta);
     Vec2::new(c, s)
 }
 
@@ -142,6 +143,41 @@ impl Seg {
         }
     }
 
+    /// `(self.eval(t), self.deriv(t))`, bit for bit, from one sine and cosine.
+    pub fn eval_deriv(&self, t: f64) -> (Point, Vec2) {
+        match *self {
+            Seg::Line(p0, p1) => (p0.lerp(p1, t), p1 - p0),
+            Seg::Arc { e, phi0, dphi } => {
+                let (s, c) = sin_cos(phi0 + dphi * t);
+                let v = e.v();
+                let p = e.center + e.u * (e.a * c) + v * (e.b * s);
+                (p, (e.u * (-e.a * s) + v * (e.b * c)) * dphi)
+            }
+        }
+    }
+
+    /// The points `self.eval(j / n)` for j = 0 to n (n >= 1): the first and the last as
+    /// `eval` computes them, an arc's others by rotating the one before by the step's angle
+    /// (one sine and cosine for the step instead of one a point). The rotation's rounding grows
+    /// by about an ulp a step (a few 1e-13 of the arc's size after 4096 steps); lines are
+    /// `eval`'s to the bit.
+    pub fn uniform_points(&self, n: usize) -> UniformPoints {
+        UniformPoints { seg: *self, n: n.max(1), j: 0, sc: (0.0, 1.0), step: None }
+    }
+
+    /// Segments [`Seg::append_to`] writes at `accuracy_mm`, without writing them: kurbo's arc
+    /// subdivision count (`Arc::append_iter`), the same expression.
+    pub fn appended_segments(&self, accuracy_mm: f64) -> u64 {
+        match *self {
+            Seg::Line(..) => 1,
+            Seg::Arc { e, dphi, .. } => {
+                let scaled_err = e.a.max(e.b) / accuracy_mm;
+                let n_err = (1.1163 * scaled_err).powf(1.0 / 6.0).max(3.999_999);
+                (n_err * dphi.abs() * (1.0 / (2.0 * std::f64::consts::PI))).ceil() as u64
+            }
+        }
+    }
+
     /// d point / d t.
     pub fn deriv(&self, t: f64) -> Vec2 {
         match *self {
@@ -174,8 +210,8 @@ impl Seg {
                 // by rotation: two sin_cos calls instead of N.
                 const N: usize = 8;
                 let h = dphi / N as f64;
-                let (mut s, mut c) = (phi0 + 0.5 * h).sin_cos();
-                let (sh, ch) = h.sin_cos();
+                let (mut s, mut c) = sin_cos(phi0 + 0.5 * h);
+                let (sh, ch) = sin_cos(h);
                 let (a2, b2) = (e.a * e.a, e.b * e.b);
                 let mut sum = 0.0;
                 for _ in 0..N {
@@ -213,7 +249,10 @@ impl Seg {
             Seg::Line(..) => 0.0,
             Seg::Arc { e, phi0, dphi } => {
                 // Normal angle in the ellipse frame; it stays within pi/2 of phi.
-                let theta = |phi: f64| (phi.sin() / e.b).atan2(phi.cos() / e.a);
+                let theta = |phi: f64| {
+                    let (s, c) = sin_cos(phi);
+                    atan2(s / e.b, c / e.a)
+                };
                 (dphi + wrap_pi(theta(phi0 + dphi) - theta(phi0) - dphi)).abs()
             }
         }
@@ -243,6 +282,48 @@ impl Seg {
             }
         }
     }
+}
+
+/// [`Seg::uniform_points`].
+pub struct UniformPoints {
+    seg: Seg,
+    n: usize,
+    j: usize,
+    /// Sine and cosine of the ellipse parameter at the point before (arcs).
+    sc: (f64, f64),
+    /// Of the step, once a point inside is asked for.
+    step: Option<(f64, f64)>,
+}
+
+impl Iterator for UniformPoints {
+    type Item = Point;
+
+    fn next(&mut self) -> Option<Point> {
+        let (j, n) = (self.j, self.n);
+        if j > n {
+            return None;
+        }
+        self.j += 1;
+        let Seg::Arc { e, phi0, dphi } = self.seg else {
+            return Some(self.seg.eval(j as f64 / n as f64));
+        };
+        let (s, c) = if j == 0 {
+            sin_cos(phi0 + dphi * 0.0)
+        } else if j == n {
+            sin_cos(phi0 + dphi * 1.0)
+        } else {
+            let (sh, ch) = *self.step.get_or_insert_with(|| sin_cos(dphi / n as f64));
+            let (s, c) = self.sc;
+            (s * ch + c * sh, c * ch - s * sh)
+        };
+        self.sc = (s, c);
+        Some(e.center + e.u * (e.a * c) + e.v() * (e.b * s))
+    }
+}
+
+/// Segments [`append_chain`] writes for `chain` at `accuracy_mm`.
+pub fn chain_segments(chain: &[Seg], accuracy_mm: f64) -> u64 {
+    chain.iter().map(|s| s.appended_segments(accuracy_mm)).sum()
 }
 
 /// Appends a closed chain of pieces to `path` as one subpath.
@@ -292,6 +373,84 @@ mod tests {
         }
         for x in xs {
             assert_eq!(wrap_pi(x).to_bits(), reference(x).to_bits(), "{x}");
+        }
+    }
+
+    /// Random pieces: `eval_deriv` is `eval` and `deriv` to the bit, and `appended_segments`
+    /// counts what `append_to` writes.
+    #[test]
+    fn eval_deriv_and_segment_count_agree_with_the_pieces() {
+        let mut st: u64 = 5;
+        let mut r = || {
+            st = st.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (st >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for case in 0..20_000 {
+            let angle = (r() - 0.5) * 20.0;
+            let (ra, rb) = (1e-3 + 2.0 * r(), 1e-3 + 2.0 * r());
+            let e = Ellipse {
+                center: Point::new(r() * 200.0, r() * 200.0),
+                u: Vec2::new(angle.cos(), angle.sin()),
+                a: ra.max(rb),
+                b: ra.min(rb),
+            };
+            let seg = if case % 5 == 0 {
+                Seg::Line(Point::new(r(), r()), Point::new(r(), r()))
+            } else {
+                let dphi = if case % 7 == 0 { 0.0 } else { (r() - 0.5) * 4.0 * PI };
+                Seg::Arc { e, phi0: (r() - 0.5) * 20.0, dphi }
+            };
+            let t = r();
+            let (p, d) = seg.eval_deriv(t);
+            assert_eq!((p, d), (seg.eval(t), seg.deriv(t)), "{seg:?} at {t}");
+            let accuracy = [1e-4, 1e-3, 0.01, 0.1][case % 4];
+            let mut path = BezPath::new();
+            path.move_to(seg.start());
+            seg.append_to(&mut path, accuracy);
+            assert_eq!(
+                seg.appended_segments(accuracy),
+                path.elements().len() as u64 - 1,
+                "{seg:?} at {accuracy}"
+            );
+        }
+    }
+
+    /// Random arcs (up to several turns, up to 4096 steps) and lines: every uniform point
+    /// within 8 (n + 1) ulps plus 1e-14 (eval's own rounding of the angle) of the arc's size
+    /// (centre offset plus major half axis) of `eval`'s, the ends and lines `eval`'s exactly.
+    #[test]
+    fn uniform_points_follow_eval() {
+        let mut st: u64 = 29;
+        let mut r = || {
+            st = st.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (st >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for case in 0..3000 {
+            let angle = (r() - 0.5) * 20.0;
+            let (ra, rb) = (1e-3 + 2.0 * r(), 1e-3 + 2.0 * r());
+            let e = Ellipse {
+                center: Point::new(r() * 200.0, r() * 200.0),
+                u: Vec2::new(angle.cos(), angle.sin()),
+                a: ra.max(rb),
+                b: ra.min(rb),
+            };
+            let seg = if case % 5 == 0 {
+                Seg::Line(e.center, Point::new(r(), r()))
+            } else {
+                Seg::Arc { e, phi0: (r() - 0.5) * 20.0, dphi: (r() - 0.5) * 8.0 * PI }
+            };
+            let n = [1, 2, 7, 16, 256, 4096][case % 6];
+            let points: Vec<Point> = seg.uniform_points(n).collect();
+            assert_eq!(points.len(), n + 1);
+            let size = e.center.to_vec2().hypot() + e.a;
+            let bound = (8.0 * (n + 1) as f64 * f64::EPSILON + 1e-14) * size;
+            for (j, p) in points.iter().enumerate() {
+                let want = seg.eval(j as f64 / n as f64);
+                assert!((*p - want).hypot() <= bound, "{seg:?} {j}/{n}: {p:?} {want:?}");
+                if matches!(seg, Seg::Line(..)) || j == 0 || j == n {
+                    assert_eq!(*p, want);
+                }
+            }
         }
     }
 

@@ -274,8 +274,11 @@ fn outline(e: &[Ellipse], steps: &[(f64, f64)], chains: &mut Vec<Chain>) {
         if visited[first] {
             continue;
         }
-        let mut segs = Vec::new();
-        let mut tags = Vec::new();
+        // An unsplit outline has a line and an arc per tangent; growing a long one by
+        // doubling copied it about twice over (hey: 0.02 G).
+        let cap = if first == 1 { 4 * m } else { 0 };
+        let mut segs = Vec::with_capacity(cap);
+        let mut tags = Vec::with_capacity(cap);
         let mut id = first;
         // End on the first line, so that the arc closing the loop sits between two lines
         // where the fishtail trimming sees it (pushed last rather than rotated there: the
@@ -571,7 +574,7 @@ fn crossings_along(p: &Seg, q: &Seg) -> Vec<(f64, f64)> {
         }
         Seg::Arc { e, phi0, dphi } => {
             let d = pt - e.center;
-            let phi = (d.dot(e.v()) / e.b).atan2(d.dot(e.u) / e.a);
+            let phi = super::trig::atan2(d.dot(e.v()) / e.b, d.dot(e.u) / e.a);
             // Turned from phi0 in the arc's direction, in [0, 2 pi); just before phi0 is its
             // start.
             let turned = ((phi - phi0) * dphi.signum()).rem_euclid(TAU);
@@ -587,10 +590,11 @@ fn crossings_along(p: &Seg, q: &Seg) -> Vec<(f64, f64)> {
     }
     let samples = ((p.turning() / 0.01).ceil() as usize).clamp(16, 4096);
     let mut out = Vec::new();
-    let mut prev = implicit(p.eval(0.0));
-    for k in 1..=samples {
+    let mut points = p.uniform_points(samples);
+    let mut prev = points.next().map_or(0.0, implicit);
+    for (k, point) in (1..=samples).zip(points) {
         let (mut lo, mut hi) = ((k - 1) as f64 / samples as f64, k as f64 / samples as f64);
-        let f = implicit(p.eval(hi));
+        let f = implicit(point);
         if (prev > 0.0) != (f > 0.0) {
             let rising = f > 0.0;
             for _ in 0..64 {

@@ -13,8 +13,9 @@ use kurbo::{
     PathEl, Point, Vec2,
 };
 
-use super::ellipse::{append_chain, Seg};
+use super::ellipse::{append_chain, chain_segments, Seg};
 use super::segment_count;
+use super::trig::{atan2, sin_cos};
 
 /// Tangent turn (rad) at a joint beyond which the chain is cut instead of fitted across.
 pub const CORNER_RAD: f64 = 0.3;
@@ -121,7 +122,7 @@ impl<'a> SmoothRun<'a> {
                 }
             };
             let samples = samples.clamp(1.0, 4096.0) as usize;
-            flat.extend((0..samples).map(|k| seg.eval(k as f64 / samples as f64)));
+            flat.extend(seg.uniform_points(samples).take(samples));
         }
         turning.push(acc);
         moments.push(moment);
@@ -219,8 +220,7 @@ impl<'a> SmoothRun<'a> {
     /// a local minimum can only overstate a distance, which makes the check stricter.
     fn cubic_within(&self, c: &CubicBez, t0: f64, t1: f64, tol: f64) -> bool {
         let pts = self.check_points(t0, t1);
-        let d1 = c.deriv();
-        let d2 = d1.deriv();
+        let poly = PowerCubic::new(c);
         // Source to cubic.
         let mut tc = 0.0;
         for q in &pts {
@@ -229,9 +229,9 @@ impl<'a> SmoothRun<'a> {
             // the offset just computed is the one at the final t.
             let mut at_t = None;
             for _ in 0..4 {
-                let r = c.eval(t) - *q;
-                let v = d1.eval(t).to_vec2();
-                let denom = v.hypot2() + r.dot(d2.eval(t).to_vec2());
+                let (p, v, dv) = poly.eval_derivs(t);
+                let r = p - *q;
+                let denom = v.hypot2() + r.dot(dv);
                 let step = if denom > 0.0 { r.dot(v) / denom } else { 0.0 };
                 let next = (t - step).clamp(0.0, 1.0);
                 if next.to_bits() == t.to_bits() {
@@ -240,7 +240,7 @@ impl<'a> SmoothRun<'a> {
                 }
                 t = next;
             }
-            if at_t.unwrap_or_else(|| c.eval(t) - *q).hypot() <= tol {
+            if at_t.unwrap_or_else(|| poly.eval(t) - *q).hypot() <= tol {
                 tc = t;
             } else if cubic_distance(c, *q) > tol {
                 return false;
@@ -252,7 +252,7 @@ impl<'a> SmoothRun<'a> {
         let samples = (2 * segs).clamp(16, 2048);
         let mut cur = 0;
         for k in 1..samples {
-            let p = c.eval(k as f64 / samples as f64);
+            let p = poly.eval(k as f64 / samples as f64);
             let dist = |j: usize| point_segment_distance(p, pts[j], pts[j + 1]);
             let mut best = dist(cur);
             // A sample passes exactly when some segment is within `limit`, however it is
@@ -320,6 +320,41 @@ fn partition_point_from<T>(slice: &[T], hint: usize, pred: impl Fn(&T) -> bool) 
     }
 }
 
+/// A cubic in the power basis, `a + b t + c t^2 + d t^3`: a point with its first and second
+/// derivatives costs about half the operations of kurbo's Bernstein forms of the cubic, its
+/// derivative and its second derivative (the checks' nearest-point steps make about 40 % of
+/// `cubic_within`'s evaluations). It rounds differently, by about an ulp of the control
+/// points' size.
+struct PowerCubic {
+    a: Vec2,
+    b: Vec2,
+    c: Vec2,
+    d: Vec2,
+}
+
+impl PowerCubic {
+    fn new(c: &CubicBez) -> PowerCubic {
+        let (p0, p1, p2, p3) = (c.p0.to_vec2(), c.p1.to_vec2(), c.p2.to_vec2(), c.p3.to_vec2());
+        PowerCubic {
+            a: p0,
+            b: (p1 - p0) * 3.0,
+            c: (p2 - p1 * 2.0 + p0) * 3.0,
+            d: p3 - p0 + (p1 - p2) * 3.0,
+        }
+    }
+
+    fn eval(&self, t: f64) -> Point {
+        (self.a + (self.b + (self.c + self.d * t) * t) * t).to_point()
+    }
+
+    /// The point, first and second derivatives at `t`.
+    fn eval_derivs(&self, t: f64) -> (Point, Vec2, Vec2) {
+        let c2 = self.c * 2.0;
+        let d3 = self.d * 3.0;
+        (self.eval(t), self.b + (c2 + d3 * t) * t, c2 + d3 * (2.0 * t))
+    }
+}
+
 /// Distance from `p` to the segment a-b.
 fn point_segment_distance(p: Point, a: Point, b: Point) -> f64 {
     let d = b - a;
@@ -341,21 +376,37 @@ fn piece_moments(seg: &Seg, u0: f64, u1: f64) -> [f64; 3] {
                 dx * (p0.y * p0.y + p0.y * p1.y + p1.y * p1.y) / 3.0,
             ]
         }
-        Seg::Arc { dphi, .. } => {
+        Seg::Arc { e, phi0, dphi } => {
             let parts = ((dphi * (u1 - u0)).abs() / 0.5).ceil().max(1.0) as usize;
+            let width = (u1 - u0) / parts as f64;
+            let half = 0.5 * width;
+            // The parts are equally wide: the nodes' angle offsets from a part's middle are
+            // the same in every part, and the middles a rotation apart, so the 8 points of a
+            // part cost one rotation instead of 8 sines and cosines (hey: 0.06 G).
+            let offsets: [(f64, f64, f64); 4] = std::array::from_fn(|k| {
+                let (w, x) = kurbo::common::GAUSS_LEGENDRE_COEFFS_8_HALF[k];
+                let (sd, cd) = sin_cos(dphi * half * x);
+                (w, sd, cd)
+            });
+            let (mut sm, mut cm) = sin_cos(phi0 + dphi * (u0 + half));
+            let (sw, cw) = sin_cos(dphi * width);
+            let (au, bv) = (e.u * e.a, e.v() * e.b);
             let mut m = [0.0; 3];
-            for k in 0..parts {
-                let a = u0 + (u1 - u0) * k as f64 / parts as f64;
-                let b = u0 + (u1 - u0) * (k + 1) as f64 / parts as f64;
-                let (mid, half) = (0.5 * (a + b), 0.5 * (b - a));
-                for &(w, x) in kurbo::common::GAUSS_LEGENDRE_COEFFS_8 {
-                    let u = mid + x * half;
-                    let (p, d) = (seg.eval(u), seg.deriv(u));
-                    let ydx = w * half * d.x * p.y;
-                    m[0] += ydx;
-                    m[1] += p.x * ydx;
-                    m[2] += p.y * ydx;
+            for _ in 0..parts {
+                for &(w, sd, cd) in &offsets {
+                    for (s, c) in [
+                        (sm * cd - cm * sd, cm * cd + sm * sd),
+                        (sm * cd + cm * sd, cm * cd - sm * sd),
+                    ] {
+                        let p = e.center + au * c + bv * s;
+                        let dx = (bv.x * c - au.x * s) * dphi;
+                        let ydx = w * half * dx * p.y;
+                        m[0] += ydx;
+                        m[1] += p.x * ydx;
+                        m[2] += p.y * ydx;
+                    }
                 }
+                (sm, cm) = (sm * cw + cm * sw, cm * cw - sm * sw);
             }
             m
         }
@@ -403,21 +454,23 @@ impl ParamCurveFit for SmoothRun<'_> {
         let (i, u) = self.locate(t, sign);
         let seg = &self.segs[i];
         let unit = |v: Vec2| v / v.hypot().max(1e-300);
+        let (p, d) = seg.eval_deriv(u);
         let tangent = if u == 0.0 && i > 0 {
-            unit(self.segs[i - 1].deriv(1.0)) + unit(seg.deriv(0.0))
+            unit(self.segs[i - 1].deriv(1.0)) + unit(d)
         } else if u == 1.0 && i + 1 < self.segs.len() {
-            unit(seg.deriv(1.0)) + unit(self.segs[i + 1].deriv(0.0))
+            unit(d) + unit(self.segs[i + 1].deriv(0.0))
         } else {
-            seg.deriv(u)
+            d
         };
-        CurveFitSample { p: seg.eval(u), tangent }
+        CurveFitSample { p, tangent }
     }
 
     fn sample_pt_deriv(&self, t: f64) -> (Point, Vec2) {
         let (i, u) = self.locate(t, 1.0);
         let seg = &self.segs[i];
         let scale = 1.0 / (self.knots[i + 1] - self.knots[i]).max(1e-300);
-        (seg.eval(u), seg.deriv(u) * scale)
+        let (p, d) = seg.eval_deriv(u);
+        (p, d * scale)
     }
 
     /// Exact per piece (kurbo's default quadrature over a range of many pieces with small
@@ -468,7 +521,7 @@ fn tangent_steps(c: &CubicBez) -> impl Iterator<Item = (Vec2, Vec2)> {
 /// Absolute tangent turning of a cubic, rad, summed over 32 steps (a cusp shows as a half
 /// turn).
 fn cubic_turning(c: &CubicBez) -> f64 {
-    tangent_steps(c).fold(0.0, |total, (prev, v)| total + prev.cross(v).atan2(prev.dot(v)).abs())
+    tangent_steps(c).fold(0.0, |total, (prev, v)| total + atan2(prev.cross(v), prev.dot(v)).abs())
 }
 
 /// Whether [`cubic_turning`] of `c` is at most `limit`, decided without its 32 atan2 calls when
@@ -655,7 +708,7 @@ fn joint_turn(a: &Seg, b: &Seg) -> f64 {
     if da.hypot2() == 0.0 || db.hypot2() == 0.0 {
         return 0.0;
     }
-    da.cross(db).atan2(da.dot(db)).abs()
+    atan2(da.cross(db), da.dot(db)).abs()
 }
 
 /// Fit accuracy of marked pieces (where the bristle's boundary meets itself at more than 120
@@ -754,11 +807,10 @@ fn fit_local_chain(segs: &[Seg], head_on: &HeadOn, tol: f64, path: &mut BezPath)
     bounds.push(n);
     // The exact chain itself when it is already small (hulls of flat contacts: four lines and
     // four sharp tips); otherwise whichever of exact and fitted has fewer segments.
-    let mut raw = BezPath::new();
-    append_chain(&rotated, &mut raw, exact_acc);
-    let raw_count = segment_count(&raw);
+    // Counted without writing it: most chains are fitted.
+    let raw_count = chain_segments(&rotated, exact_acc);
     if n > 1 && raw_count <= SMALL_CHAIN_SEGMENTS {
-        path.extend(raw);
+        append_chain(&rotated, path, exact_acc);
         report.raw_segments = raw_count;
         return report;
     }
@@ -845,6 +897,8 @@ fn fit_local_chain(segs: &[Seg], head_on: &HeadOn, tol: f64, path: &mut BezPath)
             raw_segments: raw_count,
             ..FitReport::default()
         };
+        let mut raw = BezPath::new();
+        append_chain(&rotated, &mut raw, exact_acc);
         raw
     } else {
         fitted
@@ -883,9 +937,7 @@ fn written_exactly(segs: &[Seg], tol: f64) -> bool {
     match segs {
         [] | [Seg::Arc { .. }] => true,
         _ if segs.len() as u64 <= SMALL_CHAIN_SEGMENTS => {
-            let mut raw = BezPath::new();
-            append_chain(segs, &mut raw, tol * EXACT_ARC_FRACTION);
-            segment_count(&raw) <= SMALL_CHAIN_SEGMENTS
+            chain_segments(segs, tol * EXACT_ARC_FRACTION) <= SMALL_CHAIN_SEGMENTS
         }
         _ => false,
     }
@@ -946,22 +998,33 @@ pub fn head_on_marks(chains: &[Vec<Seg>], tol: f64) -> Vec<HeadOn> {
     }
     let segs: usize = chains.iter().map(Vec::len).sum();
     let mut infos: Vec<SegInfo> = Vec::with_capacity(segs);
-    pieces.reserve(2 * segs);
-    along.reserve(2 * segs);
-    let mut piece_len: Vec<f64> = Vec::with_capacity(2 * segs);
+    // An arc's length, start and end each cost sine and cosine calls: computed once (the end
+    // is the last piece's, as `Seg::end` computes it; the points between by rotation). The
+    // lengths first, so that the pieces are allocated once.
+    let splits = |length: f64| ((length / step).ceil() as usize).clamp(1, 256);
+    let sized: Vec<(f64, usize)> = chains
+        .iter()
+        .flatten()
+        .map(|seg| {
+            let length = seg.length();
+            (length, splits(length))
+        })
+        .collect();
+    let total_pieces: usize = sized.iter().map(|&(_, k)| k).sum();
+    pieces.reserve(total_pieces);
+    along.reserve(total_pieces);
+    let mut piece_len: Vec<f64> = Vec::with_capacity(total_pieces);
+    let mut sized = sized.into_iter();
     for (c, chain) in chains.iter().enumerate() {
         let mut total = 0.0;
         for (i, seg) in chain.iter().enumerate() {
-            // An arc's length, start and end each cost sine and cosine calls: computed once
-            // (the end is the last piece's, `eval(1.0)` as `Seg::end` computes it).
-            let length = seg.length();
-            let k = ((length / step).ceil() as usize).clamp(1, 256);
+            let (length, k) = sized.next().unwrap_or_else(|| (seg.length(), splits(seg.length())));
             let first = pieces.len();
-            let start = seg.start();
+            let mut points = seg.uniform_points(k);
+            let start = points.next().unwrap_or_else(|| seg.start());
             let mut prev = start;
             let mut rect = kurbo::Rect::from_points(prev, prev);
-            for j in 1..=k {
-                let p = seg.eval(j as f64 / k as f64);
+            for p in points {
                 let l = (p - prev).hypot();
                 pieces.push((prev, p));
                 piece_len.push(l);
@@ -976,10 +1039,10 @@ pub fn head_on_marks(chains: &[Vec<Seg>], tol: f64) -> Vec<HeadOn> {
             };
             let chord = end - start;
             let (angle, half) = match seg {
-                Seg::Line(..) => (chord.atan2(), 0.0),
+                Seg::Line(..) => (atan2(chord.y, chord.x), 0.0),
                 // Every tangent of an arc, and so every piece's chord, is within the arc's
                 // turning of its chord direction.
-                Seg::Arc { .. } => (chord.atan2(), seg.turning()),
+                Seg::Arc { .. } => (atan2(chord.y, chord.x), seg.turning()),
             };
             // A chord of length l on a curve of curvature radius at least rho: sagitta at most
             // l^2 / (8 rho) (an ellipse's smallest curvature radius is b^2 / a).
@@ -1278,6 +1341,73 @@ mod tests {
     use super::*;
     use crate::vector::ellipse::Ellipse;
     use kurbo::Shape;
+    use std::f64::consts::PI;
+
+    /// Random cubics (control points up to 10 mm from the origin): the power basis's point
+    /// and derivatives within 1e-13 of kurbo's.
+    #[test]
+    fn power_cubic_agrees_with_kurbo() {
+        let mut st = 41;
+        for _ in 0..20_000 {
+            let mut pt = || Point::new((lcg(&mut st) - 0.5) * 20.0, (lcg(&mut st) - 0.5) * 20.0);
+            let c = CubicBez::new(pt(), pt(), pt(), pt());
+            let poly = PowerCubic::new(&c);
+            let t = lcg(&mut st);
+            let (p, v, dv) = poly.eval_derivs(t);
+            let (d1, d2) = (c.deriv(), c.deriv().deriv());
+            assert!((p - c.eval(t)).hypot() < 1e-13, "{c:?} {t}");
+            assert!((poly.eval(t) - c.eval(t)).hypot() < 1e-13, "{c:?} {t}");
+            assert!((v - d1.eval(t).to_vec2()).hypot() < 1e-12, "{c:?} {t}");
+            assert!((dv - d2.eval(t).to_vec2()).hypot() < 1e-12, "{c:?} {t}");
+        }
+    }
+
+    /// The rotated Gauss nodes give the moments of the 8-point rule at each node's own sine
+    /// and cosine: random arcs (up to two turns, sub-ranges), within 1e-12 of the integrals'
+    /// scale (coordinates^3 times the sweep).
+    #[test]
+    fn arc_moments_agree_with_the_rule_at_every_node() {
+        let reference = |seg: &Seg, u0: f64, u1: f64| {
+            let Seg::Arc { dphi, .. } = *seg else { unreachable!() };
+            let parts = ((dphi * (u1 - u0)).abs() / 0.5).ceil().max(1.0) as usize;
+            let mut m = [0.0; 3];
+            for k in 0..parts {
+                let a = u0 + (u1 - u0) * k as f64 / parts as f64;
+                let b = u0 + (u1 - u0) * (k + 1) as f64 / parts as f64;
+                let (mid, half) = (0.5 * (a + b), 0.5 * (b - a));
+                for &(w, x) in kurbo::common::GAUSS_LEGENDRE_COEFFS_8 {
+                    let (p, d) = seg.eval_deriv(mid + x * half);
+                    let ydx = w * half * d.x * p.y;
+                    m = [m[0] + ydx, m[1] + p.x * ydx, m[2] + p.y * ydx];
+                }
+            }
+            m
+        };
+        let mut st: u64 = 23;
+        let mut r = || {
+            st = st.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (st >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for _ in 0..20_000 {
+            let angle = (r() - 0.5) * 20.0;
+            let (ra, rb) = (1e-3 + 2.0 * r(), 1e-3 + 2.0 * r());
+            let e = Ellipse {
+                center: Point::new((r() - 0.5) * 4.0, (r() - 0.5) * 4.0),
+                u: Vec2::new(angle.cos(), angle.sin()),
+                a: ra.max(rb),
+                b: ra.min(rb),
+            };
+            let seg = Seg::Arc { e, phi0: (r() - 0.5) * 20.0, dphi: (r() - 0.5) * 8.0 * PI };
+            let (u0, u1) = if r() < 0.5 { (0.0, 1.0) } else { (0.5 * r(), 0.5 + 0.5 * r()) };
+            let (got, want) = (piece_moments(&seg, u0, u1), reference(&seg, u0, u1));
+            let Seg::Arc { dphi, .. } = seg else { unreachable!() };
+            let size = e.center.to_vec2().hypot() + e.a;
+            let scale = size.powi(3) * (dphi * (u1 - u0)).abs();
+            for k in 0..3 {
+                assert!((got[k] - want[k]).abs() <= 1e-12 * scale, "{seg:?} {k}: {got:?} {want:?}");
+            }
+        }
+    }
 
     /// kurbo#602: fitting a fold (out along +x, back past the start) at a loose accuracy
     /// made kurbo's ITP root finder loop forever on a candidate with huge arms; our fit hit

@@ -32,10 +32,6 @@ pub enum PairHull {
     General(Vec<(f64, bool)>),
 }
 
-fn gap(a: &Ellipse, b: &Ellipse, theta: f64) -> f64 {
-    gap_at(a, b, normal(theta))
-}
-
 /// `h_B(n) - h_A(n)` with the centres taken relative to each other, so that strokes far from
 /// the origin keep their digits.
 fn gap_at(a: &Ellipse, b: &Ellipse, n: kurbo::Vec2) -> f64 {
@@ -48,21 +44,36 @@ fn sample_normals() -> &'static [kurbo::Vec2; ROOT_SAMPLES] {
     NORMALS.get_or_init(|| std::array::from_fn(|k| normal(TAU * k as f64 / ROOT_SAMPLES as f64)))
 }
 
-/// d gap / d theta = (p_B - p_A) . n'(theta), with p the support points.
-fn gap_slope(a: &Ellipse, b: &Ellipse, theta: f64) -> f64 {
-    let n = normal(theta);
-    let dn = normal(theta + std::f64::consts::FRAC_PI_2);
+/// d gap / d theta = (p_B - p_A) . n'(theta), with p the support points, at the normal `n`
+/// of theta and its derivative `dn`.
+fn gap_slope_at(a: &Ellipse, b: &Ellipse, n: kurbo::Vec2, dn: kurbo::Vec2) -> f64 {
     let offset = |e: &Ellipse| e.support_point(n) - e.center;
     ((b.center - a.center) + offset(b) - offset(a)).dot(dn)
 }
 
 /// The root of `gap` in [lo, hi] where it turns positive (`rising`) or non-positive, by
-/// safeguarded Newton.
-fn refine_root(a: &Ellipse, b: &Ellipse, mut lo: f64, mut hi: f64, rising: bool) -> f64 {
-    let mut x = 0.5 * (lo + hi);
+/// safeguarded Newton from the secant of the samples `f_lo`, `f_hi` (of opposite signs, or
+/// stand-ins of the same signs) at the ends.
+fn refine_root(
+    a: &Ellipse,
+    b: &Ellipse,
+    (mut lo, mut hi): (f64, f64),
+    (f_lo, f_hi): (f64, f64),
+    rising: bool,
+) -> f64 {
+    // The secant's root lies in the bracket; a midpoint start took a Newton step or two more.
+    let w = f_lo / (f_lo - f_hi);
+    let mut x = if w > 0.0 && w < 1.0 { lo + (hi - lo) * w } else { 0.5 * (lo + hi) };
+    // A few ulps of the supports' size, mm.
+    let noise = 8.0 * f64::EPSILON * (a.a.max(b.a) + (b.center - a.center).hypot());
     for _ in 0..60 {
-        let f = gap(a, b, x);
-        if f == 0.0 {
+        // The gap and its slope at one normal.
+        let n = normal(x);
+        let f = gap_at(a, b, n);
+        if f.abs() <= noise {
+            // Within the gap's own rounding of zero: further steps only follow that noise
+            // (where the contacts barely differ, the slope is small and they wandered on, by
+            // more than 1e-14, until the bracket had been halved that far).
             return x;
         }
         if (f <= 0.0) == rising {
@@ -70,7 +81,8 @@ fn refine_root(a: &Ellipse, b: &Ellipse, mut lo: f64, mut hi: f64, rising: bool)
         } else {
             hi = x;
         }
-        let slope = gap_slope(a, b, x);
+        // n turned a quarter: the normal of x + pi/2 without another sine and cosine.
+        let slope = gap_slope_at(a, b, n, kurbo::Vec2::new(-n.y, n.x));
         let newton = x - f / slope;
         let next =
             if slope != 0.0 && newton > lo && newton < hi { newton } else { 0.5 * (lo + hi) };
@@ -120,7 +132,8 @@ pub fn pair_hull(a: &Ellipse, b: &Ellipse) -> PairHull {
         if positive[k] != positive[k1] {
             let lo = TAU * k as f64 / ROOT_SAMPLES as f64;
             let hi = lo + TAU / ROOT_SAMPLES as f64;
-            roots.push((refine_root(a, b, lo, hi, positive[k1]), positive[k1]));
+            let root = refine_root(a, b, (lo, hi), (f[k], f[k1]), positive[k1]);
+            roots.push((root, positive[k1]));
         }
     }
     match roots.len() {
@@ -191,7 +204,7 @@ pub fn thin_ellipses(ellipses: &[Ellipse], slack_mm: f64) -> Vec<Ellipse> {
 /// `(a - b)` times the turn of the major axis (the support function's largest derivative in
 /// the angle).
 fn hausdorff_bound(p: &Ellipse, q: &Ellipse) -> f64 {
-    let turn = p.u.cross(q.u).atan2(p.u.dot(q.u));
+    let turn = super::trig::atan2(p.u.cross(q.u), p.u.dot(q.u));
     // An ellipse turned by half a turn is the same ellipse.
     let turn = turn.abs().min(std::f64::consts::PI - turn.abs());
     (q.center - p.center).hypot()
@@ -356,6 +369,64 @@ mod tests {
                 (None, other) => panic!("{other:?} for the same ellipse twice"),
             }
         }
+    }
+
+    /// Random moving, turning, growing and creeping pairs: each root is where a bisection of
+    /// the gap to the last bit puts it, within the gap's rounding over its slope (plus 1e-14).
+    #[test]
+    fn roots_stop_at_the_gaps_rounding() {
+        let mut st: u64 = 31;
+        let mut r = || {
+            st = st.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (st >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut roots = 0;
+        for case in 0..3000 {
+            let (ra, rb) = (0.05 + r(), 0.05 + r());
+            let angle = r() * 6.0;
+            let a = Ellipse {
+                center: Point::new(r() * 100.0, r() * 100.0),
+                u: Vec2::new(angle.cos(), angle.sin()),
+                a: ra.max(rb),
+                b: ra.min(rb),
+            };
+            let step = [1e-4, 0.01, 0.3][case % 3] * r();
+            let turn = angle + (r() - 0.5) * step;
+            let b = Ellipse {
+                center: a.center + Vec2::new(r() - 0.5, r() - 0.5) * step,
+                u: Vec2::new(turn.cos(), turn.sin()),
+                a: a.a * (1.0 + (r() - 0.5) * step),
+                b: a.b * (1.0 + (r() - 0.5) * step * 0.5),
+            };
+            let found: Vec<(f64, bool)> = match pair_hull(&a, &b) {
+                PairHull::Regular { right, left } => vec![(right, true), (left, false)],
+                PairHull::General(roots) => roots,
+                PairHull::Contained { .. } => continue,
+            };
+            let noise = 8.0 * f64::EPSILON * (a.a.max(b.a) + (b.center - a.center).hypot());
+            for (x, rising) in found {
+                // A bracket around x where the gap changes sign, bisected to the last bit.
+                let g = |t: f64| gap_at(&a, &b, normal(t));
+                let (mut lo, mut hi) = (x - 0.05, x + 0.05);
+                if (g(lo) > 0.0) == (g(hi) > 0.0) {
+                    continue;
+                }
+                while hi - lo > 4.0 * f64::EPSILON * hi.abs().max(1.0) {
+                    let mid = 0.5 * (lo + hi);
+                    if (g(mid) > 0.0) == rising {
+                        hi = mid;
+                    } else {
+                        lo = mid;
+                    }
+                }
+                let n = normal(x);
+                let slope = gap_slope_at(&a, &b, n, Vec2::new(-n.y, n.x)).abs();
+                let bound = 2.0 * noise / slope.max(1e-300) + 1e-14;
+                assert!((x - lo).abs() <= bound, "{a:?} {b:?}: {x} against {lo} (bound {bound})");
+                roots += 1;
+            }
+        }
+        assert!(roots > 2000, "{roots} roots checked");
     }
 
     #[test]
