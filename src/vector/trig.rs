@@ -1,11 +1,12 @@
-//! Sine, cosine and atan2 for the sweeps' geometry: musl's (fdlibm's) kernels, kept in
-//! vendor/kurbo's common.rs (a `bristle patch`) so that kurbo's curve fit and cubic solver use
-//! them too, and tested here. Within one ulp (sine, cosine) and two (atan2) of the standard
-//! library's; glibc's cost about 130 and 145 instructions a call on the sweeps (which made
-//! about 50 and 20 calls a contact pose: over a quarter of their instructions), these about 95
-//! and 60. Arguments the kernels do not cover go to the standard library.
+//! Sine, cosine and atan2 for the sweeps' geometry: the `libm` crate's (musl's), which
+//! vendor/kurbo's curve fit and cubic solver use too (kurbo's `libm` feature), and whose
+//! accuracy the tests here check against the standard library's: within one ulp (sine,
+//! cosine) and two (atan2). glibc's cost about 130 and 145 instructions a call on the sweeps
+//! (about 50 and 20 calls a contact pose); libm's are cheaper. Why not hand-inlined kernels:
+//! they saved another 6 % of the sweeps' instructions, not worth owning 230 lines of
+//! someone else's numerics.
 
-pub use kurbo::common::{atan2_fast as atan2, sin_cos_fast as sin_cos};
+pub use libm::{atan2, sincos as sin_cos};
 
 #[cfg(test)]
 mod tests {
@@ -49,19 +50,25 @@ mod tests {
             assert!(ulps(s, s0) <= 1, "sin {x:e}: {s:e} against {s0:e}");
             assert!(ulps(c, c0) <= 1, "cos {x:e}: {c:e} against {c0:e}");
         }
-        // Beyond the reduction's range, and non-finite: the standard library's.
-        for x in [2e6, -1e300, f64::INFINITY, f64::NAN] {
+        // Beyond the medium reduction's range (libm's large one), and non-finite (NaN).
+        for x in [2e6, -1e300, 1e22] {
             let (s, c) = sin_cos(x);
             let (s0, c0) = x.sin_cos();
-            assert!(s.to_bits() == s0.to_bits() || (s.is_nan() && s0.is_nan()));
-            assert!(c.to_bits() == c0.to_bits() || (c.is_nan() && c0.is_nan()));
+            assert!(
+                ulps(s, s0) <= 1 && ulps(c, c0) <= 1,
+                "{x:e}: {s:e} {c:e} against {s0:e} {c0:e}"
+            );
+        }
+        for x in [f64::INFINITY, f64::NEG_INFINITY, f64::NAN] {
+            let (s, c) = sin_cos(x);
+            assert!(s.is_nan() && c.is_nan(), "{x}");
         }
     }
 
-    /// vendor/kurbo's `cbrt_fast` (its cubic solver's) within one ulp of the correctly
-    /// rounded cube root, over magnitudes from subnormal to huge, both signs.
+    /// libm's cube root (vendor/kurbo's cubic solver's) within one ulp of the standard
+    /// library's correctly rounded one, over magnitudes from subnormal to huge, both signs.
     #[test]
-    fn kurbo_cbrt_is_within_an_ulp() {
+    fn libm_cbrt_is_within_an_ulp() {
         let mut st: u64 = 11;
         let mut r = || {
             st = st.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
@@ -75,11 +82,11 @@ mod tests {
             xs.push(if r() < 0.5 { -x } else { x });
         }
         for x in xs {
-            let (got, want) = (kurbo::common::cbrt_fast(x), x.cbrt());
+            let (got, want) = (libm::cbrt(x), x.cbrt());
             assert!(ulps(got, want) <= 1, "cbrt {x:e}: {got:e} against {want:e}");
         }
-        assert!(kurbo::common::cbrt_fast(f64::NAN).is_nan());
-        assert_eq!(kurbo::common::cbrt_fast(f64::NEG_INFINITY), f64::NEG_INFINITY);
+        assert!(libm::cbrt(f64::NAN).is_nan());
+        assert_eq!(libm::cbrt(f64::NEG_INFINITY), f64::NEG_INFINITY);
     }
 
     /// Random directions, both signs, ratios from tiny to huge and near the reduction's
