@@ -307,6 +307,7 @@ impl Iterator for UniformPoints {
         let Seg::Arc { e, phi0, dphi } = self.seg else {
             return Some(self.seg.eval(j as f64 / n as f64));
         };
+        // The ends as `eval` computes them (`phi0 + dphi * t`), to the bit.
         let (s, c) = if j == 0 {
             sin_cos(phi0 + dphi * 0.0)
         } else if j == n {
@@ -338,9 +339,26 @@ pub fn append_chain(chain: &[Seg], path: &mut BezPath, accuracy_mm: f64) {
     path.close_path();
 }
 
+/// A random ellipse for the randomized tests: any orientation, half axes 0.001 to 2 mm, its
+/// centre's coordinates uniform in `centre_mm` (from `r`, uniform in [0, 1)).
+#[cfg(test)]
+pub(crate) fn random_ellipse(r: &mut impl FnMut() -> f64, centre_mm: (f64, f64)) -> Ellipse {
+    let angle = (r() - 0.5) * 20.0;
+    let (ra, rb) = (1e-3 + 2.0 * r(), 1e-3 + 2.0 * r());
+    let (lo, hi) = centre_mm;
+    let mut coordinate = || lo + (hi - lo) * r();
+    Ellipse {
+        center: Point::new(coordinate(), coordinate()),
+        u: Vec2::new(angle.cos(), angle.sin()),
+        a: ra.max(rb),
+        b: ra.min(rb),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::brush::SplitMix64;
     use std::f64::consts::PI;
 
     fn ellipse() -> Ellipse {
@@ -365,11 +383,10 @@ mod tests {
                 r
             }
         };
-        let mut st: u64 = 1;
+        let mut rng = SplitMix64::new(1);
         let mut xs = vec![0.0, -0.0, PI, -PI, 2.0 * PI, -2.0 * PI, 3.0 * PI, 1e-300, -1e-300];
         for _ in 0..100_000 {
-            st = st.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-            xs.push(((st >> 11) as f64 / (1u64 << 53) as f64 - 0.5) * 30.0);
+            xs.push((rng.next_f64() - 0.5) * 30.0);
         }
         for x in xs {
             assert_eq!(wrap_pi(x).to_bits(), reference(x).to_bits(), "{x}");
@@ -380,20 +397,10 @@ mod tests {
     /// counts what `append_to` writes.
     #[test]
     fn eval_deriv_and_segment_count_agree_with_the_pieces() {
-        let mut st: u64 = 5;
-        let mut r = || {
-            st = st.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-            (st >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut rng = SplitMix64::new(5);
+        let mut r = || rng.next_f64();
         for case in 0..20_000 {
-            let angle = (r() - 0.5) * 20.0;
-            let (ra, rb) = (1e-3 + 2.0 * r(), 1e-3 + 2.0 * r());
-            let e = Ellipse {
-                center: Point::new(r() * 200.0, r() * 200.0),
-                u: Vec2::new(angle.cos(), angle.sin()),
-                a: ra.max(rb),
-                b: ra.min(rb),
-            };
+            let e = random_ellipse(&mut r, (0.0, 200.0));
             let seg = if case % 5 == 0 {
                 Seg::Line(Point::new(r(), r()), Point::new(r(), r()))
             } else {
@@ -420,20 +427,10 @@ mod tests {
     /// (centre offset plus major half axis) of `eval`'s, the ends and lines `eval`'s exactly.
     #[test]
     fn uniform_points_follow_eval() {
-        let mut st: u64 = 29;
-        let mut r = || {
-            st = st.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-            (st >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut rng = SplitMix64::new(29);
+        let mut r = || rng.next_f64();
         for case in 0..3000 {
-            let angle = (r() - 0.5) * 20.0;
-            let (ra, rb) = (1e-3 + 2.0 * r(), 1e-3 + 2.0 * r());
-            let e = Ellipse {
-                center: Point::new(r() * 200.0, r() * 200.0),
-                u: Vec2::new(angle.cos(), angle.sin()),
-                a: ra.max(rb),
-                b: ra.min(rb),
-            };
+            let e = random_ellipse(&mut r, (0.0, 200.0));
             let seg = if case % 5 == 0 {
                 Seg::Line(e.center, Point::new(r(), r()))
             } else {

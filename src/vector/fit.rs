@@ -1001,24 +1001,23 @@ pub fn head_on_marks(chains: &[Vec<Seg>], tol: f64) -> Vec<HeadOn> {
     // An arc's length, start and end each cost sine and cosine calls: computed once (the end
     // is the last piece's, as `Seg::end` computes it; the points between by rotation). The
     // lengths first, so that the pieces are allocated once.
-    let splits = |length: f64| ((length / step).ceil() as usize).clamp(1, 256);
     let sized: Vec<(f64, usize)> = chains
         .iter()
         .flatten()
         .map(|seg| {
             let length = seg.length();
-            (length, splits(length))
+            (length, ((length / step).ceil() as usize).clamp(1, 256))
         })
         .collect();
     let total_pieces: usize = sized.iter().map(|&(_, k)| k).sum();
     pieces.reserve(total_pieces);
     along.reserve(total_pieces);
     let mut piece_len: Vec<f64> = Vec::with_capacity(total_pieces);
+    // One entry per segment of every chain, in the order walked below.
     let mut sized = sized.into_iter();
     for (c, chain) in chains.iter().enumerate() {
         let mut total = 0.0;
-        for (i, seg) in chain.iter().enumerate() {
-            let (length, k) = sized.next().unwrap_or_else(|| (seg.length(), splits(seg.length())));
+        for ((i, seg), (length, k)) in chain.iter().enumerate().zip(sized.by_ref()) {
             let first = pieces.len();
             let mut points = seg.uniform_points(k);
             let start = points.next().unwrap_or_else(|| seg.start());
@@ -1339,7 +1338,8 @@ fn exact_near_cusps(segs: &[Seg], turns: &[f64], tol: f64) -> Vec<bool> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::vector::ellipse::Ellipse;
+    use crate::brush::SplitMix64;
+    use crate::vector::ellipse::{random_ellipse, Ellipse};
     use kurbo::Shape;
     use std::f64::consts::PI;
 
@@ -1383,20 +1383,10 @@ mod tests {
             }
             m
         };
-        let mut st: u64 = 23;
-        let mut r = || {
-            st = st.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-            (st >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut rng = SplitMix64::new(23);
+        let mut r = || rng.next_f64();
         for _ in 0..20_000 {
-            let angle = (r() - 0.5) * 20.0;
-            let (ra, rb) = (1e-3 + 2.0 * r(), 1e-3 + 2.0 * r());
-            let e = Ellipse {
-                center: Point::new((r() - 0.5) * 4.0, (r() - 0.5) * 4.0),
-                u: Vec2::new(angle.cos(), angle.sin()),
-                a: ra.max(rb),
-                b: ra.min(rb),
-            };
+            let e = random_ellipse(&mut r, (-2.0, 2.0));
             let seg = Seg::Arc { e, phi0: (r() - 0.5) * 20.0, dphi: (r() - 0.5) * 8.0 * PI };
             let (u0, u1) = if r() < 0.5 { (0.0, 1.0) } else { (0.5 * r(), 0.5 + 0.5 * r()) };
             let (got, want) = (piece_moments(&seg, u0, u1), reference(&seg, u0, u1));

@@ -259,6 +259,7 @@ pub fn hull_piece_count(contacts: &BristleContacts) -> u64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::brush::SplitMix64;
     use kurbo::{Point, Shape, Vec2};
 
     fn circle(x: f64, y: f64, r: f64) -> Ellipse {
@@ -312,11 +313,8 @@ mod tests {
         fn every_sample(a: &Ellipse, b: &Ellipse) -> Vec<bool> {
             sample_normals().iter().map(|n| gap_at(a, b, *n) > 0.0).collect()
         }
-        let mut st: u64 = 9;
-        let mut r = || {
-            st = st.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-            (st >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut rng = SplitMix64::new(9);
+        let mut r = || rng.next_f64();
         for case in 0..5000 {
             let (ra, rb) = (0.05 + r(), 0.05 + r());
             let angle = r() * 6.0;
@@ -375,11 +373,8 @@ mod tests {
     /// the gap to the last bit puts it, within the gap's rounding over its slope (plus 1e-14).
     #[test]
     fn roots_stop_at_the_gaps_rounding() {
-        let mut st: u64 = 31;
-        let mut r = || {
-            st = st.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-            (st >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut rng = SplitMix64::new(31);
+        let mut r = || rng.next_f64();
         let mut roots = 0;
         for case in 0..3000 {
             let (ra, rb) = (0.05 + r(), 0.05 + r());

@@ -11,6 +11,7 @@ pub use libm::{atan2, sincos as sin_cos};
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::brush::SplitMix64;
 
     /// Distance in ulps between two doubles of one sign (or both tiny).
     fn ulps(a: f64, b: f64) -> u64 {
@@ -30,11 +31,8 @@ mod tests {
     /// cancels): within one ulp of the standard library's (correctly rounded) results.
     #[test]
     fn sin_cos_is_within_an_ulp_of_the_standard_library() {
-        let mut st: u64 = 3;
-        let mut r = || {
-            st = st.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-            (st >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut rng = SplitMix64::new(3);
+        let mut r = || rng.next_f64();
         let mut xs: Vec<f64> = vec![0.0, -0.0, 1e-300, -1e-9, 7.45e-9, 1e-8];
         for k in -64..=64 {
             let q = k as f64 * std::f64::consts::FRAC_PI_4;
@@ -69,11 +67,8 @@ mod tests {
     /// library's correctly rounded one, over magnitudes from subnormal to huge, both signs.
     #[test]
     fn libm_cbrt_is_within_an_ulp() {
-        let mut st: u64 = 11;
-        let mut r = || {
-            st = st.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-            (st >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut rng = SplitMix64::new(11);
+        let mut r = || rng.next_f64();
         let mut xs = vec![0.0, -0.0, 1.0, -8.0, 27.0, 1e-310, -5e-324, f64::MAX, f64::MIN_POSITIVE];
         for _ in 0..400_000 {
             let m = r() + 0.5;
@@ -93,11 +88,8 @@ mod tests {
     /// thresholds: within two ulps of the standard library's `atan2`.
     #[test]
     fn atan2_is_within_two_ulps_of_the_standard_library() {
-        let mut st: u64 = 17;
-        let mut r = || {
-            st = st.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-            (st >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut rng = SplitMix64::new(17);
+        let mut r = || rng.next_f64();
         let mut pairs = vec![(0.0, 1.0), (-0.0, -1.0), (1.0, 0.0), (0.0, 0.0), (1e-300, 1e300)];
         pairs.extend([(f64::INFINITY, 1.0), (1.0, f64::NEG_INFINITY), (f64::NAN, 1.0)]);
         for &t in &[0.4375, 0.6875, 1.1875, 2.4375, 1.0, 0.5, 1.5] {
