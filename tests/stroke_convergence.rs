@@ -123,6 +123,28 @@ fn contacts_converge_as_the_physics_step_is_refined() {
     assert!(example.windows(2).all(|w| w[1] < w[0] / 1.6), "{example:?}");
 }
 
+#[test]
+fn hey_contacts_converge_with_turns_refined() {
+    // The measure on a real recording, the default brush (64 bristles): perfect-
+    // freehand's "hey", with a U-turn at 320 mm and several tight turns, with
+    // `refine_turns`. Measured: 0.00143, 0.00049, 0.00015 mm (ratios 2.9 and 3.3). Without
+    // it the step straddling the U-turn leaves the tip where the turn falls within it, a
+    // place that moves with the step (0.0038, 0.0023, 0.0003 mm: ratio 1.6, then 7).
+    let paths = fixture_paths("json/perfect_freehand_hey.json");
+    let brush = Brush::build(&preset("round-point").unwrap()).unwrap();
+    let runs: Vec<Vec<StrokeSimulation>> = [0.25, 0.125, 0.0625, 0.03125]
+        .iter()
+        .map(|&s| {
+            let settings = DriverSettings { refine_turns: true, ..with_step(s) };
+            simulate_all(&paths, &brush, &settings)
+        })
+        .collect();
+    let rms: Vec<f64> = runs.windows(2).map(|w| contact_rms(&w[0], &w[1]).0).collect();
+    println!("hey, default brush: contact-centre RMS per halving {rms:?} mm");
+    assert!(rms[0] < 0.003, "{rms:?}");
+    assert!(rms.windows(2).all(|w| w[1] < w[0] / 2.0), "{rms:?}");
+}
+
 /// RMS and largest tip distance over all strokes of `paths` between two settings, mm.
 fn example_error(paths: &[BrushPath], a: &DriverSettings, b: &DriverSettings) -> (f64, f64) {
     let brush = brush();

@@ -89,8 +89,22 @@ const MAX_REFINEMENT: u32 = 6;
 /// step's length, and more than `SNAP_RADII` of its radius, snapped between equilibria.
 const SNAP_FACTOR: f64 = 100.0;
 const SNAP_RADII: f64 = 0.1;
-/// The step length the physics tolerance is stated for, mm (the default physics step).
+/// The step length the physics tolerance and the path-turn limit are stated for, mm (the
+/// default physics step).
 const TOLERANCE_STEP_MM: f64 = 0.25;
+/// The most the path's tangent turns over one physics step at a physics step of
+/// [`TOLERANCE_STEP_MM`], radians, in proportion to the physics step. Friction's anchors take
+/// the canvas's motion under a contact as the step's chord (to second order, with the step
+/// before); inside a tight turn or a U-turn of the pen the slip turns within the step, and a
+/// step straddling the turn puts the tip where the turn falls within it, an error that does
+/// not shrink in step with the physics step (the turn's place in the step changes with it).
+/// So, with `refine_turns`, tight turns are walked in steps that refine with the knob: 0.2
+/// rad limits paths curved tighter than a 1.25 mm radius at the default step.
+const MAX_PATH_TURN_RAD: f64 = 0.2;
+/// With `refine_turns`, a quasi-static part (or step) is at most this many times as long as
+/// the one before it; longer, it is split first (see [`BristleState::settle_part`]), so that
+/// after a finely split stretch the parts grow back geometrically.
+const MAX_PART_GROWTH: f64 = 2.0;
 
 /// The error a quasi-static step (or part of one) may have before it is split, mm:
 /// `physics_tolerance_mm` at a physics step of [`TOLERANCE_STEP_MM`], in proportion to the
@@ -631,6 +645,7 @@ fn sanitized(s: &DriverSettings) -> DriverSettings {
         physics_tolerance_mm: pick(s.physics_tolerance_mm, d.physics_tolerance_mm, 1e-6, 1e3),
         stamp_spacing: pick(s.stamp_spacing, d.stamp_spacing, 1e-3, 100.0),
         vertices_per_bristle: s.vertices_per_bristle.clamp(3, 64),
+        refine_turns: s.refine_turns,
         tip_probe_spacing_mm: pick(s.tip_probe_spacing_mm, 0.0, 0.0, 1e6),
         record_motion: s.record_motion,
         max_physics_interval_s: pick(s.max_physics_interval_s, d.max_physics_interval_s, 1e-4, 1.0),
@@ -707,7 +722,12 @@ impl<'a> Schedule<'a> {
         if next.s_mm <= current.s_mm && next.t_s <= current.t_s {
             return None;
         }
-        Some(limit_pose_change(self.brush, path, current, next, step))
+        let max_path_turn_rad = if self.settings.refine_turns {
+            MAX_PATH_TURN_RAD * step / TOLERANCE_STEP_MM
+        } else {
+            f64::INFINITY
+        };
+        Some(limit_pose_change(self.brush, path, current, next, step, max_path_turn_rad))
     }
 
     /// Whether no instant follows the last one given.
@@ -740,21 +760,28 @@ impl Iterator for Schedule<'_> {
 /// Brings `next` back toward `current` (halving the time or arc length between them) until
 /// the ferrule moves at most `step_mm` (height changes from pressure included) and turns by
 /// at most `step_mm` at the reach of the brush, so a quick twist, tilt or press is split into
-/// small steps too.
+/// small steps too; and until the path's tangent turns at most `max_path_turn_rad`, so a
+/// tight turn of the pen is too.
 fn limit_pose_change(
     brush: &Brush,
     path: &BrushPath,
     current: &PathPose,
     mut next: PathPose,
     step_mm: f64,
+    max_path_turn_rad: f64,
 ) -> PathPose {
     let from = brush.ferrule_pose(current);
     let lever_mm = brush.reach_radius_mm().max(1e-3);
+    let shortest_turn_mm = step_mm / f64::from(1u32 << MAX_REFINEMENT);
     for _ in 0..40 {
         let to = brush.ferrule_pose(&next);
         let moved = (to.position_mm - from.position_mm).length();
         let turned = from.orientation.angle_between(to.orientation) * lever_mm;
-        if moved.max(turned) <= step_mm * 1.000_001 {
+        // A cusp (the pen reversing exactly) turns the tangent at a point: crossed in the
+        // shortest part a step is split into, not chased down to nothing.
+        let turn_ok = next.s_mm - current.s_mm <= shortest_turn_mm
+            || tangent_angle_rad(current.tangent, next.tangent) <= max_path_turn_rad * 1.000_001;
+        if moved.max(turned) <= step_mm * 1.000_001 && turn_ok {
             break;
         }
         let candidate = if next.t_s - current.t_s > 1e-7 {
@@ -770,6 +797,13 @@ fn limit_pose_change(
         next = candidate;
     }
     next
+}
+
+/// The angle between two unit tangents of the path, radians (0 to pi).
+fn tangent_angle_rad(a: [f64; 2], b: [f64; 2]) -> f64 {
+    let cross = a[0] * b[1] - a[1] * b[0];
+    let dot = a[0] * b[0] + a[1] * b[1];
+    cross.abs().atan2(dot)
 }
 
 /// Stamps of the interval from `a` to `b`: by arc length, at least one (at `b`).
@@ -1116,12 +1150,26 @@ impl BristleState {
     ) -> PartOutcome {
         let part =
             if depth == 0 { *input } else { input.part(a, b, context.geometry, context.settings) };
+        // A part much longer than the one before (after a finely split stretch, or where the
+        // pen speeds up out of time-limited steps) is split before it is tried: the friction
+        // anchors stay second order only up to a step ratio of 2 (`Statics::second_order`),
+        // and a first-order step where the motion is fastest leaves an error that does not
+        // shrink in step with the physics step.
+        if context.settings.refine_turns
+            && depth < MAX_REFINEMENT
+            && self.last_length_mm > 0.0
+            && part.length_mm > MAX_PART_GROWTH * self.last_length_mm
+        {
+            return self.split_part(input, a, b, depth, context);
+        }
         let reach = self.can_reach_during(&part);
         let env = if reach { part.env_with_canvas } else { part.env_in_air };
         self.rod.save(&mut self.snapshot);
         let report = self.rod.settle(&env, &part.canvas_motion, context.statics);
         self.counters.newton_iterations += u64::from(report.newton_iterations);
         if report.skipped_asleep {
+            // Nothing moved: no change to predict the next part from, nor to grade it by.
+            self.last_length_mm = 0.0;
             self.push_knot(b);
             return PartOutcome { stepped: false, skipped: true };
         }
@@ -1135,14 +1183,7 @@ impl BristleState {
         if part.length_mm > 0.0 && error > error_allowed_mm(context.settings) {
             if depth < MAX_REFINEMENT {
                 self.rod.restore(&self.snapshot);
-                self.counters.refined_steps += 1;
-                let mid = 0.5 * (a + b);
-                let first = self.settle_part(input, a, mid, depth + 1, context);
-                let second = self.settle_part(input, mid, b, depth + 1, context);
-                return PartOutcome {
-                    stepped: first.stepped || second.stepped,
-                    skipped: first.skipped || second.skipped,
-                };
+                return self.split_part(input, a, b, depth, context);
             }
             // Split as finely as allowed and still far from the prediction: a kink in the
             // motion (a contact starting or stopping to slide, its error now a 64th of the
@@ -1165,6 +1206,25 @@ impl BristleState {
         self.last_length_mm = part.length_mm;
         self.push_knot(b);
         PartOutcome { stepped: true, skipped: false }
+    }
+
+    /// The part `a..b` settled as its two halves.
+    fn split_part(
+        &mut self,
+        input: &StepInput,
+        a: f64,
+        b: f64,
+        depth: u32,
+        context: &PartContext,
+    ) -> PartOutcome {
+        self.counters.refined_steps += 1;
+        let mid = 0.5 * (a + b);
+        let first = self.settle_part(input, a, mid, depth + 1, context);
+        let second = self.settle_part(input, mid, b, depth + 1, context);
+        PartOutcome {
+            stepped: first.stepped || second.stepped,
+            skipped: first.skipped || second.skipped,
+        }
     }
 
     /// The shape (brush frame, mm) at fraction `a` of the current interval into
@@ -1570,6 +1630,81 @@ mod tests {
     use super::*;
     use crate::brush::preset;
     use glam::DQuat;
+
+    /// The physics instants of a stroke at `step_mm`, the pen moving at 200 mm/s (fast
+    /// enough that no step is limited by time).
+    fn instants(samples: &[(f64, f64)], step_mm: f64) -> Vec<PathPose> {
+        let mut travelled_mm = 0.0;
+        let stroke = crate::input::Stroke {
+            samples: samples
+                .iter()
+                .enumerate()
+                .map(|(i, &(x_mm, y_mm))| {
+                    if i > 0 {
+                        let (px, py) = samples[i - 1];
+                        travelled_mm += (x_mm - px).hypot(y_mm - py);
+                    }
+                    (travelled_mm, x_mm, y_mm)
+                })
+                .map(|(d_mm, x_mm, y_mm)| crate::input::Sample {
+                    t_s: d_mm / 200.0,
+                    x_mm,
+                    y_mm,
+                    pressure: 0.5,
+                    tilt: crate::input::Tilt::VERTICAL,
+                    twist_rad: 0.0,
+                })
+                .collect(),
+        };
+        let path = BrushPath::new(&stroke);
+        let brush = Brush::build(&preset("round-point").unwrap_or_else(|| unreachable!("preset")))
+            .unwrap_or_else(|_| unreachable!("preset builds"));
+        let settings = DriverSettings {
+            physics_step_mm: step_mm,
+            refine_turns: true,
+            ..DriverSettings::default()
+        };
+        Schedule::new(&brush, &path, &settings).collect()
+    }
+
+    /// A tight turn is walked in steps whose tangent turns at most the limit, as many more
+    /// as the step is refined; an exact reversal (a cusp: the tangent flips at a point) is
+    /// crossed in one short part instead of being chased down to nothing.
+    #[test]
+    fn tight_turns_are_walked_in_steps_that_refine_with_the_physics_step() {
+        // A hairpin of 0.4 mm radius between two 10 mm straights.
+        let mut hairpin: Vec<(f64, f64)> = (0..=20).map(|i| (0.5 * i as f64, 0.0)).collect();
+        hairpin.extend((1..12).map(|k| {
+            let a = std::f64::consts::PI * k as f64 / 12.0;
+            (10.0 + 0.4 * a.sin(), 0.4 - 0.4 * a.cos())
+        }));
+        hairpin.extend((0..=20).map(|i| (10.0 - 0.5 * i as f64, 0.8)));
+        let in_turn = |step: f64| {
+            let poses = instants(&hairpin, step);
+            for w in poses.windows(2) {
+                let turned = tangent_angle_rad(w[0].tangent, w[1].tangent);
+                assert!(turned <= MAX_PATH_TURN_RAD * step / TOLERANCE_STEP_MM * 1.001 + 1e-9);
+            }
+            poses.iter().filter(|p| p.position_mm[0] > 9.9).count()
+        };
+        let (coarse, fine) = (in_turn(0.25), in_turn(0.125));
+        println!("instants in the turn: {coarse} at 0.25 mm, {fine} at 0.125 mm");
+        // Measured: 20 instants past x = 9.9 mm at 0.25 mm, 39 at 0.125 mm (half a circle
+        // of 0.4 mm radius at 0.2 rad a step is 16 of them); the same 1.3 mm of arc length
+        // straight would take 5.
+        assert!(coarse >= 14, "{coarse} instants in the turn");
+        assert!(fine >= 2 * coarse - 2, "{fine} against {coarse} instants in the turn");
+
+        // Out and exactly back: the tangent reverses at the far end.
+        let reversal: Vec<(f64, f64)> =
+            (0..=20).chain((0..20).rev()).map(|i| (0.5 * i as f64, 0.0)).collect();
+        let poses = instants(&reversal, 0.25);
+        println!("{} instants out and back", poses.len());
+        let length = 20.0;
+        assert!(poses.len() < (length / 0.25) as usize + 40, "{} instants", poses.len());
+        let last = poses.last().unwrap_or_else(|| unreachable!("a path has instants"));
+        assert!(last.s_mm > length - 1e-6, "the schedule ends at {} mm", last.s_mm);
+    }
 
     /// The half-way bound is a true lower bound: over bent shapes and ferrule poses moved,
     /// lowered and tilted at random between two stamps, the clearance half way is never

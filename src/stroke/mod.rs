@@ -69,6 +69,13 @@ pub struct DriverSettings {
     pub stamp_spacing: f64,
     /// Vertices per bristle, the two root vertices included (at least 3).
     pub vertices_per_bristle: usize,
+    /// Walk tight turns of the pen in physics steps that refine with the physics step (the
+    /// path's tangent turns at most 0.2 rad a step at 0.25 mm, in proportion to the step),
+    /// and let a quasi-static part grow to at most twice the one before it, so that the
+    /// friction anchors stay second order after a split (see the stroke driver). Off by
+    /// default: it makes the physics step converge on every bundled recording, at the cost
+    /// of 5-20 % more curve segments where the pen scribbles (docs/PHYSICS.md).
+    pub refine_turns: bool,
     /// Arc length between tip probes, mm; 0 records none.
     pub tip_probe_spacing_mm: f64,
     /// Record every bristle's own motion between stamps (diagnostics for tests and bench).
@@ -101,6 +108,7 @@ impl Default for DriverSettings {
             physics_tolerance_mm: 0.03,
             stamp_spacing: 0.25,
             vertices_per_bristle: 6,
+            refine_turns: false,
             tip_probe_spacing_mm: 0.0,
             record_motion: false,
             max_physics_interval_s: 1.0 / 120.0,
