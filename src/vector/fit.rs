@@ -82,9 +82,16 @@ struct SmoothRun<'a> {
 }
 
 impl<'a> SmoothRun<'a> {
-    /// `joints[k]` is [`joint_turn`] of pieces k-1 and k (`joints[0]` is not read): the chain
-    /// computes every joint once for its cuts and hands the run its stretch.
-    fn new(segs: &'a [Seg], lengths: &[f64], joints: &[f64], accuracy: f64) -> SmoothRun<'a> {
+    /// `joints[k]` is [`joint_turn`] of pieces k-1 and k (`joints[0]` is not read), and
+    /// `turnings[k]` is piece k's [`Seg::turning`]: the chain computes each once for its cuts
+    /// and the head-on marks, and hands the run its stretch.
+    fn new(
+        segs: &'a [Seg],
+        lengths: &[f64],
+        joints: &[f64],
+        turnings: &[f64],
+        accuracy: f64,
+    ) -> SmoothRun<'a> {
         let total: f64 = lengths.iter().sum();
         let mut knots = Vec::with_capacity(segs.len() + 1);
         let mut acc = 0.0;
@@ -106,7 +113,7 @@ impl<'a> SmoothRun<'a> {
             }
             turning.push(acc);
             moments.push(moment);
-            let seg_turning = seg.turning();
+            let seg_turning = turnings[i];
             acc += seg_turning;
             let m = piece_moments(seg, 0.0, 1.0);
             for k in 0..3 {
@@ -814,6 +821,31 @@ fn fit_local_chain(segs: &[Seg], head_on: &HeadOn, tol: f64, path: &mut BezPath)
         report.raw_segments = raw_count;
         return report;
     }
+    // Each piece's length and turning: an arc's from the head-on marks (they depend on its
+    // axes and angles, not on where it lies, so the translated arc's are the same to the bit;
+    // each costs sine and cosine calls), a line's in this frame.
+    let (lengths, turnings): (Vec<f64>, Vec<f64>) = rotated
+        .iter()
+        .enumerate()
+        .map(|(k, seg)| match seg {
+            Seg::Line(..) => (seg.length().max(1e-300), 0.0),
+            Seg::Arc { .. } => {
+                let (length, turning) = head_on
+                    .measures((k + first) % n)
+                    .unwrap_or_else(|| (seg.length(), seg.turning()));
+                (length.max(1e-300), turning)
+            }
+        })
+        .unzip();
+    let fit_stretch = |range: std::ops::Range<usize>,
+                       accuracy: f64,
+                       out: &mut BezPath,
+                       report: &mut FitReport| {
+        let (i, j) = (range.start, range.end);
+        let run =
+            SmoothRun::new(&rotated[i..j], &lengths[i..j], &turns[i..j], &turnings[i..j], accuracy);
+        fit_run(&run, accuracy, out, report);
+    };
     // How each piece is written: 0 fitted at the tolerance, 1 fitted finely (head-on), 2
     // exactly (near cusps).
     let near_cusp = exact_near_cusps(&rotated, &turns, tol);
@@ -844,10 +876,7 @@ fn fit_local_chain(segs: &[Seg], head_on: &HeadOn, tol: f64, path: &mut BezPath)
                 let mut fine_report = FitReport::default();
                 if j > i + 1 {
                     fine.move_to(rotated[i].start());
-                    let lengths: Vec<f64> =
-                        rotated[i..j].iter().map(|s| s.length().max(1e-300)).collect();
-                    let run = SmoothRun::new(&rotated[i..j], &lengths, &turns[i..j], exact_acc);
-                    fit_run(&run, exact_acc, &mut fine, &mut fine_report);
+                    fit_stretch(i..j, exact_acc, &mut fine, &mut fine_report);
                 }
                 let use_fit = j > i + 1
                     && fine_report.exact_ranges == 0
@@ -865,10 +894,7 @@ fn fit_local_chain(segs: &[Seg], head_on: &HeadOn, tol: f64, path: &mut BezPath)
                 } else {
                     tol * PLAIN_FIT_FRACTION
                 };
-                let lengths: Vec<f64> =
-                    rotated[i..j].iter().map(|s| s.length().max(1e-300)).collect();
-                let run = SmoothRun::new(&rotated[i..j], &lengths, &turns[i..j], accuracy);
-                fit_run(&run, accuracy, &mut fitted, &mut report);
+                fit_stretch(i..j, accuracy, &mut fitted, &mut report);
             }
             let added = (fitted.elements().len() - before) as u64;
             if class[i] != 0 {
@@ -915,11 +941,19 @@ pub struct HeadOn {
     marked: Vec<bool>,
     /// Per piece, the loosest fit accuracy its encounters allow, mm (infinite: unmarked).
     pub accuracy: Vec<f64>,
+    /// Per piece, its length and turning as the marking computed them, for the fit (empty
+    /// where the marking had no need of them).
+    measures: Vec<(f64, f64)>,
 }
 
 impl HeadOn {
     fn unmarked(n: usize) -> HeadOn {
-        HeadOn { marked: vec![false; n], accuracy: vec![f64::INFINITY; n] }
+        HeadOn { marked: vec![false; n], accuracy: vec![f64::INFINITY; n], measures: Vec::new() }
+    }
+
+    /// Piece `i`'s [`Seg::length`] and [`Seg::turning`], when the marking has them.
+    fn measures(&self, i: usize) -> Option<(f64, f64)> {
+        self.measures.get(i).copied()
     }
 }
 
@@ -1037,12 +1071,11 @@ pub fn head_on_marks(chains: &[Vec<Seg>], tol: f64) -> Vec<HeadOn> {
                 Seg::Arc { .. } => prev,
             };
             let chord = end - start;
-            let (angle, half) = match seg {
-                Seg::Line(..) => (atan2(chord.y, chord.x), 0.0),
-                // Every tangent of an arc, and so every piece's chord, is within the arc's
-                // turning of its chord direction.
-                Seg::Arc { .. } => (atan2(chord.y, chord.x), seg.turning()),
-            };
+            // Every tangent of an arc, and so every piece's chord, is within the arc's turning
+            // of its chord direction.
+            let half = seg.turning();
+            let angle = atan2(chord.y, chord.x);
+            marks[c].measures.push((length, half));
             // A chord of length l on a curve of curvature radius at least rho: sagitta at most
             // l^2 / (8 rho) (an ellipse's smallest curvature radius is b^2 / a).
             let sagitta = match seg {
@@ -1249,11 +1282,11 @@ impl std::hash::Hasher for MulHasher {
 /// fit accuracy at most `accuracy`.
 fn mark_around(segs: &[Seg], i: usize, reach: f64, accuracy: f64, marks: &mut HeadOn) {
     let n = segs.len();
-    let mut mark = |k: usize| {
+    let mark = |marks: &mut HeadOn, k: usize| {
         marks.marked[k] = true;
         marks.accuracy[k] = marks.accuracy[k].min(accuracy);
     };
-    mark(i);
+    mark(marks, i);
     for dir in [1, n - 1] {
         let mut covered = 0.0;
         let mut k = i;
@@ -1262,8 +1295,8 @@ fn mark_around(segs: &[Seg], i: usize, reach: f64, accuracy: f64, marks: &mut He
             if covered >= reach {
                 break;
             }
-            mark(k);
-            covered += segs[k].length();
+            mark(marks, k);
+            covered += marks.measures(k).map_or_else(|| segs[k].length(), |m| m.0);
         }
     }
 }
