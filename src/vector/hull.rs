@@ -118,32 +118,44 @@ pub fn pair_hull(a: &Ellipse, b: &Ellipse) -> PairHull {
             *fk = gap_at(a, b, *n);
         }
     }
-    let max_abs = f.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-    if !far && max_abs <= 1e-12 * scale {
+    if !far && f.iter().fold(0.0f64, |m, v| m.max(v.abs())) <= 1e-12 * scale {
         // The same ellipse twice.
         return PairHull::Contained { b_outer: true };
     }
     // Samples within rounding of zero take the sign of the larger neighbour side; counting
     // them as positive keeps the bracket logic simple and only affects tangencies.
     let positive: [bool; ROOT_SAMPLES] = std::array::from_fn(|k| f[k] > 0.0);
-    let mut roots = Vec::with_capacity(4);
+    // Two roots in place, more (a turning flat ellipse) in a vector: a regular step, nearly
+    // every one, allocates nothing.
+    let mut two = [(0.0, false); 2];
+    let mut count = 0;
+    let mut more: Vec<(f64, bool)> = Vec::new();
     for k in 0..ROOT_SAMPLES {
         let k1 = (k + 1) % ROOT_SAMPLES;
         if positive[k] != positive[k1] {
             let lo = TAU * k as f64 / ROOT_SAMPLES as f64;
             let hi = lo + TAU / ROOT_SAMPLES as f64;
-            let root = refine_root(a, b, (lo, hi), (f[k], f[k1]), positive[k1]);
-            roots.push((root, positive[k1]));
+            let root = (refine_root(a, b, (lo, hi), (f[k], f[k1]), positive[k1]), positive[k1]);
+            if count < 2 {
+                two[count] = root;
+            } else {
+                if more.is_empty() {
+                    more.extend_from_slice(&two);
+                }
+                more.push(root);
+            }
+            count += 1;
         }
     }
-    match roots.len() {
+    match count {
         0 => PairHull::Contained { b_outer: positive[0] },
         2 => {
-            let (r, l) =
-                if roots[0].1 { (roots[0].0, roots[1].0) } else { (roots[1].0, roots[0].0) };
+            let (r, l) = if two[0].1 { (two[0].0, two[1].0) } else { (two[1].0, two[0].0) };
             PairHull::Regular { right: r, left: l }
         }
-        _ => PairHull::General(roots),
+        // (Sign changes around the circle come in pairs: never 1 or 3.)
+        1 => PairHull::General(two[..1].to_vec()),
+        _ => PairHull::General(more),
     }
 }
 
