@@ -128,7 +128,12 @@ impl Seg {
     /// The arc of `e` from normal angle `theta0` through the signed normal-angle sweep
     /// `dtheta` (any number of turns).
     pub fn arc_by_normals(e: Ellipse, theta0: f64, dtheta: f64) -> Seg {
-        let phi0 = e.phi_of_normal(normal(theta0));
+        Seg::arc_from_normal(e, theta0, normal(theta0), dtheta)
+    }
+
+    /// [`Seg::arc_by_normals`] with `n0 = normal(theta0)` already at hand.
+    pub fn arc_from_normal(e: Ellipse, theta0: f64, n0: Vec2, dtheta: f64) -> Seg {
+        let phi0 = e.phi_of_normal(n0);
         let phi1 = e.phi_of_normal(normal(theta0 + dtheta));
         // phi - theta stays within (-pi/2, pi/2) along the ellipse, so the parameter sweep is the
         // normal sweep corrected by less than pi.

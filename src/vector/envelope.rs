@@ -23,9 +23,9 @@
 
 use std::f64::consts::{FRAC_PI_2, TAU};
 
-use kurbo::Point;
+use kurbo::{Point, Vec2};
 
-use super::ellipse::{wrap_pi, Ellipse, Seg};
+use super::ellipse::{normal, wrap_pi, Ellipse, Seg};
 use super::hull::{hull_chain, pair_hull, PairHull};
 
 /// A closed chain of a run's sweep, and whether it is an exact hull used as a fallback.
@@ -224,44 +224,47 @@ fn turns_back_closely(
 fn outline(e: &[Ellipse], steps: &[(f64, f64)], chains: &mut Vec<Chain>) {
     let m = steps.len();
     let joins: Vec<Join> = (1..m).map(|j| join(steps[j - 1], steps[j])).collect();
-    let support = |k: usize, theta: f64| e[k].support_point(super::ellipse::normal(theta));
+    // Each tangent's normal once: both its ends and the arc after it start from it (three
+    // sine and cosine calls were one's work).
+    let normals: Vec<(Vec2, Vec2)> =
+        steps.iter().map(|&(right, left)| (normal(right), normal(left))).collect();
     // Tangent lines: R_i = 2 i (E_i to E_{i+1}), L_i = 2 i + 1 (E_{i+1} to E_i). For each, the
     // arc after it and the line that follows.
     let line = |id: usize| {
         let i = id / 2;
         if id.is_multiple_of(2) {
-            Seg::Line(support(i, steps[i].0), support(i + 1, steps[i].0))
+            let n = normals[i].0;
+            Seg::Line(e[i].support_point(n), e[i + 1].support_point(n))
         } else {
-            Seg::Line(support(i + 1, steps[i].1), support(i, steps[i].1))
+            let n = normals[i].1;
+            Seg::Line(e[i + 1].support_point(n), e[i].support_point(n))
         }
     };
     let after = |id: usize| -> (Seg, usize) {
         let i = id / 2;
         if id.is_multiple_of(2) {
             let j = i + 1;
-            let theta = steps[i].0;
+            let (theta, n) = (steps[i].0, normals[i].0);
+            let arc = |sweep: f64| Seg::arc_from_normal(e[j], theta, n, sweep);
             if j == m {
                 // End cap: H_{m-1}'s front arc.
-                let sweep = (steps[i].1 - theta).rem_euclid(TAU);
-                return (Seg::arc_by_normals(e[j], theta, sweep), 2 * i + 1);
+                return (arc((steps[i].1 - theta).rem_euclid(TAU)), 2 * i + 1);
             }
             match joins[j - 1] {
-                Join::Through { right, .. } => (Seg::arc_by_normals(e[j], theta, right), 2 * j),
-                Join::Split { front, .. } => (Seg::arc_by_normals(e[j], theta, front), 2 * i + 1),
+                Join::Through { right, .. } => (arc(right), 2 * j),
+                Join::Split { front, .. } => (arc(front), 2 * i + 1),
             }
         } else {
             let j = i;
-            let theta = steps[i].1;
+            let (theta, n) = (steps[i].1, normals[i].1);
+            let arc = |sweep: f64| Seg::arc_from_normal(e[j], theta, n, sweep);
             if j == 0 {
                 // Start cap: H_0's back arc.
-                let sweep = (steps[0].0 - theta).rem_euclid(TAU);
-                return (Seg::arc_by_normals(e[0], theta, sweep), 0);
+                return (arc((steps[0].0 - theta).rem_euclid(TAU)), 0);
             }
             match joins[j - 1] {
-                Join::Through { left, .. } => {
-                    (Seg::arc_by_normals(e[j], theta, left), 2 * (j - 1) + 1)
-                }
-                Join::Split { back, .. } => (Seg::arc_by_normals(e[j], theta, back), 2 * j),
+                Join::Through { left, .. } => (arc(left), 2 * (j - 1) + 1),
+                Join::Split { back, .. } => (arc(back), 2 * j),
             }
         }
     };
