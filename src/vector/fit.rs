@@ -69,6 +69,12 @@ struct SmoothRun<'a> {
     /// kurbo's moment integrals (y dx, x y dx, y^2 dx) from the start to each knot, so that
     /// the integrals over any range are exact and O(1) however many pieces it spans.
     moments: Vec<[f64; 3]>,
+    /// Each piece's own moment integrals (`piece_moments` over [0, 1]): a range from or to a
+    /// knot, as every probe of the fit is, reads its end pieces' from here.
+    piece_moments: Vec<[f64; 3]>,
+    /// Each piece's [`ParamCurveFit::sample_pt_tangent`] at its start and end, once asked
+    /// for: the fit samples every probe's ends, and probes share their start.
+    end_samples: Vec<std::cell::Cell<[Option<(Point, Vec2)>; 2]>>,
     /// Points on the run for the verification: each piece's start and interior samples (arcs
     /// flattened to a small sagitta, lines sampled every few tolerances), then the end.
     flat: Vec<Point>,
@@ -102,6 +108,7 @@ impl<'a> SmoothRun<'a> {
         knots.push(1.0);
         let mut turning = Vec::with_capacity(segs.len() + 1);
         let mut moments = Vec::with_capacity(segs.len() + 1);
+        let mut own_moments = Vec::with_capacity(segs.len());
         let mut acc = 0.0;
         let mut moment = [0.0; 3];
         let flat_sagitta = FLAT_SAGITTA_FRACTION * accuracy;
@@ -116,6 +123,7 @@ impl<'a> SmoothRun<'a> {
             let seg_turning = turnings[i];
             acc += seg_turning;
             let m = piece_moments(seg, 0.0, 1.0);
+            own_moments.push(m);
             for k in 0..3 {
                 moment[k] += m[k];
             }
@@ -142,10 +150,21 @@ impl<'a> SmoothRun<'a> {
             knots,
             turning,
             moments,
+            piece_moments: own_moments,
+            end_samples: vec![std::cell::Cell::new([None; 2]); segs.len()],
             flat,
             flat_at,
             flat_sagitta,
             hint: std::cell::Cell::new(0),
+        }
+    }
+
+    /// [`piece_moments`] of piece `i` over `u0..u1`, the whole piece's from the table.
+    fn moments_within(&self, i: usize, u0: f64, u1: f64) -> [f64; 3] {
+        if u0 == 0.0 && u1 == 1.0 {
+            self.piece_moments[i]
+        } else {
+            piece_moments(&self.segs[i], u0, u1)
         }
     }
 
@@ -459,6 +478,19 @@ impl ParamCurveFit for SmoothRun<'_> {
     /// side's direction would fail where the smooth curve it stands for does not.
     fn sample_pt_tangent(&self, t: f64, sign: f64) -> CurveFitSample {
         let (i, u) = self.locate(t, sign);
+        // A pure function of (i, u): at a piece's ends it is kept.
+        let end = if u == 0.0 {
+            Some(0)
+        } else if u == 1.0 {
+            Some(1)
+        } else {
+            None
+        };
+        if let Some(k) = end {
+            if let Some((p, tangent)) = self.end_samples[i].get()[k] {
+                return CurveFitSample { p, tangent };
+            }
+        }
         let seg = &self.segs[i];
         let unit = |v: Vec2| v / v.hypot().max(1e-300);
         let (p, d) = seg.eval_deriv(u);
@@ -469,6 +501,11 @@ impl ParamCurveFit for SmoothRun<'_> {
         } else {
             d
         };
+        if let Some(k) = end {
+            let mut ends = self.end_samples[i].get();
+            ends[k] = Some((p, tangent));
+            self.end_samples[i].set(ends);
+        }
         CurveFitSample { p, tangent }
     }
 
@@ -486,10 +523,10 @@ impl ParamCurveFit for SmoothRun<'_> {
         let (i0, u0) = self.locate(range.start, 1.0);
         let (i1, u1) = self.locate(range.end, -1.0);
         let m = if i0 == i1 {
-            piece_moments(&self.segs[i0], u0, u1)
+            self.moments_within(i0, u0, u1)
         } else {
-            let a = piece_moments(&self.segs[i0], u0, 1.0);
-            let b = piece_moments(&self.segs[i1], 0.0, u1);
+            let a = self.moments_within(i0, u0, 1.0);
+            let b = self.moments_within(i1, 0.0, u1);
             let (lo, hi) = (self.moments[i0 + 1], self.moments[i1]);
             std::array::from_fn(|k| a[k] + (hi[k] - lo[k]) + b[k])
         };
