@@ -15,6 +15,8 @@ use crate::stroke::BristleContacts;
 /// can be missed only where `h_B - h_A` stays within about `a * (TAU / N)^2 / 8` of zero, far
 /// below any tolerance we offer for bristle-sized ellipses.
 const ROOT_SAMPLES: usize = 64;
+// `pair_hull` notes the sign changes between samples in the bits of a u64.
+const _: () = assert!(ROOT_SAMPLES <= 64);
 
 /// Arc accuracy of the reference path, mm.
 pub const REFERENCE_ACCURACY_MM: f64 = 1e-5;
@@ -109,7 +111,13 @@ pub fn pair_hull(a: &Ellipse, b: &Ellipse) -> PairHull {
     let settled = shape_change * (1.0 + 1e-9) + 4e-12 * scale;
     let mut f = [0.0; ROOT_SAMPLES];
     let mut far = false;
-    for (fk, n) in f.iter_mut().zip(sample_normals()) {
+    // Samples within rounding of zero take the sign of the larger neighbour side; counting
+    // them as positive keeps the bracket logic simple and only affects tangencies. Bit k of
+    // `changes`: the sign changes from sample k to sample k + 1 (around the circle), noted as
+    // the samples come rather than in a second pass over them.
+    let mut changes = 0u64;
+    let mut prev_positive = false;
+    for (k, (fk, n)) in f.iter_mut().zip(sample_normals()).enumerate() {
         let along = d.dot(*n);
         if along.abs() > settled {
             *fk = along;
@@ -117,38 +125,46 @@ pub fn pair_hull(a: &Ellipse, b: &Ellipse) -> PairHull {
         } else {
             *fk = gap_at(a, b, *n);
         }
+        let positive = *fk > 0.0;
+        if k > 0 && positive != prev_positive {
+            changes |= 1 << (k - 1);
+        }
+        prev_positive = positive;
+    }
+    if prev_positive != (f[0] > 0.0) {
+        changes |= 1 << (ROOT_SAMPLES - 1);
     }
     if !far && f.iter().fold(0.0f64, |m, v| m.max(v.abs())) <= 1e-12 * scale {
         // The same ellipse twice.
         return PairHull::Contained { b_outer: true };
     }
-    // Samples within rounding of zero take the sign of the larger neighbour side; counting
-    // them as positive keeps the bracket logic simple and only affects tangencies.
-    let positive: [bool; ROOT_SAMPLES] = std::array::from_fn(|k| f[k] > 0.0);
     // Two roots in place, more (a turning flat ellipse) in a vector: a regular step, nearly
     // every one, allocates nothing.
     let mut two = [(0.0, false); 2];
     let mut count = 0;
     let mut more: Vec<(f64, bool)> = Vec::new();
-    for k in 0..ROOT_SAMPLES {
+    let mut left = changes;
+    while left != 0 {
+        // In increasing k, as a pass over the samples finds them.
+        let k = left.trailing_zeros() as usize;
+        left &= left - 1;
         let k1 = (k + 1) % ROOT_SAMPLES;
-        if positive[k] != positive[k1] {
-            let lo = TAU * k as f64 / ROOT_SAMPLES as f64;
-            let hi = lo + TAU / ROOT_SAMPLES as f64;
-            let root = (refine_root(a, b, (lo, hi), (f[k], f[k1]), positive[k1]), positive[k1]);
-            if count < 2 {
-                two[count] = root;
-            } else {
-                if more.is_empty() {
-                    more.extend_from_slice(&two);
-                }
-                more.push(root);
+        let lo = TAU * k as f64 / ROOT_SAMPLES as f64;
+        let hi = lo + TAU / ROOT_SAMPLES as f64;
+        let rising = f[k1] > 0.0;
+        let root = (refine_root(a, b, (lo, hi), (f[k], f[k1]), rising), rising);
+        if count < 2 {
+            two[count] = root;
+        } else {
+            if more.is_empty() {
+                more.extend_from_slice(&two);
             }
-            count += 1;
+            more.push(root);
         }
+        count += 1;
     }
     match count {
-        0 => PairHull::Contained { b_outer: positive[0] },
+        0 => PairHull::Contained { b_outer: f[0] > 0.0 },
         2 => {
             let (r, l) = if two[0].1 { (two[0].0, two[1].0) } else { (two[1].0, two[0].0) };
             PairHull::Regular { right: r, left: l }
