@@ -1054,8 +1054,16 @@ pub fn head_on_marks(chains: &[Vec<Seg>], tol: f64) -> Vec<HeadOn> {
     let near = tol;
     let medium_near = MEDIUM_NEAR_TOLS * tol;
     let pad = 0.5 * medium_near.max(near);
-    let mut pieces: Vec<(Point, Point)> = Vec::new();
-    let mut along: Vec<f64> = Vec::new();
+    /// A short straight piece a0-a1: its direction `a1 - a0`, length and the length along
+    /// the chain at its start, in one place for the pair loops.
+    struct Piece {
+        a0: Point,
+        a1: Point,
+        d: Vec2,
+        len: f64,
+        along: f64,
+    }
+    let mut pieces: Vec<Piece> = Vec::new();
     let mut totals: Vec<f64> = Vec::with_capacity(chains.len());
     struct SegInfo {
         chain: usize,
@@ -1082,8 +1090,6 @@ pub fn head_on_marks(chains: &[Vec<Seg>], tol: f64) -> Vec<HeadOn> {
         .collect();
     let total_pieces: usize = sized.iter().map(|&(_, k)| k).sum();
     pieces.reserve(total_pieces);
-    along.reserve(total_pieces);
-    let mut piece_len: Vec<f64> = Vec::with_capacity(total_pieces);
     // One entry per segment of every chain, in the order walked below.
     let mut sized = sized.into_iter();
     for (c, chain) in chains.iter().enumerate() {
@@ -1095,10 +1101,9 @@ pub fn head_on_marks(chains: &[Vec<Seg>], tol: f64) -> Vec<HeadOn> {
             let mut prev = start;
             let mut rect = kurbo::Rect::from_points(prev, prev);
             for p in points {
-                let l = (p - prev).hypot();
-                pieces.push((prev, p));
-                piece_len.push(l);
-                along.push(total);
+                let d = p - prev;
+                let l = d.hypot();
+                pieces.push(Piece { a0: prev, a1: p, d, len: l, along: total });
                 total += l;
                 rect = rect.union_pt(p);
                 prev = p;
@@ -1216,18 +1221,17 @@ pub fn head_on_marks(chains: &[Vec<Seg>], tol: f64) -> Vec<HeadOn> {
                         continue;
                     }
                 }
-                for pi in a.pieces.clone() {
-                    for pj in b.pieces.clone() {
-                        let (a0, a1) = pieces[pi];
-                        let (b0, b1) = pieces[pj];
-                        let (da, db) = (a1 - a0, b1 - b0);
-                        let (la, lb) = (piece_len[pi], piece_len[pj]);
+                for pa in &pieces[a.pieces.clone()] {
+                    for pb in &pieces[b.pieces.clone()] {
+                        let (a0, a1, b0, b1) = (pa.a0, pa.a1, pb.a0, pb.a1);
+                        let (da, db) = (pa.d, pb.d);
+                        let (la, lb) = (pa.len, pb.len);
                         if la == 0.0 || lb == 0.0 || da.dot(db) > -MEDIUM_COS * la * lb {
                             continue;
                         }
                         let medium = da.dot(db) > -0.9 * la * lb;
                         if a.chain == b.chain {
-                            let gap = (along[pi] - along[pj]).abs();
+                            let gap = (pa.along - pb.along).abs();
                             let total = totals[a.chain];
                             if gap.min(total - gap) < min_along {
                                 continue;
