@@ -59,6 +59,9 @@ const SEARCH_SLACK: f64 = 0.03125;
 /// Pieces of the first probe from each knot, at least.
 const MIN_FIRST_PROBE: usize = 8;
 
+/// A tangent sample (point, tangent) at a piece's start or end, once computed.
+type EndSample = Option<(Point, Vec2)>;
+
 /// A smooth run of chain pieces, parametrized over [0, 1] by approximate arc length.
 struct SmoothRun<'a> {
     segs: &'a [Seg],
@@ -74,7 +77,7 @@ struct SmoothRun<'a> {
     piece_moments: Vec<[f64; 3]>,
     /// Each piece's [`ParamCurveFit::sample_pt_tangent`] at its start and end, once asked
     /// for: the fit samples every probe's ends, and probes share their start.
-    end_samples: Vec<std::cell::Cell<[Option<(Point, Vec2)>; 2]>>,
+    end_samples: Vec<std::cell::Cell<[EndSample; 2]>>,
     /// Points on the run for the verification: each piece's start and interior samples (arcs
     /// flattened to a small sagitta, lines sampled every few tolerances), then the end.
     flat: Vec<Point>,
@@ -1150,21 +1153,19 @@ pub fn head_on_marks(chains: &[Vec<Seg>], tol: f64) -> Vec<HeadOn> {
     // Each cell's members as a list threaded through one vector of (piece, previous entry)
     // from the cell's last entry: a vector per cell cost more in allocation than the pairs
     // did (hey.json: 0.16 G of 0.65 G), and sorting the entries more still.
-    const NONE: u32 = u32::MAX;
-    let mut last: FastMap<(i64, i64), u32> =
-        FastMap::with_capacity_and_hasher(infos.len(), Default::default());
-    let mut entries: Vec<(u32, u32)> = Vec::with_capacity(4 * infos.len());
     // Each box's low corner cell: the cell of the low corner of two boxes' overlap is the
     // larger of theirs on each axis (floor is monotone), with no division per pair.
-    let mut corners: Vec<(i64, i64)> = Vec::with_capacity(infos.len());
-    for (idx, info) in infos.iter().enumerate() {
-        let k0 = key(info.rect.x0, info.rect.y0);
-        let k1 = key(info.rect.x1, info.rect.y1);
-        corners.push(k0);
+    let corners: Vec<(CellKey, CellKey)> = infos
+        .iter()
+        .map(|info| (key(info.rect.x0, info.rect.y0), key(info.rect.x1, info.rect.y1)))
+        .collect();
+    let mut cells = Cells::new(&corners);
+    let mut entries: Vec<(u32, u32)> = Vec::with_capacity(4 * infos.len());
+    for (idx, &(k0, k1)) in corners.iter().enumerate() {
         for x in k0.0..=k1.0 {
             for y in k0.1..=k1.1 {
                 let at = entries.len() as u32;
-                let prev = last.insert((x, y), at).unwrap_or(NONE);
+                let prev = cells.insert((x, y), at);
                 entries.push((idx as u32, prev));
             }
         }
@@ -1177,7 +1178,7 @@ pub fn head_on_marks(chains: &[Vec<Seg>], tol: f64) -> Vec<HeadOn> {
     let opposite = std::f64::consts::PI - MEDIUM_COS.acos();
     // Per marked chain piece: (reach, accuracy allowed).
     let mut zones: FastMap<(usize, usize), (f64, f64)> = FastMap::default();
-    for (&cell_key, &tail) in &last {
+    for (cell_key, tail) in cells.occupied() {
         members.clear();
         let mut at = tail;
         while at != NONE {
@@ -1206,7 +1207,7 @@ pub fn head_on_marks(chains: &[Vec<Seg>], tol: f64) -> Vec<HeadOn> {
                 {
                     continue;
                 }
-                let (ca, cb) = (corners[sa as usize], corners[sb as usize]);
+                let (ca, cb) = (corners[sa as usize].0, corners[sb as usize].0);
                 if (ca.0.max(cb.0), ca.1.max(cb.1)) != cell_key {
                     continue;
                 }
@@ -1281,6 +1282,70 @@ pub fn head_on_marks(chains: &[Vec<Seg>], tol: f64) -> Vec<HeadOn> {
         mark_around(&chains[c], i, reach, accuracy, &mut marks[c]);
     }
     marks
+}
+
+/// A cell of the head-on grid: column and row.
+type CellKey = (i64, i64);
+
+/// No entry (the end of a cell's list in [`head_on_marks`]).
+const NONE: u32 = u32::MAX;
+
+/// The head-on grid's cells, each with its last entry: an array over the boxes' range of
+/// cells where that is at most a few times the boxes' count (hashing every insertion cost
+/// hey.json 0.04 G of its 0.40 G of marking), hashed otherwise (a long drawing's bristle
+/// spans far more cells than it fills).
+enum Cells {
+    Dense { low: CellKey, rows: i64, last: Vec<u32>, occupied: Vec<usize> },
+    Sparse(FastMap<CellKey, u32>),
+}
+
+impl Cells {
+    /// Room for the cells of the boxes with (low corner cell, high corner cell) `corners`.
+    fn new(corners: &[(CellKey, CellKey)]) -> Cells {
+        let low =
+            corners.iter().fold((i64::MAX, i64::MAX), |m, c| (m.0.min(c.0 .0), m.1.min(c.0 .1)));
+        let high =
+            corners.iter().fold((i64::MIN, i64::MIN), |m, c| (m.0.max(c.1 .0), m.1.max(c.1 .1)));
+        let span = |lo: i64, hi: i64| hi.checked_sub(lo).and_then(|d| d.checked_add(1));
+        let area = span(low.0, high.0).zip(span(low.1, high.1)).and_then(|(w, h)| w.checked_mul(h));
+        match area {
+            Some(area) if area > 0 && area <= 16 * corners.len() as i64 + 1024 => Cells::Dense {
+                low,
+                rows: high.1 - low.1 + 1,
+                last: vec![NONE; area as usize],
+                occupied: Vec::with_capacity(corners.len()),
+            },
+            _ => {
+                Cells::Sparse(FastMap::with_capacity_and_hasher(corners.len(), Default::default()))
+            }
+        }
+    }
+
+    /// Makes `at` the last entry of cell `key` and returns the one before it (or [`NONE`]).
+    fn insert(&mut self, key: CellKey, at: u32) -> u32 {
+        match self {
+            Cells::Dense { low, rows, last, occupied } => {
+                let i = ((key.0 - low.0) * *rows + (key.1 - low.1)) as usize;
+                let prev = std::mem::replace(&mut last[i], at);
+                if prev == NONE {
+                    occupied.push(i);
+                }
+                prev
+            }
+            Cells::Sparse(map) => map.insert(key, at).unwrap_or(NONE),
+        }
+    }
+
+    /// Every occupied cell with its last entry (in no particular order).
+    fn occupied(&self) -> Vec<(CellKey, u32)> {
+        match self {
+            Cells::Dense { low, rows, last, occupied } => occupied
+                .iter()
+                .map(|&i| ((low.0 + i as i64 / rows, low.1 + i as i64 % rows), last[i]))
+                .collect(),
+            Cells::Sparse(map) => map.iter().map(|(&k, &v)| (k, v)).collect(),
+        }
+    }
 }
 
 /// Longest reach marked around a head-on encounter, in tolerances (50 before: painting30sec
@@ -1537,6 +1602,44 @@ mod tests {
                 assert_eq!(longer_than(&seg, min), seg.length() > min, "{seg:?} {min}");
             }
         }
+    }
+
+    /// The array of cells answers every insertion as the hash map does, and lists the same
+    /// cells with the same last entries.
+    #[test]
+    fn dense_cells_agree_with_the_hash_map() {
+        let mut rng = SplitMix64::new(17);
+        for case in 0..200 {
+            // At most 22 x 22 cells: within the array's room for any count of boxes.
+            let spread = 1 + (rng.next_u64() % 20) as i64;
+            let corners: Vec<(CellKey, CellKey)> = (0..1 + case % 50)
+                .map(|_| {
+                    let mut at = || (rng.next_u64() % spread as u64) as i64 - spread / 2;
+                    let (x, y) = (at(), at());
+                    let (w, h) = ((rng.next_u64() % 3) as i64, (rng.next_u64() % 3) as i64);
+                    ((x, y), (x + w, y + h))
+                })
+                .collect();
+            let mut dense = Cells::new(&corners);
+            assert!(matches!(dense, Cells::Dense { .. }), "case {case}");
+            let mut sparse = Cells::Sparse(FastMap::default());
+            let mut at = 0;
+            for &(k0, k1) in &corners {
+                for x in k0.0..=k1.0 {
+                    for y in k0.1..=k1.1 {
+                        assert_eq!(dense.insert((x, y), at), sparse.insert((x, y), at));
+                        at += 1;
+                    }
+                }
+            }
+            let (mut a, mut b) = (dense.occupied(), sparse.occupied());
+            a.sort_unstable();
+            b.sort_unstable();
+            assert_eq!(a, b, "case {case}");
+        }
+        // Far more cells than boxes: hashed.
+        let far = [((0, 0), (0, 0)), ((1 << 40, 1 << 40), (1 << 40, 1 << 40))];
+        assert!(matches!(Cells::new(&far), Cells::Sparse(_)));
     }
 
     #[test]
