@@ -160,6 +160,27 @@ fn returning_pass_abutting_an_earlier_one_is_exact() {
     }
 }
 
+/// Bristle 3 of stroke 0 of fixtures/inkml/synthetic_journal_style.inkml at default settings
+/// (30 poses, round contacts of radius 0.614 mm): the contact creeps 3-6 micrometres a step
+/// while its motion turns left and then right, so three backward arcs follow one another on
+/// the outer side, a fishtail longer than the spur search reaches. Its two sides ran in
+/// opposite directions 60 nm apart (the exact arcs' accuracy is 100 nm) and the fit swapped
+/// them: a crack 0.2 mm deep (Hausdorff 0.198 mm). The outline now splits at such a needle
+/// (envelope.rs, `outline_split`): 0.0034 mm.
+#[test]
+fn creeping_turn_leaves_no_needle_crack() {
+    let b = data_contacts("inkml-journal-b3-poses.json");
+    let (sweep, c) = check_exact("synthetic_journal_style.inkml bristle 3", &b, TOL);
+    assert_eq!(sweep.hull_pieces, 29);
+    assert!(c.hausdorff_mm < TOL, "{}", c.hausdorff_mm);
+}
+
+/// One bristle's contacts (a serialized `BristleContacts`) of tests/data.
+fn data_contacts(name: &str) -> bristle::stroke::BristleContacts {
+    let path = format!("{}/tests/data/{name}", env!("CARGO_MANIFEST_DIR"));
+    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
+}
+
 /// A poses file of tests/data.
 fn data_poses(name: &str) -> PosesFile {
     let path = format!("{}/tests/data/{name}", env!("CARGO_MANIFEST_DIR"));

@@ -60,7 +60,12 @@ pub fn run_chains(ellipses: &[Ellipse], min_gap_mm: f64) -> Vec<Chain> {
                 if let Some(&prev) = stretch.last() {
                     if turns_back_closely(ellipses, i, prev, (*right, *left), min_gap_mm) {
                         // End the stretch at pose i and start the next one there.
-                        outline(&ellipses[stretch_start..], &stretch, &mut chains);
+                        outline_split(
+                            &ellipses[stretch_start..],
+                            &stretch,
+                            min_gap_mm,
+                            &mut chains,
+                        );
                         stretch.clear();
                     }
                 }
@@ -71,7 +76,7 @@ pub fn run_chains(ellipses: &[Ellipse], min_gap_mm: f64) -> Vec<Chain> {
             }
             other => {
                 if !stretch.is_empty() {
-                    outline(&ellipses[stretch_start..], &stretch, &mut chains);
+                    outline_split(&ellipses[stretch_start..], &stretch, min_gap_mm, &mut chains);
                     stretch.clear();
                 }
                 if !contained_elsewhere(&steps, i) {
@@ -81,7 +86,7 @@ pub fn run_chains(ellipses: &[Ellipse], min_gap_mm: f64) -> Vec<Chain> {
         }
     }
     if !stretch.is_empty() {
-        outline(&ellipses[stretch_start..], &stretch, &mut chains);
+        outline_split(&ellipses[stretch_start..], &stretch, min_gap_mm, &mut chains);
     }
     chains
 }
@@ -195,15 +200,29 @@ fn turns_back_closely(
     next: (f64, f64),
     min_gap_mm: f64,
 ) -> bool {
+    match backward_arc(prev, next) {
+        Some((theta0, sweep)) if sweep < -TURN_BACK_RAD => {
+            runs_along(e, j, theta0, sweep, min_gap_mm)
+        }
+        _ => false,
+    }
+}
+
+/// The backward joining arc at an inner pose between steps `prev` and `next`: its start and
+/// sweep (rad of normal angle), when the join runs backward.
+fn backward_arc(prev: (f64, f64), next: (f64, f64)) -> Option<(f64, f64)> {
     let (theta0, sweep) = match join(prev, next) {
         Join::Through { right, left } if right < left => (prev.0, right),
         Join::Through { left, .. } => (next.1, left),
         Join::Split { front, back } if front < back => (prev.0, front),
         Join::Split { back, .. } => (next.1, back),
     };
-    if sweep >= -TURN_BACK_RAD {
-        return false;
-    }
+    (sweep < 0.0).then_some((theta0, sweep))
+}
+
+/// Whether a neighbouring contact's boundary runs within `gap_mm` of E_j's arc of normals
+/// `theta0` through `theta0 + sweep` along most of it.
+fn runs_along(e: &[Ellipse], j: usize, theta0: f64, sweep: f64, gap_mm: f64) -> bool {
     // Boundaries that merely cross the arc (as neighbours' always do, at the tangents) are
     // close at a few samples only; one that runs along it is close at most of them.
     [e.get(j - 1), e.get(j + 1)].into_iter().flatten().any(|o| {
@@ -213,15 +232,59 @@ fn turns_back_closely(
                     super::ellipse::normal(theta0 + sweep * k as f64 / TURN_BACK_SAMPLES as f64);
                 ((o.center - e[j].center).dot(n) + o.radial_support(n) - e[j].radial_support(n))
                     .abs()
-                    < min_gap_mm
+                    < gap_mm
             })
             .count();
         2 * close > TURN_BACK_SAMPLES
     })
 }
 
-/// The closed chains of poses `e[0..=steps.len()]` with tangent angles `steps`.
-fn outline(e: &[Ellipse], steps: &[(f64, f64)], chains: &mut Vec<Chain>) {
+/// Backward arcs left after trimming split the outline where a neighbour runs this close to
+/// them, as a fraction of the tolerance: the finest accuracy anything is fitted or written at
+/// (`fit.rs`, `EXACT_ARC_FRACTION`), below which fitted sides can swap. (Three times that,
+/// on arcs over one tolerance, split hey.json for no gain: 8401 -> 9431 segments.)
+const NEEDLE_GAP_FRACTION: f64 = 0.01;
+
+/// [`outline`], split further at every pose where a backward arc survives the trimming and a
+/// neighbouring contact's boundary runs back along it closer than the fits can resolve
+/// (`NEEDLE_GAP_FRACTION`), along an arc longer than the Hausdorff bound (twice the tolerance;
+/// a crack along a shorter one stays within it). Such an arc is the far side of a
+/// needle: a fishtail spanning several backward arcs in a row (a contact creeping micrometres
+/// a step while the motion turns left, then right), longer than the spur search reaches.
+/// Its two sides run in opposite directions tens of nanometres apart, and fits (even at the
+/// exact arcs' accuracy) swap them and open a crack (synthetic_journal_style.inkml bristle 3:
+/// 60 nm apart, a crack 0.2 mm deep). Each outline of a split is exact on its own hulls, and
+/// where they meet only positive caps overlap.
+fn outline_split(e: &[Ellipse], steps: &[(f64, f64)], tol: f64, chains: &mut Vec<Chain>) {
+    let start = chains.len();
+    let mut needles: Vec<usize> = outline(e, steps, chains)
+        .into_iter()
+        .filter(|&j| {
+            backward_arc(steps[j - 1], steps[j]).is_some_and(|(theta0, sweep)| {
+                let arc = Seg::arc_by_normals(e[j], theta0, sweep);
+                arc.length() > 2.0 * tol
+                    && runs_along(e, j, theta0, sweep, NEEDLE_GAP_FRACTION * tol)
+            })
+        })
+        .collect();
+    if needles.is_empty() {
+        return;
+    }
+    // All at once, so that a long stretch with many needles is outlined about twice, not
+    // once per needle; a part could still hold one its trimming leaves differently.
+    needles.dedup();
+    chains.truncate(start);
+    let mut from = 0;
+    for j in needles.into_iter().chain(std::iter::once(steps.len())) {
+        outline_split(&e[from..=j], &steps[from..j], tol, chains);
+        from = j;
+    }
+}
+
+/// The closed chains of poses `e[0..=steps.len()]` with tangent angles `steps`; returns the
+/// inner poses whose backward arcs the trimming left, in order.
+fn outline(e: &[Ellipse], steps: &[(f64, f64)], chains: &mut Vec<Chain>) -> Vec<usize> {
+    let mut backward = Vec::new();
     let m = steps.len();
     let joins: Vec<Join> = (1..m).map(|j| join(steps[j - 1], steps[j])).collect();
     // Each tangent's normal once: both its ends and the arc after it start from it (three
@@ -306,8 +369,17 @@ fn outline(e: &[Ellipse], steps: &[(f64, f64)], chains: &mut Vec<Chain>) {
         }
         trim_fishtails(&mut segs, &mut tags);
         trim_spurs(e, steps, &mut segs, &mut tags);
+        for (seg, tag) in segs.iter().zip(&tags) {
+            if let (true, Tag::Arc(j)) = (seg.is_reversed_arc(), *tag) {
+                if j > 0 && j < m {
+                    backward.push(j);
+                }
+            }
+        }
         chains.push(Chain { segs, hull_fallback: false });
     }
+    backward.sort_unstable();
+    backward
 }
 
 /// Where segment p0-p1 crosses segment q0-q1, as the parameter along p0-p1.
