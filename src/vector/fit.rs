@@ -59,6 +59,9 @@ const SEARCH_SLACK: f64 = 0.03125;
 /// Pieces of the first probe from each knot, at least.
 const MIN_FIRST_PROBE: usize = 8;
 
+/// A tangent sample (point, tangent) at a piece's start or end, once computed.
+type EndSample = Option<(Point, Vec2)>;
+
 /// A smooth run of chain pieces, parametrized over [0, 1] by approximate arc length.
 struct SmoothRun<'a> {
     segs: &'a [Seg],
@@ -69,6 +72,12 @@ struct SmoothRun<'a> {
     /// kurbo's moment integrals (y dx, x y dx, y^2 dx) from the start to each knot, so that
     /// the integrals over any range are exact and O(1) however many pieces it spans.
     moments: Vec<[f64; 3]>,
+    /// Each piece's own moment integrals (`piece_moments` over [0, 1]): a range from or to a
+    /// knot, as every probe of the fit is, reads its end pieces' from here.
+    piece_moments: Vec<[f64; 3]>,
+    /// Each piece's [`ParamCurveFit::sample_pt_tangent`] at its start and end, once asked
+    /// for: the fit samples every probe's ends, and probes share their start.
+    end_samples: Vec<std::cell::Cell<[EndSample; 2]>>,
     /// Points on the run for the verification: each piece's start and interior samples (arcs
     /// flattened to a small sagitta, lines sampled every few tolerances), then the end.
     flat: Vec<Point>,
@@ -82,9 +91,16 @@ struct SmoothRun<'a> {
 }
 
 impl<'a> SmoothRun<'a> {
-    /// `joints[k]` is [`joint_turn`] of pieces k-1 and k (`joints[0]` is not read): the chain
-    /// computes every joint once for its cuts and hands the run its stretch.
-    fn new(segs: &'a [Seg], lengths: &[f64], joints: &[f64], accuracy: f64) -> SmoothRun<'a> {
+    /// `joints[k]` is [`joint_turn`] of pieces k-1 and k (`joints[0]` is not read), and
+    /// `turnings[k]` is piece k's [`Seg::turning`]: the chain computes each once for its cuts
+    /// and the head-on marks, and hands the run its stretch.
+    fn new(
+        segs: &'a [Seg],
+        lengths: &[f64],
+        joints: &[f64],
+        turnings: &[f64],
+        accuracy: f64,
+    ) -> SmoothRun<'a> {
         let total: f64 = lengths.iter().sum();
         let mut knots = Vec::with_capacity(segs.len() + 1);
         let mut acc = 0.0;
@@ -95,6 +111,7 @@ impl<'a> SmoothRun<'a> {
         knots.push(1.0);
         let mut turning = Vec::with_capacity(segs.len() + 1);
         let mut moments = Vec::with_capacity(segs.len() + 1);
+        let mut own_moments = Vec::with_capacity(segs.len());
         let mut acc = 0.0;
         let mut moment = [0.0; 3];
         let flat_sagitta = FLAT_SAGITTA_FRACTION * accuracy;
@@ -106,9 +123,10 @@ impl<'a> SmoothRun<'a> {
             }
             turning.push(acc);
             moments.push(moment);
-            let seg_turning = seg.turning();
+            let seg_turning = turnings[i];
             acc += seg_turning;
             let m = piece_moments(seg, 0.0, 1.0);
+            own_moments.push(m);
             for k in 0..3 {
                 moment[k] += m[k];
             }
@@ -135,10 +153,21 @@ impl<'a> SmoothRun<'a> {
             knots,
             turning,
             moments,
+            piece_moments: own_moments,
+            end_samples: vec![std::cell::Cell::new([None; 2]); segs.len()],
             flat,
             flat_at,
             flat_sagitta,
             hint: std::cell::Cell::new(0),
+        }
+    }
+
+    /// [`piece_moments`] of piece `i` over `u0..u1`, the whole piece's from the table.
+    fn moments_within(&self, i: usize, u0: f64, u1: f64) -> [f64; 3] {
+        if u0 == 0.0 && u1 == 1.0 {
+            self.piece_moments[i]
+        } else {
+            piece_moments(&self.segs[i], u0, u1)
         }
     }
 
@@ -452,6 +481,19 @@ impl ParamCurveFit for SmoothRun<'_> {
     /// side's direction would fail where the smooth curve it stands for does not.
     fn sample_pt_tangent(&self, t: f64, sign: f64) -> CurveFitSample {
         let (i, u) = self.locate(t, sign);
+        // A pure function of (i, u): at a piece's ends it is kept.
+        let end = if u == 0.0 {
+            Some(0)
+        } else if u == 1.0 {
+            Some(1)
+        } else {
+            None
+        };
+        if let Some(k) = end {
+            if let Some((p, tangent)) = self.end_samples[i].get()[k] {
+                return CurveFitSample { p, tangent };
+            }
+        }
         let seg = &self.segs[i];
         let unit = |v: Vec2| v / v.hypot().max(1e-300);
         let (p, d) = seg.eval_deriv(u);
@@ -462,6 +504,11 @@ impl ParamCurveFit for SmoothRun<'_> {
         } else {
             d
         };
+        if let Some(k) = end {
+            let mut ends = self.end_samples[i].get();
+            ends[k] = Some((p, tangent));
+            self.end_samples[i].set(ends);
+        }
         CurveFitSample { p, tangent }
     }
 
@@ -479,10 +526,10 @@ impl ParamCurveFit for SmoothRun<'_> {
         let (i0, u0) = self.locate(range.start, 1.0);
         let (i1, u1) = self.locate(range.end, -1.0);
         let m = if i0 == i1 {
-            piece_moments(&self.segs[i0], u0, u1)
+            self.moments_within(i0, u0, u1)
         } else {
-            let a = piece_moments(&self.segs[i0], u0, 1.0);
-            let b = piece_moments(&self.segs[i1], 0.0, u1);
+            let a = self.moments_within(i0, u0, 1.0);
+            let b = self.moments_within(i1, 0.0, u1);
             let (lo, hi) = (self.moments[i0 + 1], self.moments[i1]);
             std::array::from_fn(|k| a[k] + (hi[k] - lo[k]) + b[k])
         };
@@ -814,6 +861,31 @@ fn fit_local_chain(segs: &[Seg], head_on: &HeadOn, tol: f64, path: &mut BezPath)
         report.raw_segments = raw_count;
         return report;
     }
+    // Each piece's length and turning: an arc's from the head-on marks (they depend on its
+    // axes and angles, not on where it lies, so the translated arc's are the same to the bit;
+    // each costs sine and cosine calls), a line's in this frame.
+    let (lengths, turnings): (Vec<f64>, Vec<f64>) = rotated
+        .iter()
+        .enumerate()
+        .map(|(k, seg)| match seg {
+            Seg::Line(..) => (seg.length().max(1e-300), 0.0),
+            Seg::Arc { .. } => {
+                let (length, turning) = head_on
+                    .measures((k + first) % n)
+                    .unwrap_or_else(|| (seg.length(), seg.turning()));
+                (length.max(1e-300), turning)
+            }
+        })
+        .unzip();
+    let fit_stretch = |range: std::ops::Range<usize>,
+                       accuracy: f64,
+                       out: &mut BezPath,
+                       report: &mut FitReport| {
+        let (i, j) = (range.start, range.end);
+        let run =
+            SmoothRun::new(&rotated[i..j], &lengths[i..j], &turns[i..j], &turnings[i..j], accuracy);
+        fit_run(&run, accuracy, out, report);
+    };
     // How each piece is written: 0 fitted at the tolerance, 1 fitted finely (head-on), 2
     // exactly (near cusps).
     let near_cusp = exact_near_cusps(&rotated, &turns, tol);
@@ -844,10 +916,7 @@ fn fit_local_chain(segs: &[Seg], head_on: &HeadOn, tol: f64, path: &mut BezPath)
                 let mut fine_report = FitReport::default();
                 if j > i + 1 {
                     fine.move_to(rotated[i].start());
-                    let lengths: Vec<f64> =
-                        rotated[i..j].iter().map(|s| s.length().max(1e-300)).collect();
-                    let run = SmoothRun::new(&rotated[i..j], &lengths, &turns[i..j], exact_acc);
-                    fit_run(&run, exact_acc, &mut fine, &mut fine_report);
+                    fit_stretch(i..j, exact_acc, &mut fine, &mut fine_report);
                 }
                 let use_fit = j > i + 1
                     && fine_report.exact_ranges == 0
@@ -865,10 +934,7 @@ fn fit_local_chain(segs: &[Seg], head_on: &HeadOn, tol: f64, path: &mut BezPath)
                 } else {
                     tol * PLAIN_FIT_FRACTION
                 };
-                let lengths: Vec<f64> =
-                    rotated[i..j].iter().map(|s| s.length().max(1e-300)).collect();
-                let run = SmoothRun::new(&rotated[i..j], &lengths, &turns[i..j], accuracy);
-                fit_run(&run, accuracy, &mut fitted, &mut report);
+                fit_stretch(i..j, accuracy, &mut fitted, &mut report);
             }
             let added = (fitted.elements().len() - before) as u64;
             if class[i] != 0 {
@@ -915,11 +981,19 @@ pub struct HeadOn {
     marked: Vec<bool>,
     /// Per piece, the loosest fit accuracy its encounters allow, mm (infinite: unmarked).
     pub accuracy: Vec<f64>,
+    /// Per piece, its length and turning as the marking computed them, for the fit (empty
+    /// where the marking had no need of them).
+    measures: Vec<(f64, f64)>,
 }
 
 impl HeadOn {
     fn unmarked(n: usize) -> HeadOn {
-        HeadOn { marked: vec![false; n], accuracy: vec![f64::INFINITY; n] }
+        HeadOn { marked: vec![false; n], accuracy: vec![f64::INFINITY; n], measures: Vec::new() }
+    }
+
+    /// Piece `i`'s [`Seg::length`] and [`Seg::turning`], when the marking has them.
+    fn measures(&self, i: usize) -> Option<(f64, f64)> {
+        self.measures.get(i).copied()
     }
 }
 
@@ -983,8 +1057,16 @@ pub fn head_on_marks(chains: &[Vec<Seg>], tol: f64) -> Vec<HeadOn> {
     let near = tol;
     let medium_near = MEDIUM_NEAR_TOLS * tol;
     let pad = 0.5 * medium_near.max(near);
-    let mut pieces: Vec<(Point, Point)> = Vec::new();
-    let mut along: Vec<f64> = Vec::new();
+    /// A short straight piece a0-a1: its direction `a1 - a0`, length and the length along
+    /// the chain at its start, in one place for the pair loops.
+    struct Piece {
+        a0: Point,
+        a1: Point,
+        d: Vec2,
+        len: f64,
+        along: f64,
+    }
+    let mut pieces: Vec<Piece> = Vec::new();
     let mut totals: Vec<f64> = Vec::with_capacity(chains.len());
     struct SegInfo {
         chain: usize,
@@ -1011,8 +1093,6 @@ pub fn head_on_marks(chains: &[Vec<Seg>], tol: f64) -> Vec<HeadOn> {
         .collect();
     let total_pieces: usize = sized.iter().map(|&(_, k)| k).sum();
     pieces.reserve(total_pieces);
-    along.reserve(total_pieces);
-    let mut piece_len: Vec<f64> = Vec::with_capacity(total_pieces);
     // One entry per segment of every chain, in the order walked below.
     let mut sized = sized.into_iter();
     for (c, chain) in chains.iter().enumerate() {
@@ -1024,10 +1104,9 @@ pub fn head_on_marks(chains: &[Vec<Seg>], tol: f64) -> Vec<HeadOn> {
             let mut prev = start;
             let mut rect = kurbo::Rect::from_points(prev, prev);
             for p in points {
-                let l = (p - prev).hypot();
-                pieces.push((prev, p));
-                piece_len.push(l);
-                along.push(total);
+                let d = p - prev;
+                let l = d.hypot();
+                pieces.push(Piece { a0: prev, a1: p, d, len: l, along: total });
                 total += l;
                 rect = rect.union_pt(p);
                 prev = p;
@@ -1037,12 +1116,11 @@ pub fn head_on_marks(chains: &[Vec<Seg>], tol: f64) -> Vec<HeadOn> {
                 Seg::Arc { .. } => prev,
             };
             let chord = end - start;
-            let (angle, half) = match seg {
-                Seg::Line(..) => (atan2(chord.y, chord.x), 0.0),
-                // Every tangent of an arc, and so every piece's chord, is within the arc's
-                // turning of its chord direction.
-                Seg::Arc { .. } => (atan2(chord.y, chord.x), seg.turning()),
-            };
+            // Every tangent of an arc, and so every piece's chord, is within the arc's turning
+            // of its chord direction.
+            let half = seg.turning();
+            let angle = atan2(chord.y, chord.x);
+            marks[c].measures.push((length, half));
             // A chord of length l on a curve of curvature radius at least rho: sagitta at most
             // l^2 / (8 rho) (an ellipse's smallest curvature radius is b^2 / a).
             let sagitta = match seg {
@@ -1075,21 +1153,19 @@ pub fn head_on_marks(chains: &[Vec<Seg>], tol: f64) -> Vec<HeadOn> {
     // Each cell's members as a list threaded through one vector of (piece, previous entry)
     // from the cell's last entry: a vector per cell cost more in allocation than the pairs
     // did (hey.json: 0.16 G of 0.65 G), and sorting the entries more still.
-    const NONE: u32 = u32::MAX;
-    let mut last: FastMap<(i64, i64), u32> =
-        FastMap::with_capacity_and_hasher(infos.len(), Default::default());
-    let mut entries: Vec<(u32, u32)> = Vec::with_capacity(4 * infos.len());
     // Each box's low corner cell: the cell of the low corner of two boxes' overlap is the
     // larger of theirs on each axis (floor is monotone), with no division per pair.
-    let mut corners: Vec<(i64, i64)> = Vec::with_capacity(infos.len());
-    for (idx, info) in infos.iter().enumerate() {
-        let k0 = key(info.rect.x0, info.rect.y0);
-        let k1 = key(info.rect.x1, info.rect.y1);
-        corners.push(k0);
+    let corners: Vec<(CellKey, CellKey)> = infos
+        .iter()
+        .map(|info| (key(info.rect.x0, info.rect.y0), key(info.rect.x1, info.rect.y1)))
+        .collect();
+    let mut cells = Cells::new(&corners);
+    let mut entries: Vec<(u32, u32)> = Vec::with_capacity(4 * infos.len());
+    for (idx, &(k0, k1)) in corners.iter().enumerate() {
         for x in k0.0..=k1.0 {
             for y in k0.1..=k1.1 {
                 let at = entries.len() as u32;
-                let prev = last.insert((x, y), at).unwrap_or(NONE);
+                let prev = cells.insert((x, y), at);
                 entries.push((idx as u32, prev));
             }
         }
@@ -1102,7 +1178,7 @@ pub fn head_on_marks(chains: &[Vec<Seg>], tol: f64) -> Vec<HeadOn> {
     let opposite = std::f64::consts::PI - MEDIUM_COS.acos();
     // Per marked chain piece: (reach, accuracy allowed).
     let mut zones: FastMap<(usize, usize), (f64, f64)> = FastMap::default();
-    for (&cell_key, &tail) in &last {
+    for (cell_key, tail) in cells.occupied() {
         members.clear();
         let mut at = tail;
         while at != NONE {
@@ -1131,7 +1207,7 @@ pub fn head_on_marks(chains: &[Vec<Seg>], tol: f64) -> Vec<HeadOn> {
                 {
                     continue;
                 }
-                let (ca, cb) = (corners[sa as usize], corners[sb as usize]);
+                let (ca, cb) = (corners[sa as usize].0, corners[sb as usize].0);
                 if (ca.0.max(cb.0), ca.1.max(cb.1)) != cell_key {
                     continue;
                 }
@@ -1146,18 +1222,17 @@ pub fn head_on_marks(chains: &[Vec<Seg>], tol: f64) -> Vec<HeadOn> {
                         continue;
                     }
                 }
-                for pi in a.pieces.clone() {
-                    for pj in b.pieces.clone() {
-                        let (a0, a1) = pieces[pi];
-                        let (b0, b1) = pieces[pj];
-                        let (da, db) = (a1 - a0, b1 - b0);
-                        let (la, lb) = (piece_len[pi], piece_len[pj]);
+                for pa in &pieces[a.pieces.clone()] {
+                    for pb in &pieces[b.pieces.clone()] {
+                        let (a0, a1, b0, b1) = (pa.a0, pa.a1, pb.a0, pb.a1);
+                        let (da, db) = (pa.d, pb.d);
+                        let (la, lb) = (pa.len, pb.len);
                         if la == 0.0 || lb == 0.0 || da.dot(db) > -MEDIUM_COS * la * lb {
                             continue;
                         }
                         let medium = da.dot(db) > -0.9 * la * lb;
                         if a.chain == b.chain {
-                            let gap = (along[pi] - along[pj]).abs();
+                            let gap = (pa.along - pb.along).abs();
                             let total = totals[a.chain];
                             if gap.min(total - gap) < min_along {
                                 continue;
@@ -1209,6 +1284,70 @@ pub fn head_on_marks(chains: &[Vec<Seg>], tol: f64) -> Vec<HeadOn> {
     marks
 }
 
+/// A cell of the head-on grid: column and row.
+type CellKey = (i64, i64);
+
+/// No entry (the end of a cell's list in [`head_on_marks`]).
+const NONE: u32 = u32::MAX;
+
+/// The head-on grid's cells, each with its last entry: an array over the boxes' range of
+/// cells where that is at most a few times the boxes' count (hashing every insertion cost
+/// hey.json 0.04 G of its 0.40 G of marking), hashed otherwise (a long drawing's bristle
+/// spans far more cells than it fills).
+enum Cells {
+    Dense { low: CellKey, rows: i64, last: Vec<u32>, occupied: Vec<usize> },
+    Sparse(FastMap<CellKey, u32>),
+}
+
+impl Cells {
+    /// Room for the cells of the boxes with (low corner cell, high corner cell) `corners`.
+    fn new(corners: &[(CellKey, CellKey)]) -> Cells {
+        let low =
+            corners.iter().fold((i64::MAX, i64::MAX), |m, c| (m.0.min(c.0 .0), m.1.min(c.0 .1)));
+        let high =
+            corners.iter().fold((i64::MIN, i64::MIN), |m, c| (m.0.max(c.1 .0), m.1.max(c.1 .1)));
+        let span = |lo: i64, hi: i64| hi.checked_sub(lo).and_then(|d| d.checked_add(1));
+        let area = span(low.0, high.0).zip(span(low.1, high.1)).and_then(|(w, h)| w.checked_mul(h));
+        match area {
+            Some(area) if area > 0 && area <= 16 * corners.len() as i64 + 1024 => Cells::Dense {
+                low,
+                rows: high.1 - low.1 + 1,
+                last: vec![NONE; area as usize],
+                occupied: Vec::with_capacity(corners.len()),
+            },
+            _ => {
+                Cells::Sparse(FastMap::with_capacity_and_hasher(corners.len(), Default::default()))
+            }
+        }
+    }
+
+    /// Makes `at` the last entry of cell `key` and returns the one before it (or [`NONE`]).
+    fn insert(&mut self, key: CellKey, at: u32) -> u32 {
+        match self {
+            Cells::Dense { low, rows, last, occupied } => {
+                let i = ((key.0 - low.0) * *rows + (key.1 - low.1)) as usize;
+                let prev = std::mem::replace(&mut last[i], at);
+                if prev == NONE {
+                    occupied.push(i);
+                }
+                prev
+            }
+            Cells::Sparse(map) => map.insert(key, at).unwrap_or(NONE),
+        }
+    }
+
+    /// Every occupied cell with its last entry (in no particular order).
+    fn occupied(&self) -> Vec<(CellKey, u32)> {
+        match self {
+            Cells::Dense { low, rows, last, occupied } => occupied
+                .iter()
+                .map(|&i| ((low.0 + i as i64 / rows, low.1 + i as i64 % rows), last[i]))
+                .collect(),
+            Cells::Sparse(map) => map.iter().map(|(&k, &v)| (k, v)).collect(),
+        }
+    }
+}
+
 /// Longest reach marked around a head-on encounter, in tolerances (50 before: painting30sec
 /// 0.250 -> 0.244 segments per hull piece).
 const HEAD_ON_REACH_TOLS: f64 = 10.0;
@@ -1249,11 +1388,11 @@ impl std::hash::Hasher for MulHasher {
 /// fit accuracy at most `accuracy`.
 fn mark_around(segs: &[Seg], i: usize, reach: f64, accuracy: f64, marks: &mut HeadOn) {
     let n = segs.len();
-    let mut mark = |k: usize| {
+    let mark = |marks: &mut HeadOn, k: usize| {
         marks.marked[k] = true;
         marks.accuracy[k] = marks.accuracy[k].min(accuracy);
     };
-    mark(i);
+    mark(marks, i);
     for dir in [1, n - 1] {
         let mut covered = 0.0;
         let mut k = i;
@@ -1262,8 +1401,8 @@ fn mark_around(segs: &[Seg], i: usize, reach: f64, accuracy: f64, marks: &mut He
             if covered >= reach {
                 break;
             }
-            mark(k);
-            covered += segs[k].length();
+            mark(marks, k);
+            covered += marks.measures(k).map_or_else(|| segs[k].length(), |m| m.0);
         }
     }
 }
@@ -1463,6 +1602,44 @@ mod tests {
                 assert_eq!(longer_than(&seg, min), seg.length() > min, "{seg:?} {min}");
             }
         }
+    }
+
+    /// The array of cells answers every insertion as the hash map does, and lists the same
+    /// cells with the same last entries.
+    #[test]
+    fn dense_cells_agree_with_the_hash_map() {
+        let mut rng = SplitMix64::new(17);
+        for case in 0..200 {
+            // At most 22 x 22 cells: within the array's room for any count of boxes.
+            let spread = 1 + (rng.next_u64() % 20) as i64;
+            let corners: Vec<(CellKey, CellKey)> = (0..1 + case % 50)
+                .map(|_| {
+                    let mut at = || (rng.next_u64() % spread as u64) as i64 - spread / 2;
+                    let (x, y) = (at(), at());
+                    let (w, h) = ((rng.next_u64() % 3) as i64, (rng.next_u64() % 3) as i64);
+                    ((x, y), (x + w, y + h))
+                })
+                .collect();
+            let mut dense = Cells::new(&corners);
+            assert!(matches!(dense, Cells::Dense { .. }), "case {case}");
+            let mut sparse = Cells::Sparse(FastMap::default());
+            let mut at = 0;
+            for &(k0, k1) in &corners {
+                for x in k0.0..=k1.0 {
+                    for y in k0.1..=k1.1 {
+                        assert_eq!(dense.insert((x, y), at), sparse.insert((x, y), at));
+                        at += 1;
+                    }
+                }
+            }
+            let (mut a, mut b) = (dense.occupied(), sparse.occupied());
+            a.sort_unstable();
+            b.sort_unstable();
+            assert_eq!(a, b, "case {case}");
+        }
+        // Far more cells than boxes: hashed.
+        let far = [((0, 0), (0, 0)), ((1 << 40, 1 << 40), (1 << 40, 1 << 40))];
+        assert!(matches!(Cells::new(&far), Cells::Sparse(_)));
     }
 
     #[test]
