@@ -127,8 +127,8 @@ pub struct DriverArgs {
     #[arg(long, value_name = "N", default_value_t = 6)]
     pub vertices: usize,
     /// Walk tight turns of the pen in physics steps that refine with --physics-step, and grow
-    /// split steps back by at most 2x: the physics step then converges on every bundled
-    /// recording, for a few percent more physics and 5-20 % more curve segments where the pen
+    /// split steps back by at most 2x: the physics step then converges on the bundled
+    /// recordings measured (docs/PHYSICS.md), for a few percent more physics and 10-30 % more curve segments where the pen
     /// scribbles.
     #[arg(long)]
     pub refine_turns: bool,
