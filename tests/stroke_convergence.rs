@@ -100,16 +100,21 @@ fn contact_rms(a: &[StrokeSimulation], b: &[StrokeSimulation]) -> (f64, usize) {
 }
 
 /// Contact-centre RMS between runs at successive halvings of the physics step, 0.25 mm down
-/// to 0.03125 mm.
-fn halvings(name: &str) -> Vec<f64> {
-    let (paths, brush) = (fixture_paths(name), brush());
+/// to 0.03125 mm, with `brush` and the settings `at(step)`.
+fn halvings_with(name: &str, brush: &Brush, at: impl Fn(f64) -> DriverSettings) -> Vec<f64> {
+    let paths = fixture_paths(name);
     let runs: Vec<Vec<StrokeSimulation>> = [0.25, 0.125, 0.0625, 0.03125]
         .iter()
-        .map(|&s| simulate_all(&paths, &brush, &with_step(s)))
+        .map(|&s| simulate_all(&paths, brush, &at(s)))
         .collect();
     let rms: Vec<f64> = runs.windows(2).map(|w| contact_rms(&w[0], &w[1]).0).collect();
     println!("{name}: contact-centre RMS per halving {rms:?} mm");
     rms
+}
+
+/// [`halvings_with`] the test brush at the default settings.
+fn halvings(name: &str) -> Vec<f64> {
+    halvings_with(name, &brush(), with_step)
 }
 
 #[test]
@@ -127,20 +132,14 @@ fn contacts_converge_as_the_physics_step_is_refined() {
 fn hey_contacts_converge_with_turns_refined() {
     // The measure on a real recording, the default brush (64 bristles): perfect-
     // freehand's "hey", with a U-turn at 320 mm and several tight turns, with
-    // `refine_turns`. Measured: 0.00143, 0.00049, 0.00015 mm (ratios 2.9 and 3.3). Without
+    // `refine_turns`. Measured: 0.00146, 0.00051, 0.00015 mm (ratios 2.9 and 3.4). Without
     // it the step straddling the U-turn leaves the tip where the turn falls within it, a
     // place that moves with the step (0.0038, 0.0023, 0.0003 mm: ratio 1.6, then 7).
-    let paths = fixture_paths("json/perfect_freehand_hey.json");
     let brush = Brush::build(&preset("round-point").unwrap()).unwrap();
-    let runs: Vec<Vec<StrokeSimulation>> = [0.25, 0.125, 0.0625, 0.03125]
-        .iter()
-        .map(|&s| {
-            let settings = DriverSettings { refine_turns: true, ..with_step(s) };
-            simulate_all(&paths, &brush, &settings)
-        })
-        .collect();
-    let rms: Vec<f64> = runs.windows(2).map(|w| contact_rms(&w[0], &w[1]).0).collect();
-    println!("hey, default brush: contact-centre RMS per halving {rms:?} mm");
+    let rms = halvings_with("json/perfect_freehand_hey.json", &brush, |s| DriverSettings {
+        refine_turns: true,
+        ..with_step(s)
+    });
     assert!(rms[0] < 0.003, "{rms:?}");
     assert!(rms.windows(2).all(|w| w[1] < w[0] / 2.0), "{rms:?}");
 }

@@ -128,8 +128,8 @@ pub struct DriverArgs {
     pub vertices: usize,
     /// Walk tight turns of the pen in physics steps that refine with --physics-step, and grow
     /// split steps back by at most 2x: the physics step then converges on the bundled
-    /// recordings measured (docs/PHYSICS.md), for a few percent more physics and 10-30 % more curve segments where the pen
-    /// scribbles.
+    /// recordings measured (docs/PHYSICS.md), for a few percent more physics and 10-30 % more
+    /// curve segments where the pen scribbles.
     #[arg(long)]
     pub refine_turns: bool,
 }

@@ -23,8 +23,9 @@
 //!
 //! Each stroke starts from a brush at rest, lowered onto the first pose (pre-roll: at 45
 //! degrees along the stroke's first direction, straight down for a dab), without stamps.
-//! Physics steps are split so the ferrule moves and turns at most `physics_step_mm` per step;
-//! each bristle's step is then checked against the change its previous step predicts and
+//! Physics steps are split so the ferrule moves and turns at most `physics_step_mm` per step
+//! (with `refine_turns`, also so the path's tangent turns at most [`MAX_PATH_TURN_RAD`] at
+//! the default step, in proportion to it); each bristle's step is then checked against the change its previous step predicts and
 //! redone in halves where it is over the tolerance (error control; a snap is settled through
 //! by gradient flow). Every part's end is a knot with its own pose.
 //!
@@ -779,7 +780,8 @@ fn limit_pose_change(
         let turned = from.orientation.angle_between(to.orientation) * lever_mm;
         // A cusp (the pen reversing exactly) turns the tangent at a point: crossed in the
         // shortest part a step is split into, not chased down to nothing.
-        let turn_ok = next.s_mm - current.s_mm <= shortest_turn_mm
+        let turn_ok = max_path_turn_rad == f64::INFINITY
+            || next.s_mm - current.s_mm <= shortest_turn_mm
             || tangent_angle_rad(current.tangent, next.tangent) <= max_path_turn_rad * 1.000_001;
         if moved.max(turned) <= step_mm * 1.000_001 && turn_ok {
             break;

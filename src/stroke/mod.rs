@@ -73,9 +73,9 @@ pub struct DriverSettings {
     /// path's tangent turns at most 0.2 rad a step at 0.25 mm, in proportion to the step),
     /// and let a quasi-static part grow to at most twice the one before it, so that the
     /// friction anchors stay second order after a split (see the stroke driver). Off by
-    /// default: with it the physics step converges on the bundled recordings measured, at the cost
-    /// of more curve segments where the pen scribbles (painting30sec: +11 % at the default
-    /// brush, +30 % at 16 bristles; docs/PHYSICS.md).
+    /// default: with it the physics step converges on the bundled recordings measured, at
+    /// the cost of more curve segments where the pen scribbles (painting30sec: +11 % at the
+    /// default brush, +30 % at 16 bristles; docs/PHYSICS.md).
     pub refine_turns: bool,
     /// Arc length between tip probes, mm; 0 records none.
     pub tip_probe_spacing_mm: f64,
