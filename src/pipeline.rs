@@ -509,9 +509,6 @@ struct RenderMetadata<'a> {
     physics_tolerance_mm: f64,
     stamp_spacing_mm: f64,
     vertices_per_bristle: usize,
-    /// Recorded only when on, so that default renders keep their bytes.
-    #[serde(skip_serializing_if = "std::ops::Not::not")]
-    refine_turns: bool,
     tolerance_mm: f64,
 }
 
@@ -524,7 +521,6 @@ pub fn metadata_json(brush: &Brush, driver: &DriverSettings, tolerance_mm: f64) 
         physics_tolerance_mm: driver.physics_tolerance_mm,
         stamp_spacing_mm: driver.stamp_spacing,
         vertices_per_bristle: driver.vertices_per_bristle,
-        refine_turns: driver.refine_turns,
         tolerance_mm,
     };
     serde_json::to_string(&meta).unwrap_or_else(|_| "{}".to_string())

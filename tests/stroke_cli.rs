@@ -87,35 +87,6 @@ fn same_input_same_bytes_and_options_take_effect() {
 }
 
 #[test]
-fn refine_turns_steps_the_tight_turns_and_is_recorded() {
-    // hey at the defaults: 2,102 physics steps; with --refine-turns 2,174 (its tight turns
-    // walked at 0.2 rad a step) and about twice the refined bristle steps (parts growing back
-    // by at most 2x after a split).
-    let input = fixture("json/perfect_freehand_hey.json");
-    let render = |extra: &[&str]| {
-        let svg = tmp(&format!("hey{}.svg", extra.len()));
-        let stats = tmp(&format!("hey{}-stats.json", extra.len()));
-        let mut args = vec!["render", &input, "-o", svg.to_str().unwrap()];
-        args.extend(["--stats", stats.to_str().unwrap()]);
-        args.extend(extra);
-        let out = bristle(&args);
-        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-        let stats: serde_json::Value =
-            serde_json::from_slice(&std::fs::read(&stats).unwrap()).unwrap();
-        (String::from_utf8(std::fs::read(&svg).unwrap()).unwrap(), stats)
-    };
-    let (plain_svg, plain) = render(&[]);
-    let (refined_svg, refined) = render(&["--refine-turns"]);
-    let count = |s: &serde_json::Value, key: &str| s[key].as_u64().unwrap();
-    let steps = (count(&plain, "physics_steps"), count(&refined, "physics_steps"));
-    assert!(steps.1 > steps.0 + steps.0 / 50 && steps.1 < steps.0 + steps.0 / 10, "{steps:?}");
-    let split = (count(&plain, "refined_bristle_steps"), count(&refined, "refined_bristle_steps"));
-    assert!(split.1 > split.0 * 3 / 2, "{split:?}");
-    assert!(refined_svg.contains(r#""refine_turns":true"#));
-    assert!(!plain_svg.contains("refine_turns"), "the default's metadata is unchanged");
-}
-
-#[test]
 fn stats_to_stdout_and_bad_options_exit_2() {
     let input = fixture("json/perfect_freehand_onePoint.json");
     let out_file = tmp("one.json");

@@ -128,20 +128,32 @@ fn contacts_converge_as_the_physics_step_is_refined() {
     assert!(example.windows(2).all(|w| w[1] < w[0] / 1.6), "{example:?}");
 }
 
-#[test]
-fn hey_contacts_converge_with_turns_refined() {
-    // The measure on a real recording, the default brush (64 bristles): perfect-
-    // freehand's "hey", with a U-turn at 320 mm and several tight turns, with
-    // `refine_turns`. Measured: 0.00146, 0.00051, 0.00015 mm (ratios 2.9 and 3.4). Without
-    // it the step straddling the U-turn leaves the tip where the turn falls within it, a
-    // place that moves with the step (0.0038, 0.0023, 0.0003 mm: ratio 1.6, then 7).
+/// [`halvings_with`] the default brush (64 bristles) at the default settings.
+fn default_brush_halvings(name: &str) -> Vec<f64> {
     let brush = Brush::build(&preset("round-point").unwrap()).unwrap();
-    let rms = halvings_with("json/perfect_freehand_hey.json", &brush, |s| DriverSettings {
-        refine_turns: true,
-        ..with_step(s)
-    });
+    halvings_with(name, &brush, with_step)
+}
+
+#[test]
+fn hey_contacts_converge() {
+    // The measure on a real recording: perfect-freehand's "hey", with a U-turn at
+    // 320 mm and several tight turns (walked at 0.2 rad of the path's tangent a step at
+    // 0.25 mm). Measured: 0.00146, 0.00051, 0.00015 mm (ratios 2.9 and 3.4). With the tight
+    // turns in whole steps the step straddling the U-turn left the tip where the turn fell
+    // within it, a place that moves with the step (0.0038, 0.0023, 0.0003 mm).
+    let rms = default_brush_halvings("json/perfect_freehand_hey.json");
     assert!(rms[0] < 0.003, "{rms:?}");
     assert!(rms.windows(2).all(|w| w[1] < w[0] / 2.0), "{rms:?}");
+}
+
+#[test]
+fn waves_contacts_converge() {
+    // perfect-freehand's "waves": 1.45 m of arc length with a U-turn at 155 mm after which
+    // bristle 57 is pushed tip first for 30 mm (an unstable caster that amplifies the
+    // turn's error about 250x). Measured: 0.00187, 0.00083, 0.00019 mm (ratios 2.25, 4.4).
+    let rms = default_brush_halvings("json/perfect_freehand_waves.json");
+    assert!(rms[0] < 0.004, "{rms:?}");
+    assert!(rms.windows(2).all(|w| w[1] < w[0] / 1.6), "{rms:?}");
 }
 
 /// RMS and largest tip distance over all strokes of `paths` between two settings, mm.

@@ -126,12 +126,6 @@ pub struct DriverArgs {
     /// Vertices per bristle (two root vertices included), 3..=64.
     #[arg(long, value_name = "N", default_value_t = 6)]
     pub vertices: usize,
-    /// Walk tight turns of the pen in physics steps that refine with --physics-step, and grow
-    /// split steps back by at most 2x: the physics step then converges on the bundled
-    /// recordings measured (docs/PHYSICS.md), for a few percent more physics and 10-30 % more
-    /// curve segments where the pen scribbles.
-    #[arg(long)]
-    pub refine_turns: bool,
 }
 
 /// Ranges of the numeric knobs (inclusive): each means something physically, and outside it a
@@ -208,7 +202,6 @@ impl DriverArgs {
                 "mm",
             )?,
             vertices_per_bristle: self.vertices,
-            refine_turns: self.refine_turns,
             ..defaults
         })
     }

@@ -23,9 +23,9 @@
 //!
 //! Each stroke starts from a brush at rest, lowered onto the first pose (pre-roll: at 45
 //! degrees along the stroke's first direction, straight down for a dab), without stamps.
-//! Physics steps are split so the ferrule moves and turns at most `physics_step_mm` per step
-//! (with `refine_turns`, also so the path's tangent turns at most [`MAX_PATH_TURN_RAD`] at
-//! the default step, in proportion to it); each bristle's step is then checked against the change its previous step predicts and
+//! Physics steps are split so the ferrule moves and turns at most `physics_step_mm` per step,
+//! and so the path's tangent turns at most [`MAX_PATH_TURN_RAD`] at the default step (in
+//! proportion to it); each bristle's step is then checked against the change its previous step predicts and
 //! redone in halves where it is over the tolerance (error control; a snap is settled through
 //! by gradient flow). Every part's end is a knot with its own pose.
 //!
@@ -99,11 +99,10 @@ const TOLERANCE_STEP_MM: f64 = 0.25;
 /// before); inside a tight turn or a U-turn of the pen the slip turns within the step, and a
 /// step straddling the turn puts the tip where the turn falls within it, an error that does
 /// not shrink in step with the physics step (the turn's place in the step changes with it).
-/// So, with `refine_turns`, tight turns are walked in steps that refine with the knob: 0.2
-/// rad limits paths curved tighter than a 1.25 mm radius at the default step.
+/// So tight turns are walked in steps that refine with the knob: 0.2 rad limits paths curved
+/// tighter than a 1.25 mm radius at the default step.
 const MAX_PATH_TURN_RAD: f64 = 0.2;
-/// With `refine_turns`, a quasi-static part (or step) is at most this many times as long as
-/// the one before it; longer, it is split first (see [`BristleState::settle_part`]), so that
+/// A quasi-static part (or step) is at most this many times as long as the one before it; longer, it is split first (see [`BristleState::settle_part`]), so that
 /// after a finely split stretch the parts grow back geometrically.
 const MAX_PART_GROWTH: f64 = 2.0;
 
@@ -646,7 +645,6 @@ fn sanitized(s: &DriverSettings) -> DriverSettings {
         physics_tolerance_mm: pick(s.physics_tolerance_mm, d.physics_tolerance_mm, 1e-6, 1e3),
         stamp_spacing: pick(s.stamp_spacing, d.stamp_spacing, 1e-3, 100.0),
         vertices_per_bristle: s.vertices_per_bristle.clamp(3, 64),
-        refine_turns: s.refine_turns,
         tip_probe_spacing_mm: pick(s.tip_probe_spacing_mm, 0.0, 0.0, 1e6),
         record_motion: s.record_motion,
         max_physics_interval_s: pick(s.max_physics_interval_s, d.max_physics_interval_s, 1e-4, 1.0),
@@ -723,11 +721,7 @@ impl<'a> Schedule<'a> {
         if next.s_mm <= current.s_mm && next.t_s <= current.t_s {
             return None;
         }
-        let max_path_turn_rad = if self.settings.refine_turns {
-            MAX_PATH_TURN_RAD * step / TOLERANCE_STEP_MM
-        } else {
-            f64::INFINITY
-        };
+        let max_path_turn_rad = MAX_PATH_TURN_RAD * step / TOLERANCE_STEP_MM;
         Some(limit_pose_change(self.brush, path, current, next, step, max_path_turn_rad))
     }
 
@@ -780,8 +774,7 @@ fn limit_pose_change(
         let turned = from.orientation.angle_between(to.orientation) * lever_mm;
         // A cusp (the pen reversing exactly) turns the tangent at a point: crossed in the
         // shortest part a step is split into, not chased down to nothing.
-        let turn_ok = max_path_turn_rad == f64::INFINITY
-            || next.s_mm - current.s_mm <= shortest_turn_mm
+        let turn_ok = next.s_mm - current.s_mm <= shortest_turn_mm
             || tangent_angle_rad(current.tangent, next.tangent) <= max_path_turn_rad * 1.000_001;
         if moved.max(turned) <= step_mm * 1.000_001 && turn_ok {
             break;
@@ -1157,8 +1150,7 @@ impl BristleState {
         // anchors stay second order only up to a step ratio of 2 (`Statics::second_order`),
         // and a first-order step where the motion is fastest leaves an error that does not
         // shrink in step with the physics step.
-        if context.settings.refine_turns
-            && depth < MAX_REFINEMENT
+        if depth < MAX_REFINEMENT
             && self.last_length_mm > 0.0
             && part.length_mm > MAX_PART_GROWTH * self.last_length_mm
         {
@@ -1661,11 +1653,7 @@ mod tests {
         let path = BrushPath::new(&stroke);
         let brush = Brush::build(&preset("round-point").unwrap_or_else(|| unreachable!("preset")))
             .unwrap_or_else(|_| unreachable!("preset builds"));
-        let settings = DriverSettings {
-            physics_step_mm: step_mm,
-            refine_turns: true,
-            ..DriverSettings::default()
-        };
+        let settings = DriverSettings { physics_step_mm: step_mm, ..DriverSettings::default() };
         Schedule::new(&brush, &path, &settings).collect()
     }
 

@@ -69,14 +69,6 @@ pub struct DriverSettings {
     pub stamp_spacing: f64,
     /// Vertices per bristle, the two root vertices included (at least 3).
     pub vertices_per_bristle: usize,
-    /// Walk tight turns of the pen in physics steps that refine with the physics step (the
-    /// path's tangent turns at most 0.2 rad a step at 0.25 mm, in proportion to the step),
-    /// and let a quasi-static part grow to at most twice the one before it, so that the
-    /// friction anchors stay second order after a split (see the stroke driver). Off by
-    /// default: with it the physics step converges on the bundled recordings measured, at
-    /// the cost of more curve segments where the pen scribbles (painting30sec: +11 % at the
-    /// default brush, +30 % at 16 bristles; docs/PHYSICS.md).
-    pub refine_turns: bool,
     /// Arc length between tip probes, mm; 0 records none.
     pub tip_probe_spacing_mm: f64,
     /// Record every bristle's own motion between stamps (diagnostics for tests and bench).
@@ -109,7 +101,6 @@ impl Default for DriverSettings {
             physics_tolerance_mm: 0.03,
             stamp_spacing: 0.25,
             vertices_per_bristle: 6,
-            refine_turns: false,
             tip_probe_spacing_mm: 0.0,
             record_motion: false,
             max_physics_interval_s: 1.0 / 120.0,
