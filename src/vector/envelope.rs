@@ -369,6 +369,7 @@ fn outline(e: &[Ellipse], steps: &[(f64, f64)], chains: &mut Vec<Chain>) -> Vec<
         }
         trim_fishtails(&mut segs, &mut tags);
         trim_spurs(e, steps, &mut segs, &mut tags);
+        trim_spikes(e, steps, &mut segs, &mut tags);
         for (seg, tag) in segs.iter().zip(&tags) {
             if let (true, Tag::Arc(j)) = (seg.is_reversed_arc(), *tag) {
                 if j > 0 && j < m {
@@ -516,6 +517,116 @@ fn trim_spurs(e: &[Ellipse], steps: &[(f64, f64)], segs: &mut Vec<Seg>, tags: &m
     }
     *segs = out;
     *tags = out_tags;
+}
+
+/// Hulls searched on either side of a spike's own hull for one holding the whole spike.
+const SPIKE_REACH: usize = 4;
+/// Points sampled along each arc of a spike's loop for the containment tests.
+const SPIKE_SAMPLES: usize = 16;
+
+/// Removes the spikes between consecutive backward arcs: backward arcs of `E_h` and `E_{h+1}`
+/// joined by their common tangent (of `H_h`), which go out along the tangent and straight back
+/// over it. Where a contact turns faster than its steps are long (a tight turn sampled finely:
+/// the scribble's U-turns with `--refine-turns`, steps of 6-30 micrometres on a 0.614 mm
+/// circle), every pose leaves a backward arc on the inner side and the outline there is a run
+/// of them with a spike at every tangent; each spike was two cusps the fit wrote piece by
+/// piece. The two arcs cross at X near the tangent, and the loop X, arc, tangent, arc, X is cut
+/// (both arcs end at X) when it is positively oriented and every point x of it lies in
+/// `H_h`, outside `E_a` and in a hull on the other side of `a` (`a = h + 1` and some `H_l`,
+/// `l > h`; or `a = h` and some `H_k`, `k < h`): then x has winding at least 2 (the block
+/// argument of [`trim_spurs`] with `m = a`), and cutting leaves at least 1. The loop lies
+/// outside `E_a`: its boundary does not enter `E_a` (the tangent touches it, the other arc is
+/// sampled) and runs along `E_a`'s backward arc with `E_a` on its outer side. It lies in the
+/// polygon of its sampled boundary (the arcs are concave seen from the loop, which is outside
+/// both ellipses), so a convex hull holding those samples holds the loop.
+fn trim_spikes(e: &[Ellipse], steps: &[(f64, f64)], segs: &mut Vec<Seg>, tags: &mut Vec<Tag>) {
+    let n = segs.len();
+    if n < 6 || !segs.iter().any(Seg::is_reversed_arc) {
+        return;
+    }
+    let mut out: Vec<Seg> = Vec::with_capacity(n);
+    let mut out_tags: Vec<Tag> = Vec::with_capacity(n);
+    let mut i = 0;
+    while i < n {
+        if let (Some(&p), Some(&Tag::Arc(a)), Tag::Line(h), Some(&q), Some(&Tag::Arc(b))) =
+            (out.last(), out_tags.last(), tags[i], segs.get(i + 1), tags.get(i + 1))
+        {
+            let poses = (a == h && b == h + 1) || (a == h + 1 && b == h);
+            if poses && p.is_reversed_arc() && q.is_reversed_arc() {
+                if let Some((s, t)) = spike_cut(e, steps, &p, &segs[i], &q, h) {
+                    if let Some(last) = out.last_mut() {
+                        *last = p.sub(0.0, s);
+                    }
+                    out.push(q.sub(t, 1.0));
+                    out_tags.push(Tag::Arc(b));
+                    i += 2;
+                    continue;
+                }
+            }
+        }
+        out.push(segs[i]);
+        out_tags.push(tags[i]);
+        i += 1;
+    }
+    *segs = out;
+    *tags = out_tags;
+}
+
+/// The parameters along `p` and `q` (backward arcs around the tangent `line` of `H_h`) of the
+/// crossing X where [`trim_spikes`] cuts the spike, when its tests pass.
+fn spike_cut(
+    e: &[Ellipse],
+    steps: &[(f64, f64)],
+    p: &Seg,
+    line: &Seg,
+    q: &Seg,
+    h: usize,
+) -> Option<(f64, f64)> {
+    let (Seg::Arc { e: ep, .. }, Seg::Arc { e: eq, .. }, Seg::Line(l0, l1)) = (*p, *q, *line)
+    else {
+        return None;
+    };
+    let (s, t) = piece_crossing(p, q)?;
+    if !(s > 0.0 && s < 1.0 && t > 0.0 && t < 1.0) {
+        return None;
+    }
+    let (tail, head) = (p.sub(s, 1.0), q.sub(0.0, t));
+    let x = tail.start();
+    // The loop's boundary sampled (relative to X, for the area's digits).
+    let mut pts: Vec<Point> = vec![x];
+    pts.extend((1..=SPIKE_SAMPLES).map(|k| tail.eval(k as f64 / SPIKE_SAMPLES as f64)));
+    pts.extend((0..SPIKE_SAMPLES).map(|k| head.eval(k as f64 / SPIKE_SAMPLES as f64)));
+    let r = pts.len();
+    let area: f64 = (0..r).map(|k| (pts[k] - x).cross(pts[(k + 1) % r] - x)).sum();
+    if area <= 0.0 {
+        return None;
+    }
+    let within = |k: usize| pts.iter().all(|&pt| in_hull(e, steps, k, pt));
+    if !within(h) {
+        return None;
+    }
+    // Outside E_a: the tangent does not enter it, nor does the loop's other arc.
+    let outside = |ea: &Ellipse, other: &Seg| {
+        !enters(ea, l0, l1)
+            && (0..=SPIKE_SAMPLES)
+                .all(|k| !in_ellipse_strictly(ea, other.eval(k as f64 / SPIKE_SAMPLES as f64)))
+    };
+    let (e_h, e_h1, arc_h, arc_h1) =
+        if e.get(h) == Some(&ep) { (ep, eq, &tail, &head) } else { (eq, ep, &head, &tail) };
+    if e.get(h) != Some(&e_h) || e.get(h + 1) != Some(&e_h1) {
+        return None;
+    }
+    let after = || (h + 1..=(h + SPIKE_REACH).min(steps.len().saturating_sub(1))).any(within);
+    let before = || (h.saturating_sub(SPIKE_REACH)..h).any(within);
+    let cuttable = (outside(&e_h1, arc_h) && after()) || (outside(&e_h, arc_h1) && before());
+    cuttable.then_some((s, t))
+}
+
+/// Whether `p` lies inside `e` by more than the containment slack.
+fn in_ellipse_strictly(e: &Ellipse, p: kurbo::Point) -> bool {
+    let d = p - e.center;
+    let (x, y) = (d.dot(e.u) / e.a, d.dot(e.v()) / e.b);
+    x * x + y * y < 1.0 - 2.0 * CONTAIN_EPS_MM / e.a
 }
 
 /// The hulls (first, last) whose boundaries a loop's end piece lies on, for the tests of
