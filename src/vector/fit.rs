@@ -1,7 +1,7 @@
 //! Curve fitting of exact chains with kurbo, verified piece by piece.
 //!
 //! A closed chain is cut at its corners (tangent turning more than [`CORNER_RAD`]) and around
-//! backward arcs (cusps), and each smooth run of pieces is fitted by kurbo's `fit_to_cubic`
+//! backward arcs (cusps; a smooth run of backward arcs is cut around as a whole), and each smooth run of pieces is fitted by kurbo's `fit_to_cubic`
 //! under recursive halving (the scheme of `fit_to_bezpath`, kept here so each cubic's source
 //! range is known). Every cubic is then checked both ways against its source range: source
 //! samples to the cubic (kurbo nearest) and cubic samples to the source (local search). A
@@ -838,10 +838,16 @@ fn fit_local_chain(segs: &[Seg], head_on: &HeadOn, tol: f64, path: &mut BezPath)
     // turning all read it.
     let turn_before: Vec<f64> =
         (0..n).map(|i| joint_turn(&segs[(i + n - 1) % n], &segs[i])).collect();
+    // Backward arcs in a row (a contact turning faster than it moves, its spikes trimmed)
+    // make one smooth run; a run starts and ends with a cut either way.
     let cut_before = |i: usize| {
         let prev = &segs[(i + n - 1) % n];
         let cur = &segs[i];
-        prev.is_reversed_arc() || cur.is_reversed_arc() || turn_before[i] > CORNER_RAD
+        if prev.is_reversed_arc() && cur.is_reversed_arc() {
+            turn_before[i] > CORNER_RAD
+        } else {
+            prev.is_reversed_arc() || cur.is_reversed_arc() || turn_before[i] > CORNER_RAD
+        }
     };
     let cuts: Vec<usize> = (0..n).filter(|&i| cut_before(i)).collect();
     let first = cuts.first().copied().unwrap_or(0);
@@ -1439,6 +1445,13 @@ fn segment_distance(a0: Point, a1: Point, b0: Point, b1: Point) -> f64 {
 
 /// Which pieces to write exactly: backward arcs, and pieces within `sqrt(2 R tol)` of a cusp
 /// (`turns[i]` is the turn at the joint before piece i; R the largest arc radius in the chain).
+/// Backward arcs joined smoothly to one another (the inner side of a contact turning faster
+/// than it moves, once [`super::envelope`] has trimmed the spikes between them) are fitted as
+/// one run instead, the joints where such a run meets forward pieces counting as cusps: it
+/// lies inside the sweep (winding 1 on its ellipses' side, 2 on the other), and only near its
+/// ends, where the other side narrows to nothing, does a fit error risk a crack. (Before, every
+/// arc of such a run was written on its own: painting30sec with `--refine-turns`, 16 bristles,
+/// 29,317 -> 25,841 segments.)
 fn exact_near_cusps(segs: &[Seg], turns: &[f64], tol: f64) -> Vec<bool> {
     let n = segs.len();
     let radius = segs
@@ -1449,8 +1462,20 @@ fn exact_near_cusps(segs: &[Seg], turns: &[f64], tol: f64) -> Vec<bool> {
         })
         .fold(0.0f64, f64::max);
     let reach = (2.0 * radius * tol).sqrt();
-    let mut exact: Vec<bool> = segs.iter().map(|s| s.is_reversed_arc()).collect();
-    let cusps = (0..n).filter(|&i| turns[i] > CUSP_RAD);
+    let reversed = |k: usize| segs[k % n].is_reversed_arc();
+    // Backward arcs joined smoothly to another (no cut between them): fitted like any run,
+    // with the stretches within reach of its ends exact as at a cusp.
+    let in_reversed_run = |k: usize| {
+        reversed(k)
+            && ((reversed(k + n - 1) && turns[k] <= CORNER_RAD)
+                || (reversed(k + 1) && turns[(k + 1) % n] <= CORNER_RAD))
+    };
+    let mut exact: Vec<bool> = (0..n).map(|k| reversed(k) && !in_reversed_run(k)).collect();
+    let run_end = |i: usize| {
+        let prev = (i + n - 1) % n;
+        reversed(prev) != reversed(i) && (in_reversed_run(prev) || in_reversed_run(i))
+    };
+    let cusps = (0..n).filter(|&i| turns[i] > CUSP_RAD || run_end(i));
     for i in cusps {
         // Forward from the joint (pieces i, i+1, ...) and backward (i-1, i-2, ...).
         let mut covered = 0.0;
