@@ -601,7 +601,7 @@ fn spike_cut(
     if area <= 0.0 {
         return None;
     }
-    let within = |k: usize| pts.iter().all(|&pt| in_hull(e, steps, k, pt));
+    let within = |k: usize| in_hull_all(e, steps, k, &pts);
     if !within(h) {
         return None;
     }
@@ -964,6 +964,27 @@ fn in_hull(e: &[Ellipse], steps: &[(f64, f64)], i: usize, p: kurbo::Point) -> bo
     let pos = (0..4).all(|k| sides[k] >= -CONTAIN_EPS_MM * scale[k]);
     let neg = (0..4).all(|k| sides[k] <= CONTAIN_EPS_MM * scale[k]);
     pos || neg
+}
+
+/// [`in_hull`] for every point of `pts`, the hull's tangent points computed once.
+fn in_hull_all(e: &[Ellipse], steps: &[(f64, f64)], i: usize, pts: &[Point]) -> bool {
+    let (Some(ea), Some(eb), Some(&(right, left))) = (e.get(i), e.get(i + 1), steps.get(i)) else {
+        return false;
+    };
+    let (nr, nl) = (super::ellipse::normal(right), super::ellipse::normal(left));
+    let quad =
+        [ea.support_point(nr), eb.support_point(nr), eb.support_point(nl), ea.support_point(nl)];
+    let scale: [f64; 4] = std::array::from_fn(|k| (quad[(k + 1) % 4] - quad[k]).hypot());
+    pts.iter().all(|&p| {
+        if in_ellipse(ea, p) || in_ellipse(eb, p) {
+            return true;
+        }
+        let sides: [f64; 4] =
+            std::array::from_fn(|k| (quad[(k + 1) % 4] - quad[k]).cross(p - quad[k]));
+        let pos = (0..4).all(|k| sides[k] >= -CONTAIN_EPS_MM * scale[k]);
+        let neg = (0..4).all(|k| sides[k] <= CONTAIN_EPS_MM * scale[k]);
+        pos || neg
+    })
 }
 
 fn in_ellipse(e: &Ellipse, p: kurbo::Point) -> bool {
