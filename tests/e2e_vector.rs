@@ -186,8 +186,8 @@ fn stats_report_size_counters() {
 
 /// Issue 5 "Size", as restated by the physics issue: over all bundled fixtures together
 /// (16 bristles) at most 1/5 the segments of the hull representation, and no single fixture
-/// more than 1/4. Measured with the quasi-static physics: painting30sec 0.240 (the highest),
-/// hey 0.184, corners 0.176, all together 0.187.
+/// more than 1/4. Measured (refined turns, spikes trimmed, backward runs fitted whole):
+/// painting30sec 0.214 (the highest), hey 0.166, corners 0.156, all together 0.167.
 /// Excluded: the two hand-written InkML files, whose strokes have about 10 poses (9 hull
 /// pieces) and the single-sample stroke (1 hull piece): a closed outline needs at least its
 /// two caps and two sides, 4 to 10 segments, so 1/5 is impossible there.

@@ -527,7 +527,7 @@ const SPIKE_SAMPLES: usize = 16;
 /// Removes the spikes between consecutive backward arcs: backward arcs of `E_h` and `E_{h+1}`
 /// joined by their common tangent (of `H_h`), which go out along the tangent and straight back
 /// over it. Where a contact turns faster than its steps are long (a tight turn sampled finely:
-/// the scribble's U-turns with `--refine-turns`, steps of 6-30 micrometres on a 0.614 mm
+/// the scribble's U-turns in refined physics steps, steps of 6-30 micrometres on a 0.614 mm
 /// circle), every pose leaves a backward arc on the inner side and the outline there is a run
 /// of them with a spike at every tangent; each spike was two cusps the fit wrote piece by
 /// piece. The two arcs cross at X near the tangent, and the loop X, arc, tangent, arc, X is cut

@@ -1450,7 +1450,7 @@ fn segment_distance(a0: Point, a1: Point, b0: Point, b1: Point) -> f64 {
 /// one run instead, the joints where such a run meets forward pieces counting as cusps: it
 /// lies inside the sweep (winding 1 on its ellipses' side, 2 on the other), and only near its
 /// ends, where the other side narrows to nothing, does a fit error risk a crack. (Before, every
-/// arc of such a run was written on its own: painting30sec with `--refine-turns`, 16 bristles,
+/// arc of such a run was written on its own: painting30sec, 16 bristles,
 /// 29,317 -> 25,841 segments.)
 fn exact_near_cusps(segs: &[Seg], turns: &[f64], tol: f64) -> Vec<bool> {
     let n = segs.len();
