@@ -110,8 +110,9 @@ fn wild_walk() -> impl Strategy<Value = bristle::stroke::BristleContacts> {
 }
 
 proptest! {
-    // A fixed seed, so that CI runs the same cases every time: about one random seed in six
-    // finds a hairline crack in the wild walks (turn_back_split_leaves_no_hairline_crack).
+    // A fixed seed, so that CI runs the same cases every time: two random seeds in 40 find a
+    // hairline crack in the wild walks (turn_back_split_leaves_no_hairline_crack; one of the
+    // two is the check's flattening, docs/VECTOR.md, limits).
     #![proptest_config(ProptestConfig {
         cases: 64,
         rng_seed: proptest::test_runner::RngSeed::Fixed(1),

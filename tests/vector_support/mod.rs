@@ -202,7 +202,16 @@ fn check_exact_at(
     assert!(c.min_winding >= 0, "{name}: winding {}", c.min_winding);
     assert!(grid_min >= 0, "{name}: grid winding {grid_min}");
     assert!(c.reference_perimeter_mm > 0.0);
-    assert!(u_area >= s_area.max(r_area) - 1e-9, "{name}: union {u_area} < {s_area}, {r_area}");
+    // lyon tessellates in f32, and where the sweep's edges run within nanometres of the
+    // hulls' (the wild walks) its union can come out below a part: by up to a band 17 nm wide
+    // along the boundary (6.9e-5 mm2 on a 4.1 mm perimeter, where the scanlines put the area
+    // error at 84 nm and the Hausdorff distance at 0.95 um). A band of tol / 100 is allowed,
+    // a hundredth of what the area bound above allows.
+    let lyon_slack_mm2 = 1e-2 * tol * c.reference_perimeter_mm;
+    assert!(
+        u_area >= s_area.max(r_area) - lyon_slack_mm2,
+        "{name}: union {u_area} < {s_area}, {r_area}"
+    );
     let lyon_error_mm = xor_mm2.max(0.0) / c.reference_perimeter_mm;
     assert!(lyon_error_mm <= tol, "{name}: area error by lyon's tessellation {lyon_error_mm}");
     // The two measures of the area error agree to a tenth of the tolerance (measured: within
