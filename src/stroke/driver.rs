@@ -25,9 +25,9 @@
 //! degrees along the stroke's first direction, straight down for a dab), without stamps.
 //! Physics steps are split so the ferrule moves and turns at most `physics_step_mm` per step,
 //! and so the path's tangent turns at most [`MAX_PATH_TURN_RAD`] at the default step (in
-//! proportion to it); each bristle's step is then checked against the change its previous step predicts and
-//! redone in halves where it is over the tolerance (error control; a snap is settled through
-//! by gradient flow). Every part's end is a knot with its own pose.
+//! proportion to it); each bristle's step is then checked against the change its previous
+//! step predicts and redone in halves where it is over the tolerance (error control; a snap
+//! is settled through by gradient flow). Every part's end is a knot with its own pose.
 //!
 //! Skips: a sleeping (or motionless, out-of-reach) bristle is not stepped until the canvas
 //! comes within its reach or gravity turns in the brush frame; a step every bristle skips is a
@@ -102,8 +102,9 @@ const TOLERANCE_STEP_MM: f64 = 0.25;
 /// So tight turns are walked in steps that refine with the knob: 0.2 rad limits paths curved
 /// tighter than a 1.25 mm radius at the default step.
 const MAX_PATH_TURN_RAD: f64 = 0.2;
-/// A quasi-static part (or step) is at most this many times as long as the one before it; longer, it is split first (see [`BristleState::settle_part`]), so that
-/// after a finely split stretch the parts grow back geometrically.
+/// A quasi-static part (or step) is at most this many times as long as the one before it;
+/// longer, it is split first (see [`BristleState::settle_part`]), so that after a finely
+/// split stretch the parts grow back geometrically.
 const MAX_PART_GROWTH: f64 = 2.0;
 
 /// The error a quasi-static step (or part of one) may have before it is split, mm:

@@ -624,9 +624,7 @@ fn spike_cut(
 
 /// Whether `p` lies inside `e` by more than the containment slack.
 fn in_ellipse_strictly(e: &Ellipse, p: kurbo::Point) -> bool {
-    let d = p - e.center;
-    let (x, y) = (d.dot(e.u) / e.a, d.dot(e.v()) / e.b);
-    x * x + y * y < 1.0 - 2.0 * CONTAIN_EPS_MM / e.a
+    ellipse_level(e, p) < 1.0 - 2.0 * CONTAIN_EPS_MM / e.a
 }
 
 /// The hulls (first, last) whose boundaries a loop's end piece lies on, for the tests of
@@ -948,37 +946,33 @@ const CONTAIN_EPS_MM: f64 = 1e-6;
 /// Whether `p` lies in the hull of poses i, i+1 (their ellipses and the quadrilateral of the
 /// four tangent points, which together make up the hull).
 fn in_hull(e: &[Ellipse], steps: &[(f64, f64)], i: usize, p: kurbo::Point) -> bool {
-    let (Some(ea), Some(eb), Some(&(right, left))) = (e.get(i), e.get(i + 1), steps.get(i)) else {
-        return false;
-    };
-    if in_ellipse(ea, p) || in_ellipse(eb, p) {
-        return true;
-    }
-    let (nr, nl) = (super::ellipse::normal(right), super::ellipse::normal(left));
-    let quad =
-        [ea.support_point(nr), eb.support_point(nr), eb.support_point(nl), ea.support_point(nl)];
-    // Inside every tangent line and every cap chord, whichever way the quad is oriented.
-    let sides: Vec<f64> =
-        (0..4).map(|k| (quad[(k + 1) % 4] - quad[k]).cross(p - quad[k])).collect();
-    let scale: Vec<f64> = (0..4).map(|k| (quad[(k + 1) % 4] - quad[k]).hypot()).collect();
-    let pos = (0..4).all(|k| sides[k] >= -CONTAIN_EPS_MM * scale[k]);
-    let neg = (0..4).all(|k| sides[k] <= CONTAIN_EPS_MM * scale[k]);
-    pos || neg
+    in_hull_all(e, steps, i, &[p])
 }
 
-/// [`in_hull`] for every point of `pts`, the hull's tangent points computed once.
+/// Whether every point of `pts` lies in hull `i` ([`in_hull`]), its tangent points computed
+/// once.
 fn in_hull_all(e: &[Ellipse], steps: &[(f64, f64)], i: usize, pts: &[Point]) -> bool {
     let (Some(ea), Some(eb), Some(&(right, left))) = (e.get(i), e.get(i + 1), steps.get(i)) else {
         return false;
     };
-    let (nr, nl) = (super::ellipse::normal(right), super::ellipse::normal(left));
-    let quad =
-        [ea.support_point(nr), eb.support_point(nr), eb.support_point(nl), ea.support_point(nl)];
-    let scale: [f64; 4] = std::array::from_fn(|k| (quad[(k + 1) % 4] - quad[k]).hypot());
+    // The tangent points only once some point is outside both ellipses (most single points
+    // tested are inside one).
+    let mut quad: Option<([Point; 4], [f64; 4])> = None;
     pts.iter().all(|&p| {
         if in_ellipse(ea, p) || in_ellipse(eb, p) {
             return true;
         }
+        let (quad, scale) = quad.get_or_insert_with(|| {
+            let (nr, nl) = (super::ellipse::normal(right), super::ellipse::normal(left));
+            let quad = [
+                ea.support_point(nr),
+                eb.support_point(nr),
+                eb.support_point(nl),
+                ea.support_point(nl),
+            ];
+            (quad, std::array::from_fn(|k| (quad[(k + 1) % 4] - quad[k]).hypot()))
+        });
+        // Inside every tangent line and every cap chord, whichever way the quad is oriented.
         let sides: [f64; 4] =
             std::array::from_fn(|k| (quad[(k + 1) % 4] - quad[k]).cross(p - quad[k]));
         let pos = (0..4).all(|k| sides[k] >= -CONTAIN_EPS_MM * scale[k]);
@@ -988,9 +982,14 @@ fn in_hull_all(e: &[Ellipse], steps: &[(f64, f64)], i: usize, pts: &[Point]) -> 
 }
 
 fn in_ellipse(e: &Ellipse, p: kurbo::Point) -> bool {
+    ellipse_level(e, p) <= 1.0 + 2.0 * CONTAIN_EPS_MM / e.a
+}
+
+/// `(x/a)^2 + (y/b)^2` of `p` in `e`'s axes: 1 on its boundary.
+fn ellipse_level(e: &Ellipse, p: kurbo::Point) -> f64 {
     let d = p - e.center;
     let (x, y) = (d.dot(e.u) / e.a, d.dot(e.v()) / e.b);
-    x * x + y * y <= 1.0 + 2.0 * CONTAIN_EPS_MM / e.a
+    x * x + y * y
 }
 
 /// Whether the segment p-q enters the interior of `e` (touching its boundary does not count).

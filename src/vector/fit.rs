@@ -1,12 +1,13 @@
 //! Curve fitting of exact chains with kurbo, verified piece by piece.
 //!
 //! A closed chain is cut at its corners (tangent turning more than [`CORNER_RAD`]) and around
-//! backward arcs (cusps; a smooth run of backward arcs is cut around as a whole), and each smooth run of pieces is fitted by kurbo's `fit_to_cubic`
-//! under recursive halving (the scheme of `fit_to_bezpath`, kept here so each cubic's source
-//! range is known). Every cubic is then checked both ways against its source range: source
-//! samples to the cubic (kurbo nearest) and cubic samples to the source (local search). A
-//! cubic that fails is split again; below [`MAX_DEPTH`] halvings the exact pieces are written
-//! instead, so the output never strays more than the tolerance from the exact chain.
+//! backward arcs (cusps; a smooth run of backward arcs is cut around as a whole), and each
+//! smooth run of pieces is fitted by kurbo's `fit_to_cubic` under recursive halving (the
+//! scheme of `fit_to_bezpath`, kept here so each cubic's source range is known). Every cubic
+//! is then checked both ways against its source range: source samples to the cubic (kurbo
+//! nearest) and cubic samples to the source (local search). A cubic that fails is split
+//! again; below [`MAX_DEPTH`] halvings the exact pieces are written instead, so the output
+//! never strays more than the tolerance from the exact chain.
 
 use kurbo::{
     fit_to_cubic, BezPath, CubicBez, CurveFitSample, ParamCurve, ParamCurveDeriv, ParamCurveFit,
@@ -843,11 +844,7 @@ fn fit_local_chain(segs: &[Seg], head_on: &HeadOn, tol: f64, path: &mut BezPath)
     let cut_before = |i: usize| {
         let prev = &segs[(i + n - 1) % n];
         let cur = &segs[i];
-        if prev.is_reversed_arc() && cur.is_reversed_arc() {
-            turn_before[i] > CORNER_RAD
-        } else {
-            prev.is_reversed_arc() || cur.is_reversed_arc() || turn_before[i] > CORNER_RAD
-        }
+        prev.is_reversed_arc() != cur.is_reversed_arc() || turn_before[i] > CORNER_RAD
     };
     let cuts: Vec<usize> = (0..n).filter(|&i| cut_before(i)).collect();
     let first = cuts.first().copied().unwrap_or(0);
@@ -1449,9 +1446,7 @@ fn segment_distance(a0: Point, a1: Point, b0: Point, b1: Point) -> f64 {
 /// than it moves, once [`super::envelope`] has trimmed the spikes between them) are fitted as
 /// one run instead, the joints where such a run meets forward pieces counting as cusps: it
 /// lies inside the sweep (winding 1 on its ellipses' side, 2 on the other), and only near its
-/// ends, where the other side narrows to nothing, does a fit error risk a crack. (Before, every
-/// arc of such a run was written on its own: painting30sec, 16 bristles,
-/// 29,317 -> 25,841 segments.)
+/// ends, where the other side narrows to nothing, does a fit error risk a crack.
 fn exact_near_cusps(segs: &[Seg], turns: &[f64], tol: f64) -> Vec<bool> {
     let n = segs.len();
     let radius = segs
